@@ -1,0 +1,12 @@
+# The dynbal extension module: one binding file per library module, all under python/src.
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+file(GLOB DBM_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+pybind11_add_module(_dynbal ${DBM_BINDING_SOURCES})
+target_link_libraries(_dynbal PRIVATE dbm::dbm)
+if(SKBUILD)
+  install(TARGETS _dynbal DESTINATION dynbal)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/data)
+    install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION dynbal/data)
+  endif()
+endif()

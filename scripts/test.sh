@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs everything, then runs every test: the C++ Catch2 suite, the find_package consumer,
+# the pytest suite, the colcon build, and the C++ suite again under ASan + UBSan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install.sh
+root=$PWD
+jobs=${JOBS:-2}
+
+echo "==> C++ build (Release) and ctest"
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DDBM_PYTHON="$root/.venv/bin/python" >/dev/null
+cmake --build build/release -j"$jobs"
+ctest --test-dir build/release -j"$jobs" --output-on-failure
+
+echo "==> colcon build in a ROS 2-style workspace"
+ws=build/colcon_ws
+rm -rf "$ws" && mkdir -p "$ws/src"
+ln -s "$root" "$ws/src/dbm"
+(cd "$ws" && colcon build --cmake-args -DDBM_BUILD_TESTS=OFF -DDBM_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Release \
+   --event-handlers console_direct- >/dev/null && test -f install/dbm/lib/cmake/dbm/dbmConfig.cmake)
+echo "colcon build: ok"
+
+echo "==> C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDBM_SANITIZE=ON -DDBM_BUILD_BENCHMARKS=OFF \
+  -DCMAKE_CXX_FLAGS="-O1" >/dev/null
+cmake --build build/asan -j"$jobs" --target dbm_tests
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 build/asan/tests/dbm_tests "~[slow]"
+echo "all test stages passed"

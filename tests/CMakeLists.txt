@@ -1,0 +1,27 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# All C++ tests in one executable (one link, fast CI); each tests/cpp/test_*.cpp covers one module.
+file(GLOB DBM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cpp)
+add_executable(dbm_tests ${DBM_TEST_SOURCES})
+target_link_libraries(dbm_tests PRIVATE dbm::dbm Catch2::Catch2)
+target_include_directories(dbm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+target_compile_definitions(dbm_tests PRIVATE DBM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+catch_discover_tests(dbm_tests)
+
+# A downstream project that does find_package(dbm) against an install of this build.
+if(NOT DBM_SANITIZE)
+  add_test(NAME consumer_find_package
+    COMMAND ${CMAKE_COMMAND}
+      -DDBM_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+endif()
+
+# The Python suite, against the dynbal installed in the interpreter given by DBM_PYTHON.
+set(DBM_PYTHON "" CACHE FILEPATH "Python interpreter with dynbal and the test dependencies installed")
+if(DBM_PYTHON AND NOT DBM_SANITIZE)
+  add_test(NAME pytest COMMAND ${DBM_PYTHON} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+endif()
