@@ -9,4 +9,10 @@ if(SKBUILD)
   if(EXISTS ${PROJECT_SOURCE_DIR}/data)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION dynbal/data)
   endif()
+else()
+  # Developer layout: <build>/python/dynbal holds the pure-Python sources and the extension,
+  # so PYTHONPATH=<build>/python imports the freshly built package without pip.
+  set_target_properties(_dynbal PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/dynbal)
+  add_custom_command(TARGET _dynbal POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/dynbal ${PROJECT_BINARY_DIR}/python/dynbal)
 endif()
