@@ -1,0 +1,63 @@
+#include <dbm/friction_cone.hpp>
+
+#include <cmath>
+
+#include "../common/validate.hpp"
+
+namespace dbm {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+FrictionCone::FrictionCone(double mu, int faces, double phase) : mu_(mu), faces_(faces), phase_(phase) {
+  detail::requireFinite(mu, "friction coefficient mu");
+  if (!(mu > 0.0)) detail::fail("friction coefficient mu must be > 0, got " + detail::show(mu));
+  if (faces < 3) detail::fail("a friction pyramid needs at least 3 faces, got " + detail::show(faces));
+  // Past a few thousand faces the pyramid is the cone to machine precision and the hull
+  // sizes explode; refuse rather than run for hours.
+  if (faces > 4096) detail::fail("friction pyramid faces must be <= 4096, got " + detail::show(faces));
+  detail::requireFinite(phase, "friction pyramid phase");
+}
+
+FrictionCone FrictionCone::typeA(double mu, int faces) {
+  // Edges at 2*pi*(k - 1/2)/m, k = 1..m (eq. 6): the first edge sits half a sector past the x axis.
+  return FrictionCone(mu, faces, faces >= 3 ? kPi / faces : 0.0);
+}
+
+FrictionCone FrictionCone::typeB(double mu, int faces) { return FrictionCone(mu, faces, 0.0); }
+
+Eigen::Vector3d FrictionCone::edge(int k) const {
+  if (k < 0 || k >= faces_)
+    detail::fail("pyramid edge index must be in [0, " + detail::show(faces_) + "), got " + detail::show(k));
+  const double angle = phase_ + 2.0 * kPi * k / faces_;
+  return {mu_ * std::cos(angle), mu_ * std::sin(angle), 1.0};
+}
+
+Eigen::Matrix<double, 3, Eigen::Dynamic> FrictionCone::spanForm() const {
+  Eigen::Matrix<double, 3, Eigen::Dynamic> U(3, faces_);
+  for (int k = 0; k < faces_; ++k) U.col(k) = edge(k);
+  return U;
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 3> FrictionCone::faceForm() const {
+  // The face between edges k and k+1 faces the mid angle; its inward normal tilts up by the
+  // apothem mu cos(pi/m), which makes it orthogonal to both edges.
+  Eigen::Matrix<double, Eigen::Dynamic, 3> S(faces_, 3);
+  const double apothem = mu_ * std::cos(kPi / faces_);
+  for (int k = 0; k < faces_; ++k) {
+    const double mid = phase_ + 2.0 * kPi * (k + 0.5) / faces_;
+    Eigen::Vector3d n(-std::cos(mid), -std::sin(mid), apothem);
+    S.row(k) = n.normalized().transpose();
+  }
+  return S;
+}
+
+double FrictionCone::volumeFraction() const {
+  // Cross-sections at F_z = 1: a regular m-gon inscribed in a circle of radius mu.
+  return faces_ * std::sin(2.0 * kPi / faces_) / (2.0 * kPi);
+}
+
+double FrictionCone::forceFraction() const { return std::cos(kPi / faces_); }
+
+}  // namespace dbm

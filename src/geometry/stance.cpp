@@ -1,0 +1,141 @@
+#include <dbm/stance.hpp>
+
+#include <Eigen/LU>
+#include <algorithm>
+
+#include "../common/validate.hpp"
+
+namespace dbm {
+
+namespace {
+
+void requireRotation(const Eigen::Matrix3d& R, const std::string& name) {
+  detail::requireFinite(R, ("rotation of contact '" + name + "'").c_str());
+  const double orthogonality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (orthogonality > 1e-9 || R.determinant() < 0.0)
+    detail::fail("rotation of contact '" + name + "' is not a rotation matrix (|R^T R - I| = " +
+                 detail::show(orthogonality) + ", det = " + detail::show(R.determinant()) + ")");
+}
+
+// A new contact needs a fresh non-empty name, a proper rotation and a finite position.
+void requirePlacement(const std::vector<PlacedContact>& existing, const std::string& name, const Eigen::Matrix3d& R,
+                      const Eigen::Vector3d& p) {
+  if (name.empty()) detail::fail("contact name must not be empty");
+  if (std::any_of(existing.begin(), existing.end(), [&](const PlacedContact& c) { return c.name == name; }))
+    detail::fail("a contact named '" + name + "' is already in the stance");
+  requireRotation(R, name);
+  detail::requireFinite(p, ("position of contact '" + name + "'").c_str());
+}
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return S;
+}
+
+}  // namespace
+
+int Stance::add(const std::string& name, const Contact& contact, const Eigen::Matrix3d& rotation,
+                const Eigen::Vector3d& position) {
+  requirePlacement(contacts_, name, rotation, position);  // before paying for the hull
+  return add(name, contact, balanceMatrix(contact, backend_), rotation, position);
+}
+
+int Stance::add(const std::string& name, const Contact& contact, const BalanceMatrix& dbm,
+                const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position) {
+  requirePlacement(contacts_, name, rotation, position);
+  if (dbm.Z.rows() == 0) detail::fail("balance matrix of contact '" + name + "' has no rows");
+  detail::requireFinite(dbm.Z, "balance matrix Z");
+  detail::requireFinite(dbm.E, "balance matrix E");
+
+  PlacedContact placed{name, contact, rotation, position, dbm, wrenchSize_, 6};
+  if (contact.kind() == ContactKind::Point) {
+    // A point contact carries a force alone, held by its friction pyramid (eq. 3).
+    placed.size = 3;
+    inequalityCount_ += contact.cone().faces();
+  } else {
+    inequalityCount_ += static_cast<int>(dbm.Z.rows());
+    equalityCount_ += static_cast<int>(dbm.E.rows());
+  }
+  wrenchSize_ += placed.size;
+  contacts_.push_back(std::move(placed));
+  return contactCount() - 1;
+}
+
+Stance Stance::without(const std::string& name) const {
+  const int skip = indexOf(name);
+  Stance out(backend_);
+  for (int i = 0; i < contactCount(); ++i) {
+    if (i == skip) continue;
+    const PlacedContact& c = contacts_[static_cast<std::size_t>(i)];
+    out.add(c.name, c.contact, c.dbm, c.rotation, c.position);
+  }
+  return out;
+}
+
+const PlacedContact& Stance::contact(int index) const {
+  if (index < 0 || index >= contactCount())
+    detail::fail("contact index " + detail::show(index) + " is out of range [0, " + detail::show(contactCount()) + ")");
+  return contacts_[static_cast<std::size_t>(index)];
+}
+
+int Stance::indexOf(const std::string& name) const {
+  for (int i = 0; i < contactCount(); ++i)
+    if (contacts_[static_cast<std::size_t>(i)].name == name) return i;
+  std::string known;
+  for (const auto& c : contacts_) known += (known.empty() ? "" : ", ") + c.name;
+  detail::fail("no contact named '" + name + "' in the stance (contacts: " + (known.empty() ? "none" : known) + ")");
+}
+
+CompositeMatrix Stance::compositeMatrix() const {
+  CompositeMatrix out;
+  compositeMatrix(out.Z, out.E);
+  return out;
+}
+
+void Stance::compositeMatrix(Eigen::MatrixXd& Z, Eigen::MatrixXd& E) const {
+  // Eq. 16: each block acts on the contact-frame wrench R^T [F; M] of world-frame F, M.
+  if (Z.rows() != inequalityCount_ || Z.cols() != wrenchSize_) Z.resize(inequalityCount_, wrenchSize_);
+  if (E.rows() != equalityCount_ || E.cols() != wrenchSize_) E.resize(equalityCount_, wrenchSize_);
+  Z.setZero();
+  E.setZero();
+  int zRow = 0, eRow = 0;
+  for (const PlacedContact& c : contacts_) {
+    const Eigen::Matrix3d Rt = c.rotation.transpose();
+    if (c.size == 3) {
+      const int m = c.contact.cone().faces();
+      Z.block(zRow, c.offset, m, 3).noalias() = c.contact.cone().faceForm() * Rt;
+      zRow += m;
+      continue;
+    }
+    const Eigen::Index k = c.dbm.Z.rows(), e = c.dbm.E.rows();
+    Z.block(zRow, c.offset, k, 3).noalias() = c.dbm.Z.leftCols<3>() * Rt;
+    Z.block(zRow, c.offset + 3, k, 3).noalias() = c.dbm.Z.rightCols<3>() * Rt;
+    if (e > 0) {
+      E.block(eRow, c.offset, e, 3).noalias() = c.dbm.E.leftCols<3>() * Rt;
+      E.block(eRow, c.offset + 3, e, 3).noalias() = c.dbm.E.rightCols<3>() * Rt;
+    }
+    zRow += static_cast<int>(k);
+    eRow += static_cast<int>(e);
+  }
+}
+
+Eigen::MatrixXd Stance::contactMatrix(const Eigen::Vector3d& com) const {
+  Eigen::MatrixXd G;
+  contactMatrix(com, G);
+  return G;
+}
+
+void Stance::contactMatrix(const Eigen::Vector3d& com, Eigen::MatrixXd& G) const {
+  detail::requireFinite(com, "centre of mass");
+  // Eq. 17: F_C = sum F_k, M_C = sum (x_k - c) x F_k + M_k.
+  if (G.rows() != 6 || G.cols() != wrenchSize_) G.resize(6, wrenchSize_);
+  G.setZero();
+  for (const PlacedContact& c : contacts_) {
+    G.block<3, 3>(0, c.offset).setIdentity();
+    G.block<3, 3>(3, c.offset) = skew(c.referencePoint() - com);
+    if (c.size == 6) G.block<3, 3>(3, c.offset + 3).setIdentity();
+  }
+}
+
+}  // namespace dbm

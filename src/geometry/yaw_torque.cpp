@@ -1,0 +1,46 @@
+#include <dbm/yaw_torque.hpp>
+
+#include <algorithm>
+#include <limits>
+
+#include "../common/validate.hpp"
+
+namespace dbm {
+
+TorqueInterval yawTorqueRange(const BalanceMatrix& dbm, const Eigen::Vector2d& cop,
+                              const Eigen::Vector2d& tangentialForce, double normalForce) {
+  detail::requireFinite(cop, "centre of pressure");
+  detail::requireFinite(tangentialForce, "tangential force");
+  detail::requireFinite(normalForce, "normal force");
+  if (normalForce < 0.0) detail::fail("normal force must be >= 0, got " + detail::show(normalForce));
+
+  // w(tau) = base + tau * e_z(moment): every row of Z (and E) is affine in tau.
+  const double fx = tangentialForce.x(), fy = tangentialForce.y(), fz = normalForce;
+  Vector6d base;
+  base << fx, fy, fz, cop.y() * fz, -cop.x() * fz, cop.x() * fy - cop.y() * fx;
+  double lower = -std::numeric_limits<double>::infinity(), upper = std::numeric_limits<double>::infinity();
+  const double tol = kContainsTolerance * std::max(1.0, base.norm());
+  for (Eigen::Index r = 0; r < dbm.Z.rows(); ++r) {
+    const double a = dbm.Z.row(r).dot(base), b = dbm.Z(r, 5);
+    if (std::abs(b) <= 1e-14) {
+      if (a < -tol) return {};
+    } else if (b > 0) {
+      lower = std::max(lower, -a / b);
+    } else {
+      upper = std::min(upper, -a / b);
+    }
+  }
+  for (Eigen::Index r = 0; r < dbm.E.rows(); ++r) {
+    const double a = dbm.E.row(r).dot(base), b = dbm.E(r, 5);
+    if (std::abs(b) <= 1e-14) {
+      if (std::abs(a) > tol) return {};
+    } else {
+      lower = std::max(lower, -a / b - tol);
+      upper = std::min(upper, -a / b + tol);
+    }
+  }
+  if (lower > upper + tol) return {};
+  return {lower, std::max(lower, upper), false};
+}
+
+}  // namespace dbm
