@@ -15,6 +15,8 @@ struct PlacedContact {
   Eigen::Matrix3d rotation;
   Eigen::Vector3d position;
   BalanceMatrix dbm;   ///< in the contact frame, computed once when the contact is added
+  /// For a point contact, its friction pyramid's face form S (m x 3, eq. 3); empty otherwise.
+  Eigen::Matrix<double, Eigen::Dynamic, 3> pyramid;
   int offset = 0;      ///< first index of this contact's wrench in F_ext
   int size = 0;        ///< 3 for a point contact (force only), 6 otherwise (force, moment)
 

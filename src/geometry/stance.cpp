@@ -48,9 +48,10 @@ int Stance::add(const std::string& name, const Contact& contact, const BalanceMa
   detail::requireFinite(dbm.Z, "balance matrix Z");
   detail::requireFinite(dbm.E, "balance matrix E");
 
-  PlacedContact placed{name, contact, rotation, position, dbm, wrenchSize_, 6};
+  PlacedContact placed{name, contact, rotation, position, dbm, {}, wrenchSize_, 6};
   if (contact.kind() == ContactKind::Point) {
     // A point contact carries a force alone, held by its friction pyramid (eq. 3).
+    placed.pyramid = contact.cone().faceForm();
     placed.size = 3;
     inequalityCount_ += contact.cone().faces();
   } else {
@@ -103,8 +104,8 @@ void Stance::compositeMatrix(Eigen::MatrixXd& Z, Eigen::MatrixXd& E) const {
   for (const PlacedContact& c : contacts_) {
     const Eigen::Matrix3d Rt = c.rotation.transpose();
     if (c.size == 3) {
-      const int m = c.contact.cone().faces();
-      Z.block(zRow, c.offset, m, 3).noalias() = c.contact.cone().faceForm() * Rt;
+      const int m = static_cast<int>(c.pyramid.rows());
+      Z.block(zRow, c.offset, m, 3).noalias() = c.pyramid * Rt;
       zRow += m;
       continue;
     }
