@@ -1,0 +1,412 @@
+"""The ``dynbal`` command: ``dbm``, ``table`` and ``heatmap``.
+
+Each sub-command works with no options on the built-in rectangular foot (dynbal.feet).
+Bad options end with a one-line message on stderr and exit code 2; nothing here should
+ever surface a traceback for a user mistake, so library ValueErrors are caught too.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+from . import _dynbal as core
+from . import feet
+
+# Table 1 of the paper, rectangular foot, rows for orientation A and B; printed next to ours.
+PAPER_RECT_ROWS = {4: (16, 32), 6: (54, 50), 8: (80, 132), 10: (178, 186), 12: (240, 328)}
+
+
+class UsageError(Exception):
+    """A bad option value found after parsing (reported like an argparse error)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    # argparse prints the whole usage block before the error; one line is easier to read
+    # in scripts, and `--help` is there for the rest.
+    def error(self, message):
+        raise UsageError(f"{message} (see '{self.prog} --help')")
+
+
+# ----------------------------------------------------------------------------- helpers
+
+def _points(text):
+    """Parse "x,y;x,y;..." into an (n, 2) array."""
+    try:
+        rows = [[float(v) for v in item.split(",")] for item in text.split(";") if item.strip()]
+    except ValueError:
+        raise UsageError(f"--vertices: cannot read numbers in {text!r} (expected 'x,y;x,y;...')")
+    if not rows or any(len(r) != 2 for r in rows):
+        raise UsageError(f"--vertices: each point needs exactly two coordinates, got {text!r}")
+    pts = np.array(rows, dtype=float)
+    if not np.all(np.isfinite(pts)):
+        raise UsageError("--vertices: coordinates must be finite")
+    return pts
+
+
+def _vector3(text, option):
+    try:
+        v = [float(s) for s in text.split(",")]
+    except ValueError:
+        raise UsageError(f"{option}: expected 'x,y,z', got {text!r}")
+    if len(v) != 3 or not all(math.isfinite(x) for x in v):
+        raise UsageError(f"{option}: expected three finite numbers 'x,y,z', got {text!r}")
+    return np.array(v)
+
+
+def _cone(args):
+    if args.phase is not None:
+        return core.FrictionCone(mu=args.mu, faces=args.faces, phase=args.phase)
+    return core.FrictionCone(mu=args.mu, faces=args.faces, orientation=args.orientation)
+
+
+def _contact_points(args):
+    if args.vertices is not None:
+        return _points(args.vertices)
+    if args.rect is not None:
+        try:
+            return feet.rectangle(*args.rect)
+        except ValueError as exc:
+            raise UsageError(f"--rect: {exc}")
+    return feet.FEET[args.foot]
+
+
+def _build_contact(args):
+    cone = _cone(args)
+    pts = _contact_points(args)
+    ref = None if args.reference is None else _vector3(args.reference, "--reference")
+    if args.kind == "surface":
+        return core.SurfaceContact(vertices=pts, cone=cone, reference=ref)
+    if args.kind == "line":
+        if args.vertices is None:
+            # From a whole sole, the natural line contact is its front edge (toe-off):
+            # the two vertices furthest forward.
+            pts = pts[np.argsort(-pts[:, 0])[:2]]
+        elif len(pts) != 2:
+            raise UsageError(f"--kind line needs exactly 2 points in --vertices, got {len(pts)}")
+        return core.LineContact(points=pts, cone=cone, reference=ref)
+    # point: one given point, else the frame origin
+    if args.vertices is not None and len(pts) != 1:
+        raise UsageError(f"--kind point needs exactly 1 point in --vertices, got {len(pts)}")
+    loc = pts[0] if args.vertices is not None else None
+    return core.PointContact(cone=cone, location=loc, reference=ref)
+
+
+WRENCH = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+
+
+def _format_rows(M, digits):
+    width = digits + 4
+    head = "  ".join(f"{n:>{width}}" for n in WRENCH)
+    lines = [f"{'#':>5}  {head}"]
+    # rounding first and adding 0.0 turns -0.0 (and -1e-17) into a plain 0
+    for i, row in enumerate(np.round(M, digits) + 0.0):
+        lines.append(f"{i:>5}  " + "  ".join(f"{v:>{width}.{digits}f}" for v in row))
+    return "\n".join(lines)
+
+
+def _write_json(path, payload):
+    with open(path, "w") as fh:
+        json.dump(payload, fh, indent=1)
+        fh.write("\n")
+
+
+def _write_csv(path, Z, E):
+    # One table: a 'type' column says which part a row belongs to (Z: >= 0, E: = 0).
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["type"] + WRENCH)
+        for kind, M in (("Z", Z), ("E", E)):
+            for row in M:
+                w.writerow([kind] + [repr(float(v)) for v in row])
+
+
+# ----------------------------------------------------------------------------- dbm
+
+def cmd_dbm(args):
+    if args.digits < 1 or args.digits > 17:
+        raise UsageError("--digits must be between 1 and 17")
+    contact = _build_contact(args)
+    t0 = time.perf_counter()
+    d = core.balance_matrix(contact, backend=args.backend)
+    ms = 1e3 * (time.perf_counter() - t0)
+    Z, E = np.asarray(d.Z), np.asarray(d.E)
+    cone = contact.cone
+
+    out_json, out_csv = args.json, args.csv
+    if args.output:
+        ext = os.path.splitext(args.output)[1].lower()
+        if ext == ".json":
+            out_json = args.output
+        elif ext == ".csv":
+            out_csv = args.output
+        else:
+            raise UsageError(f"-o: cannot tell the format of {args.output!r} (use .json or .csv)")
+
+    payload = {
+        "kind": contact.kind,
+        "vertices": np.asarray(contact.vertices).tolist(),
+        "reference": np.asarray(contact.reference).tolist(),
+        "mu": cone.mu, "faces": cone.faces, "phase": cone.phase,
+        "backend": args.backend,
+        "columns": WRENCH,
+        "rows": int(Z.shape[0]),
+        "Z": Z.tolist(),
+        "E": E.tolist(),
+    }
+    if out_json:
+        _write_json(out_json, payload)
+    if out_csv:
+        _write_csv(out_csv, Z, E)
+
+    print(f"{contact.kind} contact, {len(contact.vertices)} point(s); mu={cone.mu:g}, "
+          f"faces={cone.faces}, first edge at {math.degrees(cone.phase):.2f} deg; "
+          f"backend {args.backend} ({ms:.2f} ms)")
+    print(f"Z: {Z.shape[0]} rows, Z w >= 0 for w = [F; M] about the reference "
+          f"{np.asarray(contact.reference).tolist()}")
+    if not args.quiet:
+        print(_format_rows(Z, args.digits))
+    if E.shape[0]:
+        print(f"E: {E.shape[0]} equality rows, E w = 0")
+        if not args.quiet:
+            print(_format_rows(E, args.digits))
+    for path in (out_json, out_csv):
+        if path:
+            print(f"wrote {path}")
+    return 0
+
+
+# ----------------------------------------------------------------------------- table
+
+def _timed_rows(vertices, cone, backend, repeats):
+    contact = core.SurfaceContact(vertices=vertices, cone=cone)
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        d = core.balance_matrix(contact, backend=backend)
+        best = min(best, time.perf_counter() - t0)
+    return d.Z.shape[0], 1e3 * best
+
+
+def table_data(mu=0.5, backend="qhull", faces=range(4, 13), repeats=3, progress=None):
+    """Rows of Table 1 for both built-in feet: one dict per m."""
+    out = []
+    for m in faces:
+        if progress:
+            progress(f"m = {m} ...")
+        entry = {"faces": m}
+        a = core.FrictionCone(mu=mu, faces=m, orientation="A")
+        entry["volume_pct"] = 100 * a.volume_fraction
+        entry["force_pct"] = 100 * a.force_fraction
+        for foot, verts in (("rectangle", feet.RECTANGLE), ("pentagon", feet.PENTAGON)):
+            for o in "AB":
+                cone = core.FrictionCone(mu=mu, faces=m, orientation=o)
+                rows, ms = _timed_rows(verts, cone, backend, repeats)
+                entry[f"{foot}_{o}_rows"] = rows
+                entry[f"{foot}_{o}_ms"] = ms
+        out.append(entry)
+    return out
+
+
+def format_table(data):
+    cols = [("m", "faces", "{:d}"), ("vol %", "volume_pct", "{:.1f}"),
+            ("force %", "force_pct", "{:.1f}")]
+    for foot, short in (("rectangle", "rect"), ("pentagon", "pent")):
+        for o in "AB":
+            cols.append((f"{short} {o}", f"{foot}_{o}_rows", "{:d}"))
+    for foot, short in (("rectangle", "rect"), ("pentagon", "pent")):
+        for o in "AB":
+            cols.append((f"{short} {o} ms", f"{foot}_{o}_ms", "{:.2f}"))
+    cells = [[fmt.format(e[key]) for _, key, fmt in cols] for e in data]
+    widths = [max(len(h), *(len(r[i]) for r in cells)) for i, (h, _, _) in enumerate(cols)]
+    line = lambda items: "  ".join(s.rjust(w) for s, w in zip(items, widths))
+    text = [line([h for h, _, _ in cols]), line(["-" * w for w in widths])]
+    text += [line(r) for r in cells]
+    return "\n".join(text)
+
+
+def cmd_table(args):
+    if not math.isfinite(args.mu) or args.mu <= 0:
+        raise UsageError(f"--mu must be positive and finite, got {args.mu}")
+    if args.repeats < 1:
+        raise UsageError("--repeats must be at least 1")
+    say = None if args.quiet else (lambda s: print(s, file=sys.stderr, flush=True))
+    data = table_data(mu=args.mu, backend=args.backend, repeats=args.repeats, progress=say)
+    print(f"Table 1: DBM rows per foot and pyramid orientation (mu = {args.mu:g}, backend "
+          f"{args.backend}; time = best of {args.repeats} runs)")
+    print("rect = 0.22 x 0.10 m rectangle, pent = 5-sided sole (dynbal.feet)")
+    print(format_table(data))
+    # The rectangle is fully specified by the paper, so its counts can be checked here.
+    diff = [f"m={e['faces']}" for e in data if e["faces"] in PAPER_RECT_ROWS and
+            (e["rectangle_A_rows"], e["rectangle_B_rows"]) != PAPER_RECT_ROWS[e["faces"]]]
+    print("rectangular rows vs the paper's Table 1: " +
+          ("all equal" if not diff else "differ at " + ", ".join(diff)))
+    if args.json:
+        _write_json(args.json, {"mu": args.mu, "backend": args.backend, "rows": data})
+        print(f"wrote {args.json}")
+    return 0
+
+
+# ----------------------------------------------------------------------------- heatmap
+
+FORCES = [(0.0, 0.0), (0.5, 0.0), (0.5, 0.5)]
+
+
+def heatmap_data(faces, force, mu=0.9, nx=120, ny=55, vertices=feet.RECTANGLE,
+                 backend="qhull"):
+    """Maximal yaw torque over a grid of CoPs (cell centres of the sole's bounding box).
+
+    Returns xs (nx,), ys (ny,), and upper (ny, nx) with NaN where the CoP is impossible.
+    """
+    cone = core.FrictionCone(mu=mu, faces=faces, orientation="A")
+    d = core.balance_matrix(core.SurfaceContact(vertices=vertices, cone=cone), backend=backend)
+    lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+    # cell centres, so no sample sits exactly on the sole's boundary
+    xs = lo[0] + (np.arange(nx) + 0.5) * (hi[0] - lo[0]) / nx
+    ys = lo[1] + (np.arange(ny) + 0.5) * (hi[1] - lo[1]) / ny
+    X, Y = np.meshgrid(xs, ys)
+    cops = np.column_stack([X.ravel(), Y.ravel()])
+    _, upper = core.yaw_torque_range(d, cops, tangential_force=list(force), normal_force=1.0)
+    return xs, ys, np.asarray(upper).reshape(ny, nx)
+
+
+def cmd_heatmap(args):
+    if args.nx < 2 or args.ny < 2:
+        raise UsageError("--grid needs at least 2 x 2 points")
+    if not math.isfinite(args.mu) or args.mu <= 0:
+        raise UsageError(f"--mu must be positive and finite, got {args.mu}")
+    ext = os.path.splitext(args.output)[1].lower()
+    if ext not in (".png", ".pdf", ".svg"):
+        raise UsageError(f"-o: {args.output!r} should end in .png, .pdf or .svg")
+
+    import matplotlib  # imported here so that `import dynbal` stays light
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import Normalize
+
+    faces_list = [4, 8, 12]
+    vmin, vmax = -0.05, 0.15
+    norm = Normalize(vmin=vmin, vmax=vmax)
+    cmap = plt.get_cmap("jet").with_extremes(bad="0.85")  # impossible CoPs: light grey
+    levels = np.arange(0.0, 0.12 + 1e-9, 0.02)
+
+    fig, axes = plt.subplots(3, 3, figsize=(13.5, 7.4), sharex=True, sharey=True,
+                             constrained_layout=True)
+    mesh = None
+    for i, m in enumerate(faces_list):
+        if not args.quiet:
+            print(f"heatmap: m = {m} ...", file=sys.stderr, flush=True)
+        for j, f in enumerate(FORCES):
+            xs, ys, up = heatmap_data(m, f, mu=args.mu, nx=args.nx, ny=args.ny,
+                                      backend=args.backend)
+            ax = axes[i, j]
+            data = np.ma.masked_invalid(up)
+            mesh = ax.pcolormesh(xs, ys, data, cmap=cmap, norm=norm, shading="nearest")
+            if np.isfinite(up).sum() > 3:
+                cs = ax.contour(xs, ys, data, levels=levels, colors="k", linewidths=0.7)
+                ax.clabel(cs, fmt="%.2f", fontsize=6.5, inline_spacing=2)
+            ax.set_aspect("equal")
+            ax.set_title(f"m = {m},  F$_t$ = ({f[0]:g}, {f[1]:g}) N", fontsize=10)
+            if i == 2:
+                ax.set_xlabel("CoP x [m]")
+            if j == 0:
+                ax.set_ylabel("CoP y [m]")
+    cb = fig.colorbar(mesh, ax=axes, shrink=0.85, pad=0.015, extend="both")
+    cb.set_label("maximal yaw torque $M_z$ [N m]")
+    fig.suptitle(f"Maximal yaw torque over the sole (0.22 x 0.10 m, $F_z$ = 1 N, "
+                 f"$\\mu$ = {args.mu:g}, orientation A); grey: CoP impossible", fontsize=11)
+    fig.savefig(args.output, dpi=args.dpi)
+    plt.close(fig)
+    print(f"wrote {args.output}")
+    return 0
+
+
+# ----------------------------------------------------------------------------- parser
+
+def _add_common(p, mu):
+    p.add_argument("--mu", type=float, default=mu, help=f"friction coefficient (default {mu})")
+    p.add_argument("--backend", choices=["qhull", "cgal"], default="qhull",
+                   help="hull backend (default qhull; cgal is exact and slower)")
+    p.add_argument("-q", "--quiet", action="store_true", help="less output")
+
+
+def build_parser():
+    parser = _Parser(prog="dynbal", description="Dynamic Balance Matrices of humanoid contacts "
+                     "(DBM, Nikolic et al.).")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    p = sub.add_parser("dbm", help="the DBM of one contact",
+                       description="Print (or write) the DBM of one contact.")
+    shape = p.add_mutually_exclusive_group()
+    shape.add_argument("--foot", choices=sorted(feet.FEET), default="rectangle",
+                       help="built-in sole (default rectangle, 0.22 x 0.10 m)")
+    shape.add_argument("--rect", nargs=2, type=float, metavar=("LENGTH", "WIDTH"),
+                       help="centred rectangle, metres")
+    shape.add_argument("--vertices", metavar="'x,y;x,y;...'", help="contact points, metres")
+    p.add_argument("--kind", choices=["surface", "line", "point"], default="surface",
+                   help="contact kind (line from a sole: its front edge; point: the origin)")
+    p.add_argument("--faces", "-m", type=int, default=4, help="pyramid faces (default 4)")
+    orient = p.add_mutually_exclusive_group()
+    orient.add_argument("--orientation", choices=["A", "B"], default="A",
+                        help="pyramid orientation (default A)")
+    orient.add_argument("--phase", type=float, help="angle of the first edge, radians")
+    p.add_argument("--reference", metavar="x,y,z", help="moment reference point (default origin)")
+    p.add_argument("--json", metavar="FILE", help="write Z and E as JSON")
+    p.add_argument("--csv", metavar="FILE", help="write Z and E as CSV")
+    p.add_argument("-o", "--output", metavar="FILE", help="write, format from .json/.csv")
+    p.add_argument("--digits", type=int, default=6, help="decimals printed (default 6)")
+    _add_common(p, 0.5)
+    p.set_defaults(func=cmd_dbm)
+
+    p = sub.add_parser("table", help="Table 1: rows and timing for m = 4..12",
+                       description="Table 1 of the paper for the rectangular and 5-sided feet.")
+    p.add_argument("--json", metavar="FILE", help="also write the table as JSON")
+    p.add_argument("--repeats", type=int, default=3, help="timing: best of N (default 3)")
+    _add_common(p, 0.5)
+    p.set_defaults(func=cmd_table)
+
+    p = sub.add_parser("heatmap", help="Fig. 4: maximal yaw torque over the sole",
+                       description="Fig. 4 of the paper as a PNG (3 x 3 panels).")
+    p.add_argument("-o", "--output", default="heatmap.png", metavar="FILE.png",
+                   help="output image (default heatmap.png)")
+    p.add_argument("--grid", nargs=2, type=int, default=[120, 55], metavar=("NX", "NY"),
+                   help="CoP samples along x and y (default 120 55)")
+    p.add_argument("--dpi", type=int, default=150, help="resolution (default 150)")
+    _add_common(p, 0.9)
+    p.set_defaults(func=cmd_heatmap)
+    return parser
+
+
+def main(argv=None):
+    """Entry point of the ``dynbal`` console script; returns the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 0
+        if args.command == "heatmap":
+            args.nx, args.ny = args.grid
+            if args.dpi < 10 or args.dpi > 1200:
+                raise UsageError("--dpi must be between 10 and 1200")
+        return args.func(args)
+    except UsageError as exc:
+        print(f"dynbal: error: {exc}", file=sys.stderr)
+        return 2
+    except (ValueError, TypeError) as exc:
+        # the library rejects bad values (mu <= 0, collinear points, ...) with a message
+        print(f"dynbal: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"dynbal: error: {exc}", file=sys.stderr)
+        return 1
+    except SystemExit as exc:  # --help and --version
+        return exc.code if isinstance(exc.code, int) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
