@@ -12,7 +12,7 @@ from scipy.optimize import linprog, nnls
 
 import dynbal
 from dynbal import feet
-from conftest import assert_same_rows, random_contact, random_polygon, unit_rows
+from conftest import assert_same_rows, random_contact, unit_rows
 
 BACKENDS = ["qhull", "cgal"]
 TABLE1_RECT = {4: (16, 32), 6: (54, 50), 8: (80, 132), 10: (178, 186), 12: (240, 328)}
