@@ -36,6 +36,8 @@ struct BalanceMatrix {
   /// Equality rows of the hull's affine span: 0 rows for a surface contact, 1 for a line
   /// (no moment about the line), 3 for a point (no moment about the point). Orthonormal.
   MatrixX6d E;
+  /// The contact's reference point (contact frame): the moments w refers to are about it.
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero();
 
   /// True when Z w >= -tol * max(1, |w|) and |E w| <= tol * max(1, |w|). w must be finite.
   bool contains(const Vector6d& w, double tol = kContainsTolerance) const;

@@ -20,8 +20,14 @@ struct PlacedContact {
   int offset = 0;      ///< first index of this contact's wrench in F_ext
   int size = 0;        ///< 3 for a point contact (force only), 6 otherwise (force, moment)
 
-  /// World position of the point moments are taken about: p + R * reference.
-  Eigen::Vector3d referencePoint() const { return position + rotation * contact.reference(); }
+  /// World point the contact's wrench in F_ext refers to: p + R * reference for line and
+  /// surface contacts (their moment is taken about it); for a point contact, where its force
+  /// acts, p + R * (location, 0).
+  Eigen::Vector3d referencePoint() const {
+    if (contact.kind() == ContactKind::Point)
+      return position + rotation * Eigen::Vector3d(contact.vertices()(0, 0), contact.vertices()(0, 1), 0.0);
+    return position + rotation * contact.reference();
+  }
 };
 
 /// Zbar F_ext >= 0 and Ebar F_ext = 0 for world-frame contact wrenches F_ext.

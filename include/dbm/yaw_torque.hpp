@@ -11,9 +11,9 @@ struct TorqueInterval {
 };
 
 /// For a contact wrench with force (Fx, Fy, Fz) whose centre of pressure is cop = (x, y) in the
-/// contact plane, returns the interval of torque tau about the contact normal through the CoP:
-/// w = [F; (0, 0, 0) + cop x F + (0, 0, tau)] with moments taken about the frame origin.
-/// The DBM must have been computed with the reference point at the frame origin.
+/// contact plane (frame coordinates), returns the interval of torque tau about the contact
+/// normal through the CoP: the wrench is F at the CoP plus (0, 0, tau), its moment about the
+/// DBM's reference point is (cop - reference) x F + (0, 0, tau).
 TorqueInterval yawTorqueRange(const BalanceMatrix& dbm, const Eigen::Vector2d& cop,
                               const Eigen::Vector2d& tangentialForce, double normalForce);
 

@@ -96,6 +96,7 @@ void bindGeometry(py::module_& m) {
                                  "points inside their friction pyramids.")
       .def_readonly("Z", &dbm::BalanceMatrix::Z, "(k, 6) unit inequality rows, one per hull facet.")
       .def_readonly("E", &dbm::BalanceMatrix::E, "(e, 6) orthonormal equality rows; (0, 6) for a surface contact.")
+      .def_readonly("reference", &dbm::BalanceMatrix::reference, "Point (contact frame) the moments are about.")
       .def("contains", &dbm::BalanceMatrix::contains, py::arg("wrench"), py::arg("tol") = dbm::kContainsTolerance,
            "True when Z w >= -tol max(1, |w|) and |E w| <= tol max(1, |w|).")
       .def("margin", &dbm::BalanceMatrix::margin, py::arg("wrench"), "min(Z w): distance to the nearest facet row.")
@@ -139,7 +140,7 @@ void bindGeometry(py::module_& m) {
           py::arg("contact"), py::arg("rotation") = py::none(), py::arg("position") = py::none(),
           py::arg("name") = py::none(), py::arg("dbm") = py::none(),
           "Places a contact (rotation: contact axes in world coordinates; position: frame origin).\n"
-          "Its DBM is computed unless given. Returns its index.")
+          "Its DBM is computed unless given. Without a name it is called 'contact<index>'. Returns its index.")
       .def("without", &dbm::Stance::without, py::arg("name"), "A copy without the named contact.")
       .def("index_of", &dbm::Stance::indexOf, py::arg("name"))
       .def_property_readonly("names",
@@ -158,7 +159,8 @@ void bindGeometry(py::module_& m) {
       .def("balance_matrix", [](const dbm::Stance& s, const std::string& name) { return s.contact(s.indexOf(name)).dbm; },
            py::arg("name"), "The named contact's DBM (contact frame).")
       .def("reference_point", [](const dbm::Stance& s, const std::string& name) { return s.contact(s.indexOf(name)).referencePoint(); },
-           py::arg("name"), "World point the named contact's moment is taken about.")
+           py::arg("name"),
+           "World point the named contact's wrench refers to (moment reference; a point contact's location).")
       .def_property_readonly("wrench_size", &dbm::Stance::wrenchSize, "len(F_ext).")
       .def("__len__", &dbm::Stance::contactCount)
       .def("composite_matrix", py::overload_cast<>(&dbm::Stance::compositeMatrix, py::const_),

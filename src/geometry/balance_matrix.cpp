@@ -153,6 +153,7 @@ BalanceMatrix balanceMatrix(const Contact& contact, HullBackend backend) {
   span.basis = svd.matrixU().leftCols(span.dim);
 
   BalanceMatrix out;
+  out.reference = contact.reference();
   out.E.resize(5 - span.dim, 6);
   for (int e = 0; e < 5 - span.dim; ++e) {
     const Eigen::Matrix<double, 5, 1> n = svd.matrixU().col(span.dim + e);

@@ -45,6 +45,8 @@ int Stance::add(const std::string& name, const Contact& contact, const BalanceMa
                 const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position) {
   requirePlacement(contacts_, name, rotation, position);
   if (dbm.Z.rows() == 0) detail::fail("balance matrix of contact '" + name + "' has no rows");
+  if ((dbm.reference - contact.reference()).norm() > 1e-12)
+    detail::fail("balance matrix of contact '" + name + "' was computed for another reference point");
   detail::requireFinite(dbm.Z, "balance matrix Z");
   detail::requireFinite(dbm.E, "balance matrix E");
 

@@ -1,5 +1,6 @@
 #include <dbm/yaw_torque.hpp>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <limits>
 
@@ -15,9 +16,10 @@ TorqueInterval yawTorqueRange(const BalanceMatrix& dbm, const Eigen::Vector2d& c
   if (normalForce < 0.0) detail::fail("normal force must be >= 0, got " + detail::show(normalForce));
 
   // w(tau) = base + tau * e_z(moment): every row of Z (and E) is affine in tau.
-  const double fx = tangentialForce.x(), fy = tangentialForce.y(), fz = normalForce;
+  const Eigen::Vector3d force(tangentialForce.x(), tangentialForce.y(), normalForce);
+  const Eigen::Vector3d arm = Eigen::Vector3d(cop.x(), cop.y(), 0.0) - dbm.reference;
   Vector6d base;
-  base << fx, fy, fz, cop.y() * fz, -cop.x() * fz, cop.x() * fy - cop.y() * fx;
+  base << force, arm.cross(force);
   double lower = -std::numeric_limits<double>::infinity(), upper = std::numeric_limits<double>::infinity();
   const double tol = kContainsTolerance * std::max(1.0, base.norm());
   for (Eigen::Index r = 0; r < dbm.Z.rows(); ++r) {

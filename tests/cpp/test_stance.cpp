@@ -141,6 +141,9 @@ TEST_CASE("stances reject bad placements and names", "[stance][bad-input]") {
   CHECK_THROWS_AS(s.without("b"), std::invalid_argument);
   CHECK(s.without("a").contactCount() == 0);
   CHECK_THROWS_AS(s.contactMatrix(Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0)), std::invalid_argument);
+  // A DBM computed about another reference point does not fit the contact.
+  const BalanceMatrix other = balanceMatrix(Contact::surface(foot(), FrictionCone::typeA(0.5, 4), Eigen::Vector3d(0.1, 0, 0)));
+  CHECK_THROWS_WITH(s.add("b", c, other, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()), Catch::Contains("reference"));
 }
 
 TEST_CASE("the yaw-torque range is exactly what the DBM admits", "[yaw]") {
@@ -173,4 +176,14 @@ TEST_CASE("the yaw-torque range is exactly what the DBM admits", "[yaw]") {
   const TorqueInterval centre = yawTorqueRange(d, {0, 0}, {0, 0}, 1.0);
   CHECK(centre.upper == Approx(-centre.lower).epsilon(1e-9));
   CHECK_THROWS_AS(yawTorqueRange(d, {0, 0}, {0, 0}, -1.0), std::invalid_argument);
+  // The range is a property of the contact, not of the point its DBM takes moments about.
+  const BalanceMatrix shifted =
+      balanceMatrix(Contact::surface(foot(), FrictionCone::typeA(0.9, 8), Eigen::Vector3d(0.03, -0.01, 0.0)));
+  for (const Eigen::Vector2d cop : {Eigen::Vector2d(0.05, 0.02), Eigen::Vector2d(-0.08, -0.03)}) {
+    const TorqueInterval a = yawTorqueRange(d, cop, {0.2, -0.1}, 1.0), b = yawTorqueRange(shifted, cop, {0.2, -0.1}, 1.0);
+    REQUIRE_FALSE(a.empty);
+    REQUIRE_FALSE(b.empty);
+    CHECK(a.lower == Approx(b.lower).margin(1e-9));
+    CHECK(a.upper == Approx(b.upper).margin(1e-9));
+  }
 }

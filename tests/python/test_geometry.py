@@ -310,9 +310,7 @@ def test_composite_accepts_valid_world_wrenches(rng):
 
 @pytest.mark.parametrize("location", [
     (0.0, 0.0),
-    pytest.param((0.05, 0.02), marks=pytest.mark.xfail(
-        strict=True, reason="G_C puts a point contact's force at its reference point, not "
-                            "at its location (stance.cpp, skew(referencePoint() - com))")),
+    (0.05, 0.02),
 ])
 def test_contact_matrix_sums_moments(location, rng):
     st, foot, hand, (R1, p1), (R2, p2) = two_contacts(location)
