@@ -11,9 +11,10 @@ struct TorqueInterval {
 };
 
 /// For a contact wrench with force (Fx, Fy, Fz) whose centre of pressure is cop = (x, y) in the
-/// contact plane (frame coordinates), returns the interval of torque tau about the contact
-/// normal through the CoP: the wrench is F at the CoP plus (0, 0, tau), its moment about the
-/// DBM's reference point is (cop - reference) x F + (0, 0, tau).
+/// contact plane (frame coordinates), returns the interval of its normal torque Mz, the moment
+/// component the DBM sees (about the DBM's reference point), as plotted in the paper's Fig. 4.
+/// Such a wrench is F at the CoP plus a torque tau about the normal there:
+/// M = (cop - reference) x F + (0, 0, tau), so Mz = tau + ((cop - reference) x F)_z.
 TorqueInterval yawTorqueRange(const BalanceMatrix& dbm, const Eigen::Vector2d& cop,
                               const Eigen::Vector2d& tangentialForce, double normalForce);
 

@@ -258,7 +258,8 @@ FORCES = [(0.0, 0.0), (0.5, 0.0), (0.5, 0.5)]
 
 def heatmap_data(faces, force, mu=0.9, nx=120, ny=55, vertices=feet.RECTANGLE,
                  backend="qhull"):
-    """Maximal yaw torque over a grid of CoPs (cell centres of the sole's bounding box).
+    """Maximal normal torque Mz (about the sole's frame origin) over a grid of CoPs (cell
+    centres of the sole's bounding box), as in the paper's Fig. 4.
 
     Returns xs (nx,), ys (ny,), and upper (ny, nx) with NaN where the CoP is impossible.
     """
@@ -316,8 +317,8 @@ def cmd_heatmap(args):
             if j == 0:
                 ax.set_ylabel("CoP y [m]")
     cb = fig.colorbar(mesh, ax=axes, shrink=0.85, pad=0.015, extend="both")
-    cb.set_label("maximal yaw torque $M_z$ [N m]")
-    fig.suptitle(f"Maximal yaw torque over the sole (0.22 x 0.10 m, $F_z$ = 1 N, "
+    cb.set_label("maximal normal torque $M_z$ about the sole centre [N m]")
+    fig.suptitle(f"Maximal normal torque over the sole (0.22 x 0.10 m, $F_z$ = 1 N, "
                  f"$\\mu$ = {args.mu:g}, orientation A); grey: CoP impossible", fontsize=11)
     fig.savefig(args.output, dpi=args.dpi)
     plt.close(fig)

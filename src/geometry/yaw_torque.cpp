@@ -42,7 +42,9 @@ TorqueInterval yawTorqueRange(const BalanceMatrix& dbm, const Eigen::Vector2d& c
     }
   }
   if (lower > upper + tol) return {};
-  return {lower, std::max(lower, upper), false};
+  // tau shifts to Mz by the normal moment of F acting at the CoP.
+  const double offset = base(5);
+  return {lower + offset, std::max(lower, upper) + offset, false};
 }
 
 }  // namespace dbm

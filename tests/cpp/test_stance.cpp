@@ -154,9 +154,9 @@ TEST_CASE("the yaw-torque range is exactly what the DBM admits", "[yaw]") {
   for (int trial = 0; trial < 300; ++trial) {
     const Eigen::Vector2d cop(x(rng), y(rng)), ft(f(rng), f(rng));
     const TorqueInterval t = yawTorqueRange(d, cop, ft, 1.0);
-    const auto wrench = [&](double tau) {
+    const auto wrench = [&](double mz) {
       Vector6d w;
-      w << ft, 1.0, cop.y(), -cop.x(), cop.x() * ft.y() - cop.y() * ft.x() + tau;
+      w << ft, 1.0, cop.y(), -cop.x(), mz;
       return w;
     };
     if (t.empty) {
@@ -176,14 +176,17 @@ TEST_CASE("the yaw-torque range is exactly what the DBM admits", "[yaw]") {
   const TorqueInterval centre = yawTorqueRange(d, {0, 0}, {0, 0}, 1.0);
   CHECK(centre.upper == Approx(-centre.lower).epsilon(1e-9));
   CHECK_THROWS_AS(yawTorqueRange(d, {0, 0}, {0, 0}, -1.0), std::invalid_argument);
-  // The range is a property of the contact, not of the point its DBM takes moments about.
+  // The torque about the normal through the CoP is a property of the contact, not of the point
+  // its DBM takes moments about: Mz differs by the normal moment of F about the two points.
   const BalanceMatrix shifted =
       balanceMatrix(Contact::surface(foot(), FrictionCone::typeA(0.9, 8), Eigen::Vector3d(0.03, -0.01, 0.0)));
   for (const Eigen::Vector2d cop : {Eigen::Vector2d(0.05, 0.02), Eigen::Vector2d(-0.08, -0.03)}) {
-    const TorqueInterval a = yawTorqueRange(d, cop, {0.2, -0.1}, 1.0), b = yawTorqueRange(shifted, cop, {0.2, -0.1}, 1.0);
+    const Eigen::Vector2d ft(0.2, -0.1);
+    const TorqueInterval a = yawTorqueRange(d, cop, ft, 1.0), b = yawTorqueRange(shifted, cop, ft, 1.0);
     REQUIRE_FALSE(a.empty);
     REQUIRE_FALSE(b.empty);
-    CHECK(a.lower == Approx(b.lower).margin(1e-9));
-    CHECK(a.upper == Approx(b.upper).margin(1e-9));
+    const double shift = -(0.03 * ft.y() + 0.01 * ft.x());  // -(ref x F)_z with ref = (0.03, -0.01, 0)
+    CHECK(a.lower + shift == Approx(b.lower).margin(1e-9));
+    CHECK(a.upper + shift == Approx(b.upper).margin(1e-9));
   }
 }

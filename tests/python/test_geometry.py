@@ -329,7 +329,7 @@ def test_contact_matrix_sums_moments(location, rng):
 # ----------------------------------------------------------------------------- yaw torque
 
 def yaw_by_lp(contact, cop, ft, fz):
-    """min and max of the torque about the normal through cop over vertex forces inside
+    """min and max of the normal moment Mz (about the frame origin) over vertex forces inside
     their pyramids summing to (ft, fz) with their centre of pressure at cop."""
     U = contact.cone.span_form()
     V = np.asarray(contact.vertices)
@@ -343,14 +343,13 @@ def yaw_by_lp(contact, cop, ft, fz):
     A_eq, tz = np.hstack(A_eq), np.concatenate(tz)
     px, py = cop
     b_eq = [ft[0], ft[1], fz, py * fz, -px * fz]   # a force at the CoP has these moments
-    offset = px * ft[1] - py * ft[0]                # and this Mz, which is not yaw torque
     out = []
     for sign in (1, -1):
         res = linprog(sign * tz, A_eq=A_eq, b_eq=b_eq, bounds=(0, None), method="highs")
         if res.status == 2:
             return math.nan, math.nan
         assert res.status == 0
-        out.append(sign * res.fun - offset)
+        out.append(sign * res.fun)
     return out[0], out[1]
 
 
