@@ -1,0 +1,16 @@
+#pragma once
+// The joint-space inertia matrix H(q) by the composite rigid body algorithm.
+#include <Eigen/Core>
+
+#include <dbm/data.hpp>
+#include <dbm/model.hpp>
+
+namespace dbm {
+
+/// Full symmetric H(q) in data.H (also refreshes the forward kinematics of q).
+const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q);
+
+/// H from the placements of the last forwardKinematics pass (no kinematics recomputed).
+const Eigen::MatrixXd& computeInertiaMatrix(const Model& model, Data& data);
+
+}  // namespace dbm

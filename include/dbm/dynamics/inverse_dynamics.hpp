@@ -1,0 +1,22 @@
+#pragma once
+// Inverse dynamics by the recursive Newton-Euler algorithm, in world coordinates.
+#include <Eigen/Core>
+
+#include <dbm/data.hpp>
+#include <dbm/model.hpp>
+
+namespace dbm {
+
+/// Joint forces tau = H(q) a + h0(q, v) in data.tau (the free joint's part is the base wrench
+/// in the base frame). Also leaves forward kinematics of (q, v) in data.
+const Eigen::VectorXd& rnea(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& a);
+
+/// h0(q, v) = C(q, v) v + g(q) in data.nle: rnea with a = 0.
+const Eigen::VectorXd& nonlinearEffects(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& v);
+
+/// Gravity alone, g(q), in data.tau.
+const Eigen::VectorXd& gravityTorques(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q);
+
+}  // namespace dbm

@@ -1,0 +1,36 @@
+#pragma once
+// Forward kinematics and frame quantities: placements, velocities, Jacobians and the
+// acceleration bias J̇q̇ of any model frame.
+#include <Eigen/Core>
+
+#include <dbm/data.hpp>
+#include <dbm/model.hpp>
+
+namespace dbm {
+
+/// Axes in which a frame quantity is expressed; the origin is always the frame's origin.
+enum class Reference {
+  WorldAligned,  ///< world axes (Pinocchio's LOCAL_WORLD_ALIGNED)
+  Local,         ///< the frame's own axes (Pinocchio's LOCAL)
+};
+
+/// Joint placements and the world motion subspaces data.J at configuration q.
+void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q);
+/// As above, plus spatial velocities and the accelerations produced by v alone (q̈ = 0).
+void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& v);
+
+// The functions below read the last forwardKinematics pass (or computeAllTerms).
+
+/// Placement of a frame in the world.
+Transform framePlacement(const Model& model, const Data& data, int frame);
+/// Spatial velocity [linear velocity of the frame origin; angular velocity].
+Vector6d frameVelocity(const Model& model, const Data& data, int frame, Reference reference);
+/// 6 x nv Jacobian with rows [linear; angular]: frameVelocity = J v. Writes every entry of J.
+void frameJacobian(const Model& model, const Data& data, int frame, Reference reference,
+                   Eigen::Ref<Eigen::MatrixXd> J);
+/// J̇ v: the classical acceleration [linear acceleration of the origin; angular acceleration]
+/// the frame has when q̈ = 0, so that its acceleration is J q̈ + frameAccelerationBias.
+Vector6d frameAccelerationBias(const Model& model, const Data& data, int frame, Reference reference);
+
+}  // namespace dbm

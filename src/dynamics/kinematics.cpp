@@ -1,0 +1,154 @@
+// Forward kinematics in world coordinates: joint placements, the world motion subspace of
+// every velocity column (data.J, which is also the world Jacobian of each joint) and, given v,
+// spatial velocities and the q̈ = 0 accelerations. Frame quantities are read from those.
+#include <dbm/dynamics/kinematics.hpp>
+
+#include "checks.hpp"
+#include "forward_pass.hpp"
+
+namespace dbm {
+
+namespace {
+
+// Rotation by angle about a unit axis (Rodrigues).
+Eigen::Matrix3d axisRotation(const Eigen::Vector3d& axis, double angle) {
+  const double s = std::sin(angle), c = std::cos(angle);
+  const Eigen::Matrix3d k = spatial::skew(axis);
+  return Eigen::Matrix3d::Identity() + s * k + (1.0 - c) * (k * k);
+}
+
+}  // namespace
+
+void detail::placeJoints(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  for (int i = 1; i < model.njoints; ++i) {
+    const Transform& parent = data.oMi[model.parents[i]];
+    const Transform& fixed = model.joint_placements[i];
+    Transform& placed = data.oMi[i];
+    const int iq = model.idx_q[i], iv = model.idx_v[i];
+    switch (model.joint_types[i]) {
+      case JointType::Free: {
+        const Eigen::Quaterniond quat(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]);
+        const Transform base(quat.normalized().toRotationMatrix(), q.segment<3>(iq));
+        placed = parent * (fixed * base);
+        const Eigen::Matrix3d& r = placed.rotation;
+        const Eigen::Vector3d& p = placed.translation;
+        for (int k = 0; k < 3; ++k) {
+          data.J.col(iv + k) << r.col(k), Eigen::Vector3d::Zero();
+          data.J.col(iv + 3 + k) << p.cross(r.col(k)), r.col(k);
+        }
+        break;
+      }
+      case JointType::Revolute: {
+        const Eigen::Matrix3d parent_rot = parent.rotation * fixed.rotation;
+        placed.rotation = parent_rot * axisRotation(model.joint_axes[i], q[iq]);
+        placed.translation = parent.rotation * fixed.translation + parent.translation;
+        // The axis is fixed in both bodies, so its world direction needs no joint rotation.
+        const Eigen::Vector3d w = parent_rot * model.joint_axes[i];
+        data.J.col(iv) << placed.translation.cross(w), w;
+        break;
+      }
+      case JointType::Prismatic: {
+        placed.rotation = parent.rotation * fixed.rotation;
+        const Eigen::Vector3d direction = placed.rotation * model.joint_axes[i];
+        placed.translation = parent.rotation * fixed.translation + parent.translation + q[iq] * direction;
+        data.J.col(iv) << direction, Eigen::Vector3d::Zero();
+        break;
+      }
+    }
+  }
+}
+
+void detail::propagateVelocities(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& v) {
+  for (int i = 1; i < model.njoints; ++i) {
+    const int p = model.parents[i], iv = model.idx_v[i], n = model.nv_joint[i];
+    const Vector6d joint_motion = data.J.middleCols(iv, n) * v.segment(iv, n);
+    data.ov[i] = data.ov[p] + joint_motion;
+    // d/dt of the world subspace is ov_i x S: the only acceleration q̈ = 0 leaves.
+    data.oa[i] = data.oa[p] + spatial::crossMotion(data.ov[i], joint_motion);
+  }
+}
+
+void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  detail::checkData(model, data);
+  checkConfiguration(model, q);
+  data.level = KinematicsLevel::None;
+  detail::placeJoints(model, data, q);
+  data.level = KinematicsLevel::Positions;
+}
+
+void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& v) {
+  detail::checkData(model, data);
+  checkConfiguration(model, q);
+  detail::checkVelocity(model, v, "v");
+  data.level = KinematicsLevel::None;
+  detail::placeJoints(model, data, q);
+  detail::propagateVelocities(model, data, v);
+  data.level = KinematicsLevel::Velocities;
+}
+
+Transform framePlacement(const Model& model, const Data& data, int frame) {
+  detail::checkData(model, data);
+  detail::checkFrame(model, frame);
+  detail::requireLevel(data, KinematicsLevel::Positions, "framePlacement");
+  const Frame& f = model.frames[frame];
+  return data.oMi[f.joint] * f.placement;
+}
+
+Vector6d frameVelocity(const Model& model, const Data& data, int frame, Reference reference) {
+  const Transform placement = framePlacement(model, data, frame);
+  detail::requireLevel(data, KinematicsLevel::Velocities, "frameVelocity");
+  const Vector6d& body = data.ov[model.frames[frame].joint];
+  Vector6d out;
+  out.head<3>() = body.head<3>() + body.tail<3>().cross(placement.translation);
+  out.tail<3>() = body.tail<3>();
+  if (reference == Reference::Local) {
+    out.head<3>() = placement.rotation.transpose() * out.head<3>();
+    out.tail<3>() = placement.rotation.transpose() * out.tail<3>();
+  }
+  return out;
+}
+
+void frameJacobian(const Model& model, const Data& data, int frame, Reference reference,
+                   Eigen::Ref<Eigen::MatrixXd> J) {
+  const Transform placement = framePlacement(model, data, frame);
+  detail::requireShape(J, 6, model.nv, "J");
+  J.setZero();
+  const Eigen::Vector3d& origin = placement.translation;
+  const Eigen::Matrix3d rt = placement.rotation.transpose();
+  for (int j = model.frames[frame].joint; j > 0; j = model.parents[j]) {
+    for (int c = model.idx_v[j]; c < model.idx_v[j] + model.nv_joint[j]; ++c) {
+      const Eigen::Vector3d w = data.J.col(c).tail<3>();
+      const Eigen::Vector3d linear = data.J.col(c).head<3>() + w.cross(origin);
+      if (reference == Reference::WorldAligned) {
+        J.col(c).head<3>() = linear;
+        J.col(c).tail<3>() = w;
+      } else {
+        J.col(c).head<3>() = rt * linear;
+        J.col(c).tail<3>() = rt * w;
+      }
+    }
+  }
+}
+
+Vector6d frameAccelerationBias(const Model& model, const Data& data, int frame, Reference reference) {
+  const Transform placement = framePlacement(model, data, frame);
+  detail::requireLevel(data, KinematicsLevel::Velocities, "frameAccelerationBias");
+  const int joint = model.frames[frame].joint;
+  const Vector6d& vel = data.ov[joint];
+  const Vector6d& acc = data.oa[joint];
+  const Eigen::Vector3d& p = placement.translation;
+  const Eigen::Vector3d w = vel.tail<3>();
+  const Eigen::Vector3d point_velocity = vel.head<3>() + w.cross(p);
+  Vector6d out;
+  // Acceleration of a body-fixed point from the spatial acceleration at the world origin.
+  out.head<3>() = acc.head<3>() + acc.tail<3>().cross(p) + w.cross(point_velocity);
+  out.tail<3>() = acc.tail<3>();
+  if (reference == Reference::Local) {
+    out.head<3>() = placement.rotation.transpose() * out.head<3>();
+    out.tail<3>() = placement.rotation.transpose() * out.tail<3>();
+  }
+  return out;
+}
+
+}  // namespace dbm
