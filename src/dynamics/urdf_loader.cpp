@@ -14,6 +14,7 @@
 
 #include "../common/validate.hpp"
 #include "contact_sites.hpp"
+#include "urdf_prescan.hpp"
 
 namespace dbm {
 
@@ -158,6 +159,7 @@ class TreeBuilder {
 }  // namespace
 
 Model Model::fromUrdfString(const std::string& xml, const UrdfOptions& options, const std::string& source) {
+  detail::prescanUrdf(xml, source);
   const urdf::ModelInterfaceSharedPtr parsed = parseWithMessages(xml, source);
   const urdf::LinkConstSharedPtr root = parsed->getRoot();
   if (!root) fail("invalid URDF " + source + ": no root link");
