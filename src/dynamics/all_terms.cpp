@@ -1,6 +1,5 @@
 // One forward pass and one backward pass serve every quantity of a control tick.
 #include <dbm/dynamics/all_terms.hpp>
-#include <dbm/dynamics/center_of_mass.hpp>
 
 #include "checks.hpp"
 #include "forward_pass.hpp"
@@ -19,12 +18,9 @@ void computeAllTerms(const Model& model, Data& data, const Eigen::Ref<const Eige
   data.level = KinematicsLevel::Velocities;
   detail::placeBodyInertias(model, data);
   detail::accumulateComposites(model, data);
-  detail::fillInertiaMatrix(model, data);
-  detail::fillCenterOfMassJacobian(model, data);
-  detail::fillCentroidalMomentumMatrix(model, data);
+  detail::fillCompositeProducts(model, data, {true, true, true});
   detail::backwardForces(model, data, data.oa, data.nle);
-  computeComAccelerationBiasFromKinematics(model, data);  // also com and com_velocity
-  computeCentroidalMomentumFromKinematics(model, data);
+  detail::comVelocityTermsFromBodies(model, data, true);
 }
 
 }  // namespace dbm

@@ -9,47 +9,60 @@ namespace dbm {
 
 double totalMass(const Model& model) { return model.total_mass; }
 
+namespace detail {
+
+void comVelocityTermsFromBodies(const Model& model, Data& data, bool with_acceleration_bias) {
+  const double inverse_mass = model.total_mass > 0.0 ? 1.0 / model.total_mass : 0.0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
+  Vector6d momentum = Vector6d::Zero();  // about the world origin
+  Eigen::Vector3d weighted_acceleration = Eigen::Vector3d::Zero();
+  for (int i = 1; i < model.njoints; ++i) {
+    const WorldInertia& body = data.oinertia[i];
+    if (body.mass == 0.0) continue;
+    first_moment += body.first_moment;
+    momentum += body.momentum(data.ov[i]);
+    if (!with_acceleration_bias) continue;
+    // Acceleration of the body's centre of mass when q̈ = 0, from the spatial quantities.
+    const Eigen::Vector3d c = body.first_moment / body.mass;
+    const Eigen::Vector3d w = data.ov[i].tail<3>();
+    const Eigen::Vector3d c_dot = data.ov[i].head<3>() + w.cross(c);
+    weighted_acceleration += body.mass * (data.oa[i].head<3>() + data.oa[i].tail<3>().cross(c) + w.cross(c_dot));
+  }
+  data.com = inverse_mass * first_moment;
+  data.com_velocity = inverse_mass * momentum.head<3>();
+  data.centroidal_momentum.head<3>() = momentum.head<3>();
+  data.centroidal_momentum.tail<3>() = momentum.tail<3>() - data.com.cross(momentum.head<3>());
+  if (with_acceleration_bias) data.com_acceleration_bias = inverse_mass * weighted_acceleration;
+}
+
+}  // namespace detail
+
 void computeCenterOfMassFromKinematics(const Model& model, Data& data) {
   detail::checkData(model, data);
   detail::requireLevel(data, KinematicsLevel::Positions, "computeCenterOfMassFromKinematics");
   detail::placeBodyInertias(model, data);
-  const double mass = model.total_mass;
-  const double inverse_mass = mass > 0.0 ? 1.0 / mass : 0.0;
+  if (data.level == KinematicsLevel::Velocities) {
+    detail::comVelocityTermsFromBodies(model, data, false);
+    return;
+  }
+  const double inverse_mass = model.total_mass > 0.0 ? 1.0 / model.total_mass : 0.0;
   Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
   for (int i = 1; i < model.njoints; ++i) first_moment += data.oinertia[i].first_moment;
   data.com = inverse_mass * first_moment;
-  if (data.level != KinematicsLevel::Velocities) return;
-  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
-  for (int i = 1; i < model.njoints; ++i) {
-    const WorldInertia& body = data.oinertia[i];
-    momentum += body.mass * data.ov[i].head<3>() + data.ov[i].tail<3>().cross(body.first_moment);
-  }
-  data.com_velocity = inverse_mass * momentum;
 }
 
 void computeComAccelerationBiasFromKinematics(const Model& model, Data& data) {
+  detail::checkData(model, data);
   detail::requireLevel(data, KinematicsLevel::Velocities, "computeComAccelerationBiasFromKinematics");
-  computeCenterOfMassFromKinematics(model, data);
-  const double inverse_mass = model.total_mass > 0.0 ? 1.0 / model.total_mass : 0.0;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (int i = 1; i < model.njoints; ++i) {
-    const BodyInertia& body = model.inertias[i];
-    if (body.mass == 0.0) continue;
-    const Eigen::Vector3d c = data.oMi[i].act(body.com);
-    const Eigen::Vector3d w = data.ov[i].tail<3>();
-    const Eigen::Vector3d c_dot = data.ov[i].head<3>() + w.cross(c);
-    sum += body.mass * (data.oa[i].head<3>() + data.oa[i].tail<3>().cross(c) + w.cross(c_dot));
-  }
-  data.com_acceleration_bias = inverse_mass * sum;
+  detail::placeBodyInertias(model, data);
+  detail::comVelocityTermsFromBodies(model, data, true);
 }
 
 void computeCentroidalMomentumFromKinematics(const Model& model, Data& data) {
+  detail::checkData(model, data);
   detail::requireLevel(data, KinematicsLevel::Velocities, "computeCentroidalMomentumFromKinematics");
-  computeCenterOfMassFromKinematics(model, data);
-  Vector6d about_origin = Vector6d::Zero();
-  for (int i = 1; i < model.njoints; ++i) about_origin += data.oinertia[i].momentum(data.ov[i]);
-  data.centroidal_momentum.head<3>() = about_origin.head<3>();
-  data.centroidal_momentum.tail<3>() = about_origin.tail<3>() - data.com.cross(about_origin.head<3>());
+  detail::placeBodyInertias(model, data);
+  detail::comVelocityTermsFromBodies(model, data, false);
 }
 
 namespace {
@@ -87,7 +100,7 @@ const Eigen::Matrix<double, 3, Eigen::Dynamic>& centerOfMassJacobian(const Model
   positionsOnly(model, data, q);
   detail::placeBodyInertias(model, data);
   detail::accumulateComposites(model, data);
-  detail::fillCenterOfMassJacobian(model, data);
+  detail::fillCompositeProducts(model, data, {false, true, false});
   return data.Jcom;
 }
 
@@ -111,7 +124,7 @@ const Eigen::Matrix<double, 6, Eigen::Dynamic>& centroidalMomentumMatrix(const M
   positionsOnly(model, data, q);
   detail::placeBodyInertias(model, data);
   detail::accumulateComposites(model, data);
-  detail::fillCentroidalMomentumMatrix(model, data);
+  detail::fillCompositeProducts(model, data, {false, false, true});
   return data.Ag;
 }
 

@@ -12,7 +12,7 @@ const Eigen::MatrixXd& computeInertiaMatrix(const Model& model, Data& data) {
   detail::requireLevel(data, KinematicsLevel::Positions, "computeInertiaMatrix");
   detail::placeBodyInertias(model, data);
   detail::accumulateComposites(model, data);
-  detail::fillInertiaMatrix(model, data);
+  detail::fillCompositeProducts(model, data, {true, false, false});
   return data.H;
 }
 

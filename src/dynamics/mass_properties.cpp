@@ -27,11 +27,21 @@ void accumulateComposites(const Model& model, Data& data) {
   for (int i = model.njoints - 1; i > 0; --i) data.ocomposite[model.parents[i]] += data.ocomposite[i];
 }
 
-void fillInertiaMatrix(const Model& model, Data& data) {
-  data.H.setZero();
+void fillCompositeProducts(const Model& model, Data& data, CompositeOutputs outputs) {
+  const WorldInertia& all = data.ocomposite[0];
+  data.com = all.mass > 0.0 ? Eigen::Vector3d(all.first_moment / all.mass) : Eigen::Vector3d::Zero();
+  const double inverse_mass = all.mass > 0.0 ? 1.0 / all.mass : 0.0;
+  if (outputs.inertia_matrix) data.H.setZero();
   for (int i = model.njoints - 1; i > 0; --i) {
     for (int c = model.idx_v[i]; c < model.idx_v[i] + model.nv_joint[i]; ++c) {
+      // Momentum of the subtree of i moving with column c alone.
       const Vector6d force = data.ocomposite[i].momentum(data.J.col(c));
+      if (outputs.com_jacobian) data.Jcom.col(c) = inverse_mass * force.head<3>();
+      if (outputs.centroidal_matrix) {
+        data.Ag.col(c).head<3>() = force.head<3>();
+        data.Ag.col(c).tail<3>() = force.tail<3>() - data.com.cross(force.head<3>());
+      }
+      if (!outputs.inertia_matrix) continue;
       // Only the ancestors (and i itself) couple with column c.
       for (int j = i; j > 0; j = model.parents[j]) {
         for (int l = model.idx_v[j]; l < model.idx_v[j] + model.nv_joint[j]; ++l) {
@@ -40,37 +50,6 @@ void fillInertiaMatrix(const Model& model, Data& data) {
           data.H(c, l) = entry;
         }
       }
-    }
-  }
-}
-
-namespace {
-void setComFromComposites(Data& data) {
-  const WorldInertia& all = data.ocomposite[0];
-  data.com = all.mass > 0.0 ? Eigen::Vector3d(all.first_moment / all.mass) : Eigen::Vector3d::Zero();
-}
-}  // namespace
-
-void fillCenterOfMassJacobian(const Model& model, Data& data) {
-  setComFromComposites(data);
-  const double mass = data.ocomposite[0].mass;
-  const double inverse_mass = mass > 0.0 ? 1.0 / mass : 0.0;
-  for (int i = 1; i < model.njoints; ++i) {
-    const WorldInertia& sub = data.ocomposite[i];
-    for (int c = model.idx_v[i]; c < model.idx_v[i] + model.nv_joint[i]; ++c) {
-      const Eigen::Vector3d v = data.J.col(c).head<3>(), w = data.J.col(c).tail<3>();
-      data.Jcom.col(c) = inverse_mass * (sub.mass * v + w.cross(sub.first_moment));
-    }
-  }
-}
-
-void fillCentroidalMomentumMatrix(const Model& model, Data& data) {
-  setComFromComposites(data);
-  for (int i = 1; i < model.njoints; ++i) {
-    for (int c = model.idx_v[i]; c < model.idx_v[i] + model.nv_joint[i]; ++c) {
-      const Vector6d momentum = data.ocomposite[i].momentum(data.J.col(c));
-      data.Ag.col(c).head<3>() = momentum.head<3>();
-      data.Ag.col(c).tail<3>() = momentum.tail<3>() - data.com.cross(momentum.head<3>());
     }
   }
 }
