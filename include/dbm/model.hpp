@@ -103,6 +103,10 @@ class Model {
   std::vector<BodyInertia> inertias;        ///< body carried by each joint (fixed children merged)
   std::vector<std::vector<int>> children;
   std::vector<JointLimits> joint_limits;
+  /// Set by finalize() for speed: which coordinate axis a joint turns/slides about (0, 1, 2, or
+  /// -1 for a general axis) and whether its placement has no rotation.
+  std::vector<int> axis_index;
+  std::vector<char> placement_without_rotation;
 
   // ---- limits (sized nq for positions, nv for velocity/effort; infinite when unbounded) --
   Eigen::VectorXd lower_position_limit, upper_position_limit, velocity_limit, effort_limit;

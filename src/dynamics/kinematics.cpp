@@ -17,6 +17,16 @@ Eigen::Matrix3d axisRotation(const Eigen::Vector3d& axis, double angle) {
   return Eigen::Matrix3d::Identity() + s * k + (1.0 - c) * (k * k);
 }
 
+// out = frame * R_axis(angle) for a coordinate axis: only two columns mix, so this costs a
+// dozen multiplications instead of a matrix product.
+void rotateAboutCoordinateAxis(const Eigen::Matrix3d& frame, int axis, double angle, Eigen::Matrix3d& out) {
+  const double s = std::sin(angle), c = std::cos(angle);
+  const int a = (axis + 1) % 3, b = (axis + 2) % 3;  // R e_a = c e_a + s e_b, R e_b = -s e_a + c e_b
+  out.col(axis) = frame.col(axis);
+  out.col(a) = c * frame.col(a) + s * frame.col(b);
+  out.col(b) = c * frame.col(b) - s * frame.col(a);
+}
+
 }  // namespace
 
 void detail::placeJoints(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -39,11 +49,16 @@ void detail::placeJoints(const Model& model, Data& data, const Eigen::Ref<const 
         break;
       }
       case JointType::Revolute: {
-        const Eigen::Matrix3d parent_rot = parent.rotation * fixed.rotation;
-        placed.rotation = parent_rot * axisRotation(model.joint_axes[i], q[iq]);
         placed.translation = parent.rotation * fixed.translation + parent.translation;
+        const Eigen::Matrix3d parent_rot =
+            model.placement_without_rotation[i] ? parent.rotation : Eigen::Matrix3d(parent.rotation * fixed.rotation);
+        const int axis = model.axis_index[i];
+        if (axis >= 0)
+          rotateAboutCoordinateAxis(parent_rot, axis, q[iq], placed.rotation);
+        else
+          placed.rotation = parent_rot * axisRotation(model.joint_axes[i], q[iq]);
         // The axis is fixed in both bodies, so its world direction needs no joint rotation.
-        const Eigen::Vector3d w = parent_rot * model.joint_axes[i];
+        const Eigen::Vector3d w = axis >= 0 ? Eigen::Vector3d(parent_rot.col(axis)) : Eigen::Vector3d(parent_rot * model.joint_axes[i]);
         data.J.col(iv) << placed.translation.cross(w), w;
         break;
       }

@@ -98,6 +98,13 @@ void Model::finalize() {
   upper_position_limit = Eigen::VectorXd::Constant(nq, inf);
   velocity_limit = Eigen::VectorXd::Constant(nv, inf);
   effort_limit = Eigen::VectorXd::Constant(nv, inf);
+  axis_index.assign(njoints, -1);
+  placement_without_rotation.assign(njoints, 0);
+  for (int i = 1; i < njoints; ++i) {
+    for (int k = 0; k < 3; ++k)
+      if (joint_axes[i] == Eigen::Vector3d::Unit(k)) axis_index[i] = k;
+    placement_without_rotation[i] = joint_placements[i].rotation == Eigen::Matrix3d::Identity();
+  }
   total_mass = 0.0;
   for (int i = 1; i < njoints; ++i) {
     total_mass += inertias[i].mass;

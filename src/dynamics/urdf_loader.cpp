@@ -66,7 +66,7 @@ BodyInertia linkInertia(const urdf::Link& link, const std::string& source) {
   BodyInertia body;
   if (!link.inertial) return body;  // no <inertial>: a massless link (a frame)
   const urdf::Inertial& in = *link.inertial;
-  const std::string where = source + ": link '" + link.name + "'";
+  const std::string where = "invalid URDF " + source + ": link '" + link.name + "'";
   Eigen::Matrix3d inertia;
   inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   if (!std::isfinite(in.mass)) fail(where + " has a non-finite mass " + show(in.mass));
@@ -109,7 +109,7 @@ class TreeBuilder {
       urdf::LinkConstSharedPtr child_link;
       for (const auto& candidate : link.child_links)
         if (candidate->name == uj.child_link_name) child_link = candidate;
-      if (!child_link) fail(source_ + ": joint '" + uj.name + "' has a missing child link '" + uj.child_link_name + "'");
+      if (!child_link) fail("invalid URDF " + source_ + ": joint '" + uj.name + "' has a missing child link '" + uj.child_link_name + "'");
       const Transform at = in_joint * toTransform(uj.parent_to_joint_origin_transform);
       const BodyInertia body = linkInertia(*child_link, source_);
       if (uj.type == urdf::Joint::FIXED) {
@@ -125,9 +125,9 @@ class TreeBuilder {
         case urdf::Joint::REVOLUTE:
         case urdf::Joint::CONTINUOUS: type = JointType::Revolute; break;
         case urdf::Joint::PRISMATIC: type = JointType::Prismatic; break;
-        case urdf::Joint::FLOATING: fail(source_ + ": joint '" + uj.name + "' is floating; use floating_base instead");
-        case urdf::Joint::PLANAR: fail(source_ + ": joint '" + uj.name + "' is planar, which dbm does not support");
-        default: fail(source_ + ": joint '" + uj.name + "' has an unknown type");
+        case urdf::Joint::FLOATING: fail("invalid URDF " + source_ + ": joint '" + uj.name + "' is floating; use floating_base instead");
+        case urdf::Joint::PLANAR: fail("invalid URDF " + source_ + ": joint '" + uj.name + "' is planar, which dbm does not support");
+        default: fail("invalid URDF " + source_ + ": joint '" + uj.name + "' has an unknown type");
       }
       if (uj.limits) {
         if (uj.type != urdf::Joint::CONTINUOUS) {
@@ -138,12 +138,12 @@ class TreeBuilder {
         limits.effort = uj.limits->effort;
       }
       const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
-      if (!(axis.norm() > 1e-12)) fail(source_ + ": joint '" + uj.name + "' has a zero axis");
+      if (!(axis.norm() > 1e-12)) fail("invalid URDF " + source_ + ": joint '" + uj.name + "' has a zero axis");
       int new_joint = 0;
       try {
         new_joint = model_.addJoint(joint, type, uj.name, at, axis, limits);
       } catch (const std::invalid_argument& e) {
-        fail(source_ + ": " + e.what());
+        fail("invalid URDF " + source_ + ": " + e.what());
       }
       addFrame(child_link->name, new_joint, Transform(), FrameKind::Link);
       model_.appendBodyInertia(new_joint, body);
