@@ -81,6 +81,7 @@ class Model {
   int nv = 0;        ///< velocity size
   int njoints = 1;   ///< joints including the world (index 0)
   bool floating_base = false;
+  bool finalized = true;  ///< false between addJoint/appendBodyInertia and finalize()
   std::string name;
 
   int jointId(const std::string& joint_name) const;  ///< throws on unknown names

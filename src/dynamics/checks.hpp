@@ -10,6 +10,7 @@
 namespace dbm::detail {
 
 inline void checkData(const Model& model, const Data& data) {
+  if (!model.finalized) fail("model has joints or inertias added after finalize(); call model.finalize() first");
   if (data.model_nq != model.nq || data.model_nv != model.nv || data.model_njoints != model.njoints)
     fail("data was created for another model (nq " + show(data.model_nq) + ", nv " + show(data.model_nv) +
          "), this model has nq " + show(model.nq) + ", nv " + show(model.nv));
@@ -24,6 +25,9 @@ inline void checkVelocity(const Model& model, const Eigen::Ref<const Eigen::Vect
 inline void checkFrame(const Model& model, int frame) {
   if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
     fail("frame index " + show(frame) + " is out of range [0, " + show(model.frames.size()) + ")");
+  const int joint = model.frames[frame].joint;
+  if (joint < 0 || joint >= model.njoints)
+    fail("frame '" + model.frames[frame].name + "' is attached to joint " + show(joint) + ", which does not exist");
 }
 
 inline void requireLevel(const Data& data, KinematicsLevel needed, const char* what) {

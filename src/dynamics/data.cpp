@@ -1,10 +1,19 @@
 // Data: every buffer sized once, for its model.
 #include <dbm/data.hpp>
 
+#include "../common/validate.hpp"
+
 namespace dbm {
 
+namespace {
+const Model& requireFinalized(const Model& model) {
+  if (!model.finalized) detail::fail("model has joints or inertias added after finalize(); call model.finalize() first");
+  return model;
+}
+}  // namespace
+
 Data::Data(const Model& model)
-    : oMi(model.njoints),
+    : oMi(requireFinalized(model).njoints),
       ov(model.njoints, Vector6d::Zero()),
       oa(model.njoints, Vector6d::Zero()),
       oa_rnea(model.njoints, Vector6d::Zero()),

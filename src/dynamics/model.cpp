@@ -75,15 +75,21 @@ int Model::addJoint(int parent, JointType type, const std::string& joint_name, c
   children.push_back({});
   children[parent].push_back(njoints);
   joint_limits.push_back(limits);
+  finalized = false;
   return njoints++;
 }
 
 void Model::appendBodyInertia(int joint, const BodyInertia& inertia) {
   if (joint < 0 || joint >= njoints) fail("joint index " + show(joint) + " is out of range");
+  if (!(inertia.mass >= 0.0) || !std::isfinite(inertia.mass)) fail("body mass must be finite and >= 0, got " + show(inertia.mass));
+  detail::requireFinite(inertia.com, "body centre of mass");
+  detail::requireFinite(inertia.inertia, "body inertia");
   inertias[joint] = inertias[joint].merged(inertia);
+  finalized = false;
 }
 
 void Model::finalize() {
+  finalized = true;
   nq = nv = 0;
   floating_base = false;
   for (int i = 1; i < njoints; ++i) {

@@ -51,6 +51,7 @@ TEST_CASE("frames, Jacobian shapes and data are checked", "[dynamics][input]") {
 
   Model pendulum;
   pendulum.addJoint(0, JointType::Revolute, "swing", Transform());
+  CHECK_THROWS_WITH(Data(pendulum), Contains("call model.finalize() first"));
   pendulum.finalize();
   Data other(pendulum);
   CHECK_THROWS_WITH(crba(model, other, q), Contains("data was created for another model"));
