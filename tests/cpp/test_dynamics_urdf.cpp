@@ -5,6 +5,7 @@
 #include <dbm/model.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "dynamics_test_helpers.hpp"
@@ -205,4 +206,16 @@ TEST_CASE("user frames", "[dynamics][urdf]") {
   CHECK_THROWS_WITH(model.addFrame("x", "no_such_frame", offset), Catch::Contains("no_such_frame"));
   CHECK_THROWS_WITH(model.frameId("nope"), Catch::Contains("unknown frame 'nope'"));
   CHECK_THROWS_WITH(model.jointId("nope"), Catch::Contains("unknown joint 'nope'"));
+}
+
+TEST_CASE("the humanoid's location can be overridden", "[dynamics][humanoid]") {
+  const std::string found = dbm::humanoidUrdfPath();
+  ::setenv("DBM_HUMANOID_URDF", "/nonexistent/humanoid.urdf", 1);
+  CHECK_THROWS_WITH(dbm::humanoidUrdfPath(), Catch::Contains("/nonexistent/humanoid.urdf"));
+  ::setenv("DBM_HUMANOID_URDF", found.c_str(), 1);
+  CHECK(dbm::humanoidUrdfPath() == found);
+  ::unsetenv("DBM_HUMANOID_URDF");
+  ::setenv("DBM_DATA_DIR", "/nonexistent", 1);
+  CHECK(dbm::humanoidUrdfPath() == found);  // falls through to the installed or source copy
+  ::unsetenv("DBM_DATA_DIR");
 }

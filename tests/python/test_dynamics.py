@@ -280,3 +280,31 @@ def test_malformed_urdf_raises(tmp_path):
         dynbal.Model.from_urdf(str(broken))
     with pytest.raises(ValueError, match="invalid URDF"):
         dynbal.Model.from_urdf_string("<robot name='r'><link name='a'>")
+
+
+def test_humanoid_urdf_is_what_the_generator_writes(tmp_path):
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "make_humanoid_urdf.py")
+    committed = os.path.join(os.path.dirname(__file__), "..", "..", "data", "robots", "humanoid.urdf")
+    if not (os.path.isfile(script) and os.path.isfile(committed)):
+        pytest.skip("not run from a source checkout")
+    import subprocess
+    import sys
+
+    out = tmp_path / "humanoid.urdf"
+    subprocess.run([sys.executable, script, str(out)], check=True, capture_output=True)
+    with open(committed) as f:
+        assert out.read_text() == f.read(), "data/robots/humanoid.urdf is stale: rerun scripts/make_humanoid_urdf.py"
+
+
+def test_humanoid_looks_human(humanoid):
+    model, data = humanoid, humanoid.data()
+    q = model.neutral()
+    sole = dynbal.frame_placement(model, data, q, "left_sole")[:3, 3]
+    head_top = dynbal.frame_placement(model, data, q, "head")[:3, 3]
+    com_height = dynbal.com(model, data, q)[2] - sole[2]
+    assert 0.53 * 1.75 < com_height < 0.60 * 1.75  # adult CoM sits a little above mid-height
+    assert 1.3 < head_top[2] - sole[2] < 1.75
+    hand = dynbal.frame_placement(model, data, q, "left_hand_contact")[:3, 3]
+    assert 0.6 < hand[2] - sole[2] < 0.9  # hanging hands reach mid-thigh
+    knee = model.joint_q_index("left_knee")
+    assert model.lower_position_limit[knee] == 0.0 and model.upper_position_limit[knee] > 2.0
