@@ -3,6 +3,8 @@
 // spatial velocities and the q̈ = 0 accelerations. Frame quantities are read from those.
 #include <dbm/dynamics/kinematics.hpp>
 
+#include <cmath>
+
 #include "checks.hpp"
 #include "forward_pass.hpp"
 
