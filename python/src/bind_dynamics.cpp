@@ -236,6 +236,11 @@ void bindDynamics(py::module_& m) {
   m.def("neutral", &dbm::neutralConfiguration, py::arg("model"));
   m.def("random_configuration", &dbm::randomConfiguration, py::arg("model"), py::arg("seed") = 0);
   m.def("_humanoid_urdf_path_from_library", &dbm::humanoidUrdfPath);
+  m.def(
+      "humanoid_urdf_path",
+      [] { return py::module_::import("dynbal.robots").attr("humanoid_urdf_path")().cast<std::string>(); },
+      "Path of the built-in humanoid's URDF: $DBM_HUMANOID_URDF, else the copy inside the installed dynbal "
+      "package, else share/dbm of the C++ install, else the source tree.");
 }
 
 }  // namespace dynbal_bindings

@@ -199,7 +199,8 @@ def humanoid():
 
 def test_issue_example(humanoid):
     model = humanoid
-    assert os.path.isfile(dynbal.robots.humanoid_urdf_path())
+    assert os.path.isfile(dynbal.humanoid_urdf_path())
+    assert dynbal.humanoid_urdf_path() == dynbal.robots.humanoid_urdf_path()
     data = model.data()
     assert (model.nq, model.nv) == (34, 33)
     assert len(model.joint_names) == 28 and model.joint_names[0] == "root_joint"
