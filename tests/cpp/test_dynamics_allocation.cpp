@@ -1,7 +1,5 @@
-// Per-tick calls must not touch the heap once Data exists. Eigen allocates with malloc, not
-// operator new, so besides dbm::test::AllocationScope this file counts malloc/calloc/realloc
-// by interposing them (forwarding to glibc) while a counter is armed. Sanitizer builds keep
-// their own malloc, so there only operator new is counted.
+// Per-tick calls must not touch the heap once Data exists (dbm::test::AllocationScope counts
+// operator new and, outside sanitizer builds, malloc, which Eigen uses).
 #include <catch2/catch.hpp>
 
 #include <dbm/dynamics/all_terms.hpp>
@@ -17,63 +15,13 @@
 #include "alloc_counter.hpp"
 #include "dynamics_test_helpers.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define DBM_COUNT_MALLOC 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define DBM_COUNT_MALLOC 0
-#endif
-#endif
-#if !defined(DBM_COUNT_MALLOC) && defined(__GLIBC__)
-#define DBM_COUNT_MALLOC 1
-#endif
-#if !defined(DBM_COUNT_MALLOC)
-#define DBM_COUNT_MALLOC 0
-#endif
-
-namespace {
-std::atomic<std::size_t> g_malloc_calls{0};
-std::atomic<bool> g_malloc_armed{false};
-
-// Counts malloc-family calls during its lifetime (0 when they cannot be counted).
-class MallocScope {
- public:
-  MallocScope() : start_(g_malloc_calls.load()) { g_malloc_armed.store(true); }
-  ~MallocScope() { g_malloc_armed.store(false); }
-  std::size_t count() const { return g_malloc_calls.load() - start_; }
-
- private:
-  std::size_t start_;
-};
-}  // namespace
-
-#if DBM_COUNT_MALLOC
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t size) {
-  if (g_malloc_armed.load(std::memory_order_relaxed)) g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  if (g_malloc_armed.load(std::memory_order_relaxed)) g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  if (g_malloc_armed.load(std::memory_order_relaxed)) g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-}
-#endif
-
 using namespace dbm;
 
 TEST_CASE("the malloc counter sees Eigen's allocations, also inside libdbm", "[dynamics][allocation]") {
-  if (!DBM_COUNT_MALLOC) return;
+  if (!dbm::test::mallocCounted()) return;
   const Model& model = dbm::test::humanoidModel();
   const Eigen::VectorXd q = neutralConfiguration(model);
-  MallocScope scope;
+  dbm::test::AllocationScope scope;
   Eigen::VectorXd grown(1000);
   grown.setZero();
   CHECK(scope.count() == 1);
@@ -122,11 +70,8 @@ TEST_CASE("per-tick dynamics calls do not allocate", "[dynamics][allocation]") {
     scalar_sink += totalMass(model);
   };
   tick();  // warm-up: anything lazily initialised happens here, outside the counted scope
-  dbm::test::AllocationScope new_scope;
-  MallocScope malloc_scope;
+  dbm::test::AllocationScope scope;
   for (int i = 0; i < 3; ++i) tick();
-  const std::size_t news = new_scope.count(), mallocs = malloc_scope.count();
-  CHECK(news == 0);
-  CHECK(mallocs == 0);
+  CHECK(scope.count() == 0);
   CHECK(std::isfinite(sink.sum() + scalar_sink));
 }
