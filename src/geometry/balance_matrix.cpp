@@ -84,7 +84,8 @@ bool facetRows(const detail::Hyperplanes& planes, const AffineSpan& span, const 
     rows.row(f) = row.normalized().transpose();
   }
 
-  const Eigen::MatrixXd distances = rows * G;  // raw x count
+  // Row-major: the scan below walks each hyperplane's distances contiguously.
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> distances = rows * G;
   const Eigen::RowVectorXd genNorm = G.colwise().norm();
   const Eigen::Index words = (count + 63) / 64;
   std::vector<std::uint64_t> tight(static_cast<std::size_t>(raw * words), 0);  // one bit set per row

@@ -52,7 +52,18 @@ Hyperplanes qhullHyperplanes(const Eigen::MatrixXd& points, bool merge) {
   qhT qhStorage;
   qhT* qh = &qhStorage;
   qh_zero(qh, err.file());
-  const int exitCode = qh_new_qhull(qh, dim, count, coords.data(), False, options, nullptr, err.file());
+  // qh_new_qhull without its closing output checks and output preparation (about a tenth of
+  // the run): the caller validates every hyperplane against the points itself.
+  qh_meminit(qh, err.file());
+  qh_initqhull_start(qh, nullptr, nullptr, err.file());
+  int exitCode = setjmp(qh->errexit);
+  if (exitCode == 0) {
+    qh->NOerrexit = False;
+    qh_initflags(qh, options);
+    qh_init_B(qh, coords.data(), count, dim, False);
+    qh_qhull(qh);
+  }
+  qh->NOerrexit = True;
   Hyperplanes out;
   if (exitCode == 0) {
     int facets = 0;
