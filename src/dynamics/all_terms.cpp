@@ -1,6 +1,8 @@
 // One forward pass and one backward pass serve every quantity of a control tick.
 #include <dbm/dynamics/all_terms.hpp>
 
+#include <dbm/dynamics/kinematics.hpp>
+
 #include "checks.hpp"
 #include "forward_pass.hpp"
 #include "mass_properties.hpp"
@@ -9,13 +11,7 @@ namespace dbm {
 
 void computeAllTerms(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& v) {
-  detail::checkData(model, data);
-  checkConfiguration(model, q);
-  detail::checkVelocity(model, v, "v");
-  data.level = KinematicsLevel::None;
-  detail::placeJoints(model, data, q);
-  detail::propagateVelocities(model, data, v);
-  data.level = KinematicsLevel::Velocities;
+  forwardKinematics(model, data, q, v);  // checks the inputs, places joints, propagates velocities
   detail::placeBodyInertias(model, data);
   detail::accumulateComposites(model, data);
   detail::fillCompositeProducts(model, data, {true, true, true});

@@ -2,6 +2,8 @@
 // accelerations go down the tree, body forces come back up.
 #include <dbm/dynamics/inverse_dynamics.hpp>
 
+#include <dbm/dynamics/kinematics.hpp>
+
 #include "checks.hpp"
 #include "forward_pass.hpp"
 #include "mass_properties.hpp"
@@ -32,13 +34,7 @@ const Eigen::VectorXd& rnea(const Model& model, Data& data, const Eigen::Ref<con
 
 const Eigen::VectorXd& nonlinearEffects(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                                         const Eigen::Ref<const Eigen::VectorXd>& v) {
-  detail::checkData(model, data);
-  checkConfiguration(model, q);
-  detail::checkVelocity(model, v, "v");
-  data.level = KinematicsLevel::None;
-  detail::placeJoints(model, data, q);
-  detail::propagateVelocities(model, data, v);
-  data.level = KinematicsLevel::Velocities;
+  forwardKinematics(model, data, q, v);  // checks the inputs, places joints, propagates velocities
   detail::placeBodyInertias(model, data);
   detail::backwardForces(model, data, data.oa, data.nle);
   return data.nle;
