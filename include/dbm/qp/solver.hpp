@@ -1,0 +1,82 @@
+#pragma once
+// A dense active-set QP/LP solver (Goldfarb-Idnani dual method, with proximal-point iterations
+// for semi-definite H and linear programs) whose solve() allocates no heap memory.
+#include <dbm/qp/result.hpp>
+#include <dbm/qp/settings.hpp>
+
+#include <Eigen/Core>
+#include <memory>
+
+namespace dbm {
+
+namespace qp_detail {
+class Workspace;
+}
+
+/// How solve() chooses its starting active set.
+enum class QPStart {
+  Cold,  ///< from the unconstrained minimiser (equalities only)
+  Warm   ///< from the active set of the previous solve (or the one given to setActiveSet)
+};
+
+/// minimise 1/2 x'Hx + g'x  subject to  A x = b,  lower <= C x <= upper,  lb <= x <= ub.
+///
+/// H is symmetric positive semi-definite (H = 0 gives a linear program). Infinite entries of
+/// lower, upper, lb, ub mean "no bound". The workspace is sized once, for n variables and at
+/// most n_eq equalities and n_ineq general inequalities; a problem may use fewer rows (A and C
+/// with fewer rows, or empty ones for "none"). Empty lb/ub mean no variable bounds.
+///
+/// Method: the dual active-set method of Goldfarb and Idnani (1983) on the factor J = L^-T Q of
+/// H = L L', with Givens updates of Q and R when a constraint enters or leaves the active set.
+/// The iterate is dual feasible throughout and the dual objective never decreases, so a
+/// constraint that cannot enter (no primal step, no active multiplier to release) proves
+/// infeasibility. Ties in the ratio test go to the lowest active position (a Bland-type rule)
+/// against cycling on degenerate problems. When H is only semi-definite, solve() runs proximal
+/// point iterations x_{k+1} = argmin f(x) + rho/2 |x - x_k|^2 (each warm-started from the last
+/// active set); a recession direction d (H d = 0, g'd < 0, d feasible for every constraint)
+/// found between iterations proves unboundedness.
+class QPSolver {
+ public:
+  QPSolver(int n, int n_eq, int n_ineq, const QPSettings& settings = QPSettings());
+  ~QPSolver();
+  QPSolver(QPSolver&&) noexcept;
+  QPSolver& operator=(QPSolver&&) noexcept;
+
+  int variables() const { return n_; }
+  int maxEqualities() const { return nEq_; }
+  int maxInequalities() const { return nIneq_; }
+
+  const QPSettings& settings() const { return settings_; }
+  /// Changes tolerances and limits (least_violation cannot be switched on after construction
+  /// when it was off, as its workspace would be missing).
+  void setSettings(const QPSettings& settings);
+
+  /// Solves the problem; throws std::invalid_argument for wrong sizes, non-finite H, g, A, b, C,
+  /// NaN bounds, lower > upper, lb > ub, or H not symmetric or not positive semi-definite.
+  /// The result stays valid (and is overwritten) until the next solve.
+  const QPResult& solve(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
+                        const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+                        const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                        const Eigen::Ref<const Eigen::VectorXd>& upper, const Eigen::Ref<const Eigen::VectorXd>& lb,
+                        const Eigen::Ref<const Eigen::VectorXd>& ub, QPStart start = QPStart::Cold);
+
+  /// Sets the active set the next warm solve starts from (encoding of QPResult::active_set,
+  /// size n_ineq + n).
+  void setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet);
+  /// Seeds the next warm solve with the constraints active at the point x (within
+  /// feasibility_tolerance) for the given C, lower, upper, lb, ub; for semi-definite problems x
+  /// is also the first proximal centre.
+  void setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::MatrixXd>& C,
+                       const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper,
+                       const Eigen::Ref<const Eigen::VectorXd>& lb, const Eigen::Ref<const Eigen::VectorXd>& ub);
+
+  const QPResult& result() const { return result_; }
+
+ private:
+  int n_, nEq_, nIneq_;
+  QPSettings settings_;
+  std::unique_ptr<qp_detail::Workspace> work_;
+  QPResult result_;
+};
+
+}  // namespace dbm

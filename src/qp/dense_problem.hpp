@@ -1,0 +1,55 @@
+#pragma once
+// A QP copied into solver-owned storage, so the solver can relax or extend it (least-violation
+// phases) without allocating. Only the first ne rows of A and m rows of C are in use.
+#include <Eigen/Core>
+
+namespace dbm::qp_detail {
+
+struct DenseProblem {
+  int n = 0;
+  int ne = 0;
+  int m = 0;
+  int neCap = 0;
+  int mCap = 0;
+  Eigen::MatrixXd H;
+  Eigen::VectorXd g;
+  Eigen::MatrixXd At;  ///< n x neCap: column k is row k of A
+  Eigen::VectorXd b;
+  Eigen::MatrixXd Ct;  ///< n x mCap: column i is row i of C
+  Eigen::VectorXd lower, upper;  ///< size mCap, +-inf for a missing side
+  Eigen::VectorXd lb, ub;        ///< size n, +-inf for a missing bound
+  Eigen::VectorXd eqNorm;        ///< norms of the rows of A (1 for a zero row)
+  Eigen::VectorXd rowNorm;       ///< norms of the rows of C (1 for a zero row)
+
+  void allocate(int variables, int equalityCapacity, int inequalityCapacity) {
+    n = variables;
+    neCap = equalityCapacity;
+    mCap = inequalityCapacity;
+    ne = m = 0;
+    H.setZero(n, n);
+    g.setZero(n);
+    At.setZero(n, neCap);
+    b.setZero(neCap);
+    Ct.setZero(n, mCap);
+    lower.setZero(mCap);
+    upper.setZero(mCap);
+    lb.setZero(n);
+    ub.setZero(n);
+    eqNorm.setOnes(neCap);
+    rowNorm.setOnes(mCap);
+  }
+
+  /// Recomputes eqNorm and rowNorm for the rows in use.
+  void computeRowNorms() {
+    for (int k = 0; k < ne; ++k) {
+      const double v = At.col(k).norm();
+      eqNorm(k) = v > 0 ? v : 1.0;
+    }
+    for (int i = 0; i < m; ++i) {
+      const double v = Ct.col(i).norm();
+      rowNorm(i) = v > 0 ? v : 1.0;
+    }
+  }
+};
+
+}  // namespace dbm::qp_detail

@@ -1,0 +1,394 @@
+#include "goldfarb_idnani.hpp"
+
+#include <dbm/qp/result.hpp>
+
+#include <cmath>
+#include <limits>
+
+namespace dbm::qp_detail {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Multiplier-change entries below this are treated as zero in the ratio test: such a constraint
+// would only leave after an enormous dual step, and dividing by them amplifies rounding.
+constexpr double kRatioThreshold = 1e-14;
+}  // namespace
+
+void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
+  n_ = n;
+  neCap_ = neCap;
+  mCap_ = mCap;
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+  factorInput_.setZero(n, n);
+  cachedH_.setZero(n, n);
+  cacheValid_ = false;
+  J0_.setZero(n, n);
+  J_.setZero(n, n);
+  R_.setZero(n, n);
+  x_.setZero(n);
+  d_.setZero(n);
+  z_.setZero(n);
+  r_.setZero(n);
+  u_.setZero(n);
+  work_.setZero(n);
+  work2_.setZero(n);
+  cx_.setZero(mCap);
+  activeId_.setZero(n);
+  activeSign_.setZero(n);
+  status_.setZero(mCap + n);
+}
+
+bool GoldfarbIdnani::factorize(const Eigen::MatrixXd& H, double reg, double& smallestPivotRatio) {
+  if (cacheValid_ && reg == cachedReg_ && H == cachedH_) {
+    smallestPivotRatio = cachedRatio_;
+    return cachedOk_;
+  }
+  cachedH_ = H;
+  cachedReg_ = reg;
+  cacheValid_ = true;
+  factorInput_ = H;
+  factorInput_.diagonal().array() += reg;
+  llt_.compute(factorInput_);
+  cachedOk_ = llt_.info() == Eigen::Success;
+  cachedRatio_ = 0;
+  if (!cachedOk_) {
+    smallestPivotRatio = 0;
+    return false;
+  }
+  const Eigen::MatrixXd& LL = llt_.matrixLLT();  // L in the lower triangle
+  double maxDiag = 0, minPivot = kInf;
+  for (int i = 0; i < n_; ++i) {
+    maxDiag = std::max(maxDiag, factorInput_(i, i));
+    minPivot = std::min(minPivot, LL(i, i) * LL(i, i));
+  }
+  cachedRatio_ = n_ == 0 ? 1.0 : (maxDiag > 0 ? minPivot / maxDiag : 0.0);
+  smallestPivotRatio = cachedRatio_;
+  // J0 = L^-T, the inverse of the upper-triangular U = L', by back substitution per column.
+  J0_.setZero();
+  for (int c = 0; c < n_; ++c) {
+    J0_(c, c) = 1.0 / LL(c, c);
+    for (int i = c - 1; i >= 0; --i) {
+      double s = 0;
+      for (int k = i + 1; k <= c; ++k) s += LL(k, i) * J0_(k, c);
+      J0_(i, c) = -s / LL(i, i);
+    }
+  }
+  return true;
+}
+
+double GoldfarbIdnani::normalDot(const DenseProblem& p, int id, int sign, const Eigen::VectorXd& v) const {
+  if (isEquality(id)) return p.At.col(id).dot(v);
+  if (isRow(id)) return sign * p.Ct.col(id - neCap_).dot(v);
+  return sign * v(id - neCap_ - mCap_);
+}
+
+double GoldfarbIdnani::rhs(const DenseProblem& p, int id, int sign) const {
+  if (isEquality(id)) return p.b(id);
+  if (isRow(id)) return sign > 0 ? p.lower(id - neCap_) : -p.upper(id - neCap_);
+  const int j = id - neCap_ - mCap_;
+  return sign > 0 ? p.lb(j) : -p.ub(j);
+}
+
+double GoldfarbIdnani::scale(const DenseProblem& p, int id) const {
+  if (isEquality(id)) return p.eqNorm(id);
+  if (isRow(id)) return p.rowNorm(id - neCap_);
+  return 1.0;
+}
+
+void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
+  if (isEquality(id)) {
+    d_.noalias() = J_.transpose() * p.At.col(id);
+  } else if (isRow(id)) {
+    d_.noalias() = J_.transpose() * p.Ct.col(id - neCap_);
+    if (sign < 0) d_ = -d_;
+  } else {
+    d_ = J_.row(id - neCap_ - mCap_).transpose();
+    if (sign < 0) d_ = -d_;
+  }
+}
+
+void GoldfarbIdnani::rotateColumnsOfJ(int j, double c, double s) {
+  for (int i = 0; i < n_; ++i) {
+    const double a = J_(i, j), b = J_(i, j + 1);
+    J_(i, j) = c * a + s * b;
+    J_(i, j + 1) = -s * a + c * b;
+  }
+}
+
+GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, double multiplier) {
+  if (q_ >= n_) return AddResult::Dependent;
+  const double outside = d_.tail(n_ - q_).norm();
+  if (outside <= dependencyTolerance_ * d_.norm() || outside == 0.0) return AddResult::Dependent;
+  // Rotate d's entries q+1..n-1 into entry q; the same rotations turn J's columns so that
+  // J' n keeps equal to d.
+  for (int j = n_ - 1; j > q_; --j) {
+    const double b = d_(j);
+    if (b == 0.0) continue;
+    const double a = d_(j - 1);
+    const double h = std::hypot(a, b);
+    const double c = a / h, s = b / h;
+    d_(j - 1) = h;
+    d_(j) = 0.0;
+    rotateColumnsOfJ(j - 1, c, s);
+  }
+  R_.col(q_).head(q_ + 1) = d_.head(q_ + 1);
+  activeId_(q_) = id;
+  activeSign_(q_) = sign;
+  u_(q_) = multiplier;
+  if (!isEquality(id)) status_(id - neCap_) = sign > 0 ? kAtLower : kAtUpper;
+  ++q_;
+  return AddResult::Added;
+}
+
+void GoldfarbIdnani::dropFromFactorization(int position) {
+  const int id = activeId_(position);
+  if (!isEquality(id)) status_(id - neCap_) = kInactive;
+  for (int k = position; k < q_ - 1; ++k) {
+    R_.col(k).head(k + 2) = R_.col(k + 1).head(k + 2);
+    activeId_(k) = activeId_(k + 1);
+    activeSign_(k) = activeSign_(k + 1);
+    u_(k) = u_(k + 1);
+  }
+  // R is now upper Hessenberg from column `position` on; Givens rotations of rows j, j+1 (and
+  // the matching columns of J) restore its triangular shape.
+  for (int j = position; j < q_ - 1; ++j) {
+    const double b = R_(j + 1, j);
+    if (b == 0.0) continue;
+    const double a = R_(j, j);
+    const double h = std::hypot(a, b);
+    const double c = a / h, s = b / h;
+    R_(j, j) = h;
+    R_(j + 1, j) = 0.0;
+    for (int k = j + 1; k < q_ - 1; ++k) {
+      const double ra = R_(j, k), rb = R_(j + 1, k);
+      R_(j, k) = c * ra + s * rb;
+      R_(j + 1, k) = -s * ra + c * rb;
+    }
+    rotateColumnsOfJ(j, c, s);
+  }
+  --q_;
+  R_.col(q_).setZero();
+}
+
+void GoldfarbIdnani::recomputeIterate(const DenseProblem& p, const Eigen::VectorXd& g) {
+  // With b_A the right-hand sides of the active set: x = J1 R^-T b_A - J2 J2' g and
+  // u = R^-1 (R^-T b_A + J1' g) (the KKT point of the active set taken as equalities).
+  for (int i = 0; i < q_; ++i) {
+    double s = rhs(p, activeId_(i), activeSign_(i));
+    for (int k = 0; k < i; ++k) s -= R_(k, i) * work_(k);
+    work_(i) = s / R_(i, i);
+  }
+  work2_.noalias() = J_.transpose() * g;
+  const int free = n_ - q_;
+  x_.setZero();
+  if (q_ > 0) x_.noalias() += J_.leftCols(q_) * work_.head(q_);
+  if (free > 0) x_.noalias() -= J_.rightCols(free) * work2_.tail(free);
+  for (int i = q_ - 1; i >= 0; --i) {
+    double s = work_(i) + work2_(i);
+    for (int k = i + 1; k < q_; ++k) s -= R_(i, k) * u_(k);
+    u_(i) = s / R_(i, i);
+  }
+}
+
+bool GoldfarbIdnani::dropNegativeMultipliers(const DenseProblem& p, const Eigen::VectorXd& g, int& iterations) {
+  for (;;) {
+    int worst = -1;
+    double worstValue = 0, largest = 1.0;
+    for (int k = qEq_; k < q_; ++k) largest = std::max(largest, std::abs(u_(k)));
+    for (int k = qEq_; k < q_; ++k)
+      if (u_(k) < worstValue) {
+        worstValue = u_(k);
+        worst = k;
+      }
+    if (worst < 0 || worstValue >= -1e-13 * largest) return true;
+    dropFromFactorization(worst);
+    ++iterations;
+    recomputeIterate(p, g);
+  }
+}
+
+bool GoldfarbIdnani::addEqualities(const DenseProblem& p, const Eigen::VectorXd& g) {
+  for (int k = 0; k < p.ne; ++k) {
+    computeD(p, k, +1);
+    addToFactorization(k, +1, 0.0);  // a dependent equality is checked for consistency below
+  }
+  qEq_ = q_;
+  recomputeIterate(p, g);
+  for (int k = 0; k < p.ne; ++k) {
+    const double residual = std::abs(p.At.col(k).dot(x_) - p.b(k)) / p.eqNorm(k);
+    if (residual > feasibilityTolerance_ * (1.0 + std::abs(p.b(k)) / p.eqNorm(k))) return false;
+  }
+  return true;
+}
+
+CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g, const Eigen::VectorXi* warm,
+                                 const CoreLimits& limits, int& iterations) {
+  feasibilityTolerance_ = limits.feasibilityTolerance;
+  dependencyTolerance_ = limits.dependencyTolerance;
+  J_ = J0_;
+  R_.setZero();
+  q_ = qEq_ = 0;
+  status_.setZero();
+  if (!addEqualities(p, g)) return CoreStatus::Infeasible;
+  if (warm != nullptr) {
+    bool added = false;
+    for (int i = 0; i < p.m; ++i) {
+      const int w = (*warm)(i);
+      if (w == kInactive) continue;
+      const int sign = w == kAtLower ? +1 : -1;
+      if (!std::isfinite(sign > 0 ? p.lower(i) : p.upper(i))) continue;
+      computeD(p, neCap_ + i, sign);
+      added |= addToFactorization(neCap_ + i, sign, 0.0) == AddResult::Added;
+    }
+    for (int j = 0; j < p.n; ++j) {
+      const int w = (*warm)(mCap_ + j);
+      if (w == kInactive) continue;
+      const int sign = w == kAtLower ? +1 : -1;
+      if (!std::isfinite(sign > 0 ? p.lb(j) : p.ub(j))) continue;
+      computeD(p, neCap_ + mCap_ + j, sign);
+      added |= addToFactorization(neCap_ + mCap_ + j, sign, 0.0) == AddResult::Added;
+    }
+    if (added) {
+      recomputeIterate(p, g);
+      dropNegativeMultipliers(p, g, iterations);
+    }
+  }
+  return mainLoop(p, limits, iterations);
+}
+
+CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen::VectorXd& g,
+                                             const CoreLimits& limits, int& iterations) {
+  feasibilityTolerance_ = limits.feasibilityTolerance;
+  dependencyTolerance_ = limits.dependencyTolerance;
+  recomputeIterate(p, g);
+  dropNegativeMultipliers(p, g, iterations);
+  return mainLoop(p, limits, iterations);
+}
+
+bool GoldfarbIdnani::mostViolated(const DenseProblem& p, double tolerance, int& id, int& sign) {
+  double best = 0;
+  id = -1;
+  if (p.m > 0) cx_.head(p.m).noalias() = p.Ct.leftCols(p.m).transpose() * x_;
+  for (int i = 0; i < p.m; ++i) {
+    if (status_(i) != kInactive) continue;
+    const double norm = p.rowNorm(i);
+    const double lo = p.lower(i), hi = p.upper(i);
+    if (lo > -kInf) {
+      const double v = (lo - cx_(i)) / norm;
+      if (v > tolerance * (1.0 + std::abs(lo) / norm) && v > best) {
+        best = v;
+        id = neCap_ + i;
+        sign = +1;
+      }
+    }
+    if (hi < kInf) {
+      const double v = (cx_(i) - hi) / norm;
+      if (v > tolerance * (1.0 + std::abs(hi) / norm) && v > best) {
+        best = v;
+        id = neCap_ + i;
+        sign = -1;
+      }
+    }
+  }
+  for (int j = 0; j < p.n; ++j) {
+    if (status_(mCap_ + j) != kInactive) continue;
+    if (p.lb(j) > -kInf) {
+      const double v = p.lb(j) - x_(j);
+      if (v > tolerance * (1.0 + std::abs(p.lb(j))) && v > best) {
+        best = v;
+        id = neCap_ + mCap_ + j;
+        sign = +1;
+      }
+    }
+    if (p.ub(j) < kInf) {
+      const double v = x_(j) - p.ub(j);
+      if (v > tolerance * (1.0 + std::abs(p.ub(j))) && v > best) {
+        best = v;
+        id = neCap_ + mCap_ + j;
+        sign = -1;
+      }
+    }
+  }
+  return id >= 0;
+}
+
+CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
+  int id = -1, sign = 0;
+  while (mostViolated(p, limits.feasibilityTolerance, id, sign)) {
+    double slack = normalDot(p, id, sign, x_) - rhs(p, id, sign);  // negative while violated
+    double newMultiplier = 0;
+    for (;;) {
+      if (++iterations > limits.maxIterations) return CoreStatus::MaxIterations;
+      if (limits.hasDeadline && std::chrono::steady_clock::now() > limits.deadline) return CoreStatus::TimeLimit;
+      computeD(p, id, sign);
+      const int free = n_ - q_;
+      if (free > 0) {
+        z_.noalias() = J_.rightCols(free) * d_.tail(free);
+      } else {
+        z_.setZero();
+      }
+      for (int i = q_ - 1; i >= 0; --i) {
+        double s = d_(i);
+        for (int k = i + 1; k < q_; ++k) s -= R_(i, k) * r_(k);
+        r_(i) = s / R_(i, i);
+      }
+      // Dual (partial) step: the first active inequality whose multiplier would reach zero;
+      // ties keep the lowest position.
+      double partial = kInf;
+      int leaving = -1;
+      for (int k = qEq_; k < q_; ++k) {
+        if (r_(k) <= kRatioThreshold) continue;
+        const double ratio = u_(k) / r_(k);
+        if (ratio < partial) {
+          partial = ratio;
+          leaving = k;
+        }
+      }
+      const double outside = d_.tail(free).norm();
+      const bool primalStep = free > 0 && outside > dependencyTolerance_ * d_.norm() && outside > 0.0;
+      if (!primalStep) {
+        // The new normal lies in the span of the active ones: only the multipliers move, and
+        // if none can be released no point satisfies all constraints.
+        if (leaving < 0) return CoreStatus::Infeasible;
+        if (q_ > 0) u_.head(q_) -= partial * r_.head(q_);
+        newMultiplier += partial;
+        dropFromFactorization(leaving);
+        continue;
+      }
+      const double curvature = normalDot(p, id, sign, z_);  // = |d2|^2 > 0
+      const double full = -slack / curvature;
+      const double step = std::min(full, partial);
+      x_ += step * z_;
+      slack += step * curvature;
+      if (q_ > 0) u_.head(q_) -= step * r_.head(q_);
+      newMultiplier += step;
+      if (full <= partial) {
+        addToFactorization(id, sign, newMultiplier);
+        break;
+      }
+      dropFromFactorization(leaving);
+    }
+  }
+  return CoreStatus::Optimal;
+}
+
+void GoldfarbIdnani::multipliers(const DenseProblem& p, Eigen::VectorXd& y, Eigen::VectorXd& z,
+                                 Eigen::VectorXd& zBox) const {
+  (void)p;
+  y.setZero();
+  z.setZero();
+  zBox.setZero();
+  for (int k = 0; k < q_; ++k) {
+    const int id = activeId_(k);
+    const double value = -activeSign_(k) * u_(k);
+    if (isEquality(id)) {
+      if (id < y.size()) y(id) = value;
+    } else if (isRow(id)) {
+      if (id - neCap_ < z.size()) z(id - neCap_) = value;
+    } else {
+      zBox(id - neCap_ - mCap_) = value;
+    }
+  }
+}
+
+}  // namespace dbm::qp_detail

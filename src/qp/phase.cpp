@@ -1,0 +1,121 @@
+// One QP to a final status: Goldfarb-Idnani directly for definite H, or proximal-point
+// iterations (each a strictly convex QP) for semi-definite H and linear programs.
+#include "workspace.hpp"
+
+#include "../common/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dbm::qp_detail {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Tolerance of the unboundedness certificate, relative to the scale of the data.
+constexpr double kRayTolerance = 1e-9;
+
+QPStatus fromCore(CoreStatus s) {
+  switch (s) {
+    case CoreStatus::Optimal: return QPStatus::Optimal;
+    case CoreStatus::Infeasible: return QPStatus::Infeasible;
+    case CoreStatus::MaxIterations: return QPStatus::MaxIterations;
+    case CoreStatus::TimeLimit: return QPStatus::TimeLimit;
+  }
+  return QPStatus::MaxIterations;
+}
+}  // namespace
+
+void Phase::allocate(int n, int neCap, int mCap) {
+  problem.allocate(n, neCap, mCap);
+  core.allocate(n, neCap, mCap);
+  gProx.setZero(n);
+  centre.setZero(n);
+  step.setZero(n);
+  scratch.setZero(n);
+  warm.setZero(mCap + n);
+}
+
+bool Phase::isUnboundedRay(const Eigen::VectorXd& d, double hScale) const {
+  // d is a certificate when the objective falls linearly along it (H d = 0, g'd < 0) and every
+  // constraint stays satisfied along it from any feasible point.
+  const double dn = d.lpNorm<Eigen::Infinity>();
+  if (!(dn > 0)) return false;
+  const DenseProblem& p = problem;
+  const double slope = p.g.dot(d) / dn;
+  if (!(slope < -kRayTolerance * std::max(1.0, p.g.lpNorm<Eigen::Infinity>()))) return false;
+  for (int i = 0; i < p.n; ++i)
+    if (std::abs(p.H.col(i).dot(d)) / dn > kRayTolerance * hScale) return false;
+  for (int k = 0; k < p.ne; ++k)
+    if (std::abs(p.At.col(k).dot(d)) / dn > kRayTolerance * p.eqNorm(k)) return false;
+  for (int i = 0; i < p.m; ++i) {
+    const double v = p.Ct.col(i).dot(d) / dn;
+    if (p.lower(i) > -kInf && v < -kRayTolerance * p.rowNorm(i)) return false;
+    if (p.upper(i) < kInf && v > kRayTolerance * p.rowNorm(i)) return false;
+  }
+  for (int j = 0; j < p.n; ++j) {
+    const double v = d(j) / dn;
+    if (p.lb(j) > -kInf && v < -kRayTolerance) return false;
+    if (p.ub(j) < kInf && v > kRayTolerance) return false;
+  }
+  return true;
+}
+
+QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool useWarm,
+                    const Eigen::VectorXd* centre0, int& iterations) {
+  const double hScale = std::max(1.0, problem.H.cwiseAbs().maxCoeff());
+  double pivotRatio = 0;
+  const bool definite = problem.n == 0 ||
+                        (core.factorize(problem.H, 0.0, pivotRatio) && pivotRatio >= settings.definiteness_tolerance);
+  if (definite) return fromCore(core.solve(problem, problem.g, useWarm ? &warm : nullptr, limits, iterations));
+
+  // The proximal weight follows the data's scale (largest |H_ij| or |g_i|), so that the first
+  // proximal step |g| / rho is about 1 / proximal_weight whatever the units.
+  double dataScale = std::max(problem.H.cwiseAbs().maxCoeff(), problem.g.lpNorm<Eigen::Infinity>());
+  if (!(dataScale > 0)) dataScale = 1.0;
+  double rho = settings.proximal_weight * dataScale;
+  // Proximal steps shrink by rho / (rho + mu) per iteration along a direction of curvature mu;
+  // when they stall (mu << rho), rho is cut tenfold, down to this floor, and H + rho I refactorised.
+  const double rhoFloor = rho * 1e-4;
+  if (!core.factorize(problem.H, rho, pivotRatio))
+    detail::fail("H must be positive semi-definite: H + " + detail::show(rho) +
+                 " I (the proximal weight) has no Cholesky factor, so H has an eigenvalue below -" + detail::show(rho));
+  if (centre0 != nullptr) {
+    centre = *centre0;
+  } else {
+    centre.setZero();
+  }
+  double previousStep = std::numeric_limits<double>::infinity();
+  bool refactorised = false;
+  for (int k = 0; k < settings.max_proximal_iterations; ++k) {
+    gProx = problem.g - rho * centre;
+    CoreStatus s;
+    if (k == 0) {
+      s = core.solve(problem, gProx, useWarm ? &warm : nullptr, limits, iterations);
+    } else if (refactorised) {
+      warm = core.activeStatus();
+      s = core.solve(problem, gProx, &warm, limits, iterations);
+    } else {
+      s = core.resolveLinearTerm(problem, gProx, limits, iterations);
+    }
+    refactorised = false;
+    if (s != CoreStatus::Optimal) return fromCore(s);
+    step = core.x() - centre;
+    const double stepNorm = step.lpNorm<Eigen::Infinity>();
+    if (stepNorm <= settings.proximal_tolerance * (1.0 + core.x().lpNorm<Eigen::Infinity>())) return QPStatus::Optimal;
+    if (k > 0 && isUnboundedRay(step, hScale)) return QPStatus::Unbounded;
+    centre = core.x();
+    if (k > 0 && stepNorm > 0.5 * previousStep && rho > rhoFloor) {
+      rho = std::max(rho * 0.1, rhoFloor);
+      if (!core.factorize(problem.H, rho, pivotRatio))
+        detail::fail("H must be positive semi-definite: H + " + detail::show(rho) + " I has no Cholesky factor");
+      refactorised = true;
+      previousStep = std::numeric_limits<double>::infinity();
+    } else {
+      previousStep = stepNorm;
+    }
+  }
+  return QPStatus::MaxIterations;
+}
+
+}  // namespace dbm::qp_detail

@@ -1,0 +1,298 @@
+// QPSolver: input checks, the copy into the workspace, and the least-violation fallback.
+#include <dbm/qp/solver.hpp>
+
+#include "workspace.hpp"
+
+#include "../common/validate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace dbm {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using detail::fail;
+using detail::show;
+
+void requireNoNaN(const Eigen::Ref<const Eigen::VectorXd>& v, const char* name) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (std::isnan(v(i))) fail(std::string(name) + "[" + show(i) + "] is NaN");
+}
+
+// lower/upper (or lb/ub): no NaN, lower < +inf, upper > -inf, lower <= upper.
+void requireInterval(const Eigen::Ref<const Eigen::VectorXd>& lo, const Eigen::Ref<const Eigen::VectorXd>& hi,
+                     const char* loName, const char* hiName) {
+  requireNoNaN(lo, loName);
+  requireNoNaN(hi, hiName);
+  for (Eigen::Index i = 0; i < lo.size(); ++i) {
+    const double l = lo.size() ? lo(i) : -kInf;
+    const double u = hi.size() ? hi(i) : kInf;
+    if (l == kInf) fail(std::string(loName) + "[" + show(i) + "] must be below +inf");
+    if (u == -kInf) fail(std::string(hiName) + "[" + show(i) + "] must be above -inf");
+    if (l > u)
+      fail(std::string(loName) + "[" + show(i) + "] = " + show(l) + " exceeds " + hiName + "[" + show(i) +
+           "] = " + show(u));
+  }
+}
+
+void requireOptionalSize(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index size, const char* name) {
+  if (v.size() != 0 && v.size() != size)
+    fail(std::string(name) + " must have " + show(size) + " entries (or none), got " + show(v.size()));
+}
+}  // namespace
+
+QPSolver::QPSolver(int n, int n_eq, int n_ineq, const QPSettings& settings)
+    : n_(n), nEq_(n_eq), nIneq_(n_ineq), settings_(settings) {
+  if (n < 1) fail("n (number of variables) must be >= 1, got " + show(n));
+  if (n_eq < 0) fail("n_eq must be >= 0, got " + show(n_eq));
+  if (n_ineq < 0) fail("n_ineq must be >= 0, got " + show(n_ineq));
+  setSettings(settings);
+  work_ = std::make_unique<qp_detail::Workspace>(n, n_eq, n_ineq, settings.least_violation);
+  result_.x.setZero(n);
+  result_.active_set.setZero(n_ineq + n);
+  result_.y.setZero(n_eq);
+  result_.z.setZero(n_ineq);
+  result_.z_box.setZero(n);
+}
+
+QPSolver::~QPSolver() = default;
+QPSolver::QPSolver(QPSolver&&) noexcept = default;
+QPSolver& QPSolver::operator=(QPSolver&&) noexcept = default;
+
+void QPSolver::setSettings(const QPSettings& s) {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0) || std::isnan(v)) fail(std::string("QPSettings::") + name + " must be > 0, got " + show(v));
+  };
+  positive(s.feasibility_tolerance, "feasibility_tolerance");
+  positive(s.dependency_tolerance, "dependency_tolerance");
+  positive(s.definiteness_tolerance, "definiteness_tolerance");
+  positive(s.proximal_weight, "proximal_weight");
+  positive(s.proximal_tolerance, "proximal_tolerance");
+  positive(s.symmetry_tolerance, "symmetry_tolerance");
+  positive(s.time_limit, "time_limit");
+  if (s.max_iterations < 1) fail("QPSettings::max_iterations must be >= 1, got " + show(s.max_iterations));
+  if (s.max_proximal_iterations < 1)
+    fail("QPSettings::max_proximal_iterations must be >= 1, got " + show(s.max_proximal_iterations));
+  if (work_ && s.least_violation && !work_->hasElastic && nIneq_ > 0)
+    fail("QPSettings::least_violation cannot be switched on after construction");
+  settings_ = s;
+}
+
+void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) {
+  if (activeSet.size() != nIneq_ + n_)
+    fail("active set must have n_ineq + n = " + show(nIneq_ + n_) + " entries, got " + show(activeSet.size()));
+  for (Eigen::Index i = 0; i < activeSet.size(); ++i)
+    if (activeSet(i) < -1 || activeSet(i) > 1)
+      fail("active set entries must be -1, 0 or 1, got " + show(activeSet(i)) + " at " + show(i));
+  work_->main.warm = activeSet;
+  work_->haveWarm = true;
+}
+
+void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::MatrixXd>& C,
+                               const Eigen::Ref<const Eigen::VectorXd>& lower,
+                               const Eigen::Ref<const Eigen::VectorXd>& upper,
+                               const Eigen::Ref<const Eigen::VectorXd>& lb, const Eigen::Ref<const Eigen::VectorXd>& ub) {
+  detail::requireShape(x, n_, 1, "x");
+  detail::requireFinite(x, "x");
+  if (C.rows() > nIneq_) fail("C has " + show(C.rows()) + " rows, more than n_ineq = " + show(nIneq_));
+  if (C.rows() > 0) detail::requireShape(C, -1, n_, "C");
+  requireOptionalSize(lower, C.rows(), "lower");
+  requireOptionalSize(upper, C.rows(), "upper");
+  requireOptionalSize(lb, n_, "lb");
+  requireOptionalSize(ub, n_, "ub");
+  Eigen::VectorXi& w = work_->main.warm;
+  w.setZero();
+  const double tol = settings_.feasibility_tolerance;
+  for (Eigen::Index i = 0; i < C.rows(); ++i) {
+    const double v = C.row(i).dot(x), norm = std::max(C.row(i).norm(), 1e-300);
+    if (lower.size() && std::isfinite(lower(i)) && std::abs(v - lower(i)) / norm <= tol * (1 + std::abs(lower(i))))
+      w(i) = kAtLower;
+    else if (upper.size() && std::isfinite(upper(i)) && std::abs(v - upper(i)) / norm <= tol * (1 + std::abs(upper(i))))
+      w(i) = kAtUpper;
+  }
+  for (int j = 0; j < n_; ++j) {
+    if (lb.size() && std::isfinite(lb(j)) && std::abs(x(j) - lb(j)) <= tol * (1 + std::abs(lb(j))))
+      w(nIneq_ + j) = kAtLower;
+    else if (ub.size() && std::isfinite(ub(j)) && std::abs(x(j) - ub(j)) <= tol * (1 + std::abs(ub(j))))
+      w(nIneq_ + j) = kAtUpper;
+  }
+  work_->initialPoint = x;
+  work_->haveInitialPoint = true;
+  work_->haveWarm = true;
+}
+
+const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
+                                const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+                                const Eigen::Ref<const Eigen::MatrixXd>& C,
+                                const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                const Eigen::Ref<const Eigen::VectorXd>& upper,
+                                const Eigen::Ref<const Eigen::VectorXd>& lb, const Eigen::Ref<const Eigen::VectorXd>& ub,
+                                QPStart start) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // ---- checks (sizes first, then values) ----
+  detail::requireShape(H, n_, n_, "H");
+  detail::requireShape(g, n_, 1, "g");
+  if (A.rows() > nEq_) fail("A has " + show(A.rows()) + " rows, more than n_eq = " + show(nEq_));
+  if (A.rows() > 0) detail::requireShape(A, -1, n_, "A");
+  if (b.size() != A.rows()) fail("b must have as many entries as A has rows (" + show(A.rows()) + "), got " + show(b.size()));
+  if (C.rows() > nIneq_) fail("C has " + show(C.rows()) + " rows, more than n_ineq = " + show(nIneq_));
+  if (C.rows() > 0) detail::requireShape(C, -1, n_, "C");
+  requireOptionalSize(lower, C.rows(), "lower");
+  requireOptionalSize(upper, C.rows(), "upper");
+  requireOptionalSize(lb, n_, "lb");
+  requireOptionalSize(ub, n_, "ub");
+  detail::requireFinite(H, "H");
+  detail::requireFinite(g, "g");
+  detail::requireFinite(A, "A");
+  detail::requireFinite(b, "b");
+  detail::requireFinite(C, "C");
+  if (lower.size() || upper.size()) {
+    // Compare side by side with missing sides as infinities.
+    requireNoNaN(lower, "lower");
+    requireNoNaN(upper, "upper");
+    for (Eigen::Index i = 0; i < C.rows(); ++i) {
+      const double l = lower.size() ? lower(i) : -kInf, u = upper.size() ? upper(i) : kInf;
+      if (l == kInf) fail("lower[" + show(i) + "] must be below +inf");
+      if (u == -kInf) fail("upper[" + show(i) + "] must be above -inf");
+      if (l > u) fail("lower[" + show(i) + "] = " + show(l) + " exceeds upper[" + show(i) + "] = " + show(u));
+    }
+  }
+  if (lb.size() && ub.size()) {
+    requireInterval(lb, ub, "lb", "ub");
+  } else {
+    requireNoNaN(lb, "lb");
+    requireNoNaN(ub, "ub");
+    for (Eigen::Index j = 0; j < lb.size(); ++j)
+      if (lb(j) == kInf) fail("lb[" + show(j) + "] must be below +inf");
+    for (Eigen::Index j = 0; j < ub.size(); ++j)
+      if (ub(j) == -kInf) fail("ub[" + show(j) + "] must be above -inf");
+  }
+  const double hScale = std::max(1.0, H.cwiseAbs().maxCoeff());
+  for (int j = 0; j < n_; ++j)
+    for (int i = j + 1; i < n_; ++i)
+      if (std::abs(H(i, j) - H(j, i)) > settings_.symmetry_tolerance * hScale)
+        fail("H must be symmetric: H(" + show(i) + ", " + show(j) + ") = " + show(H(i, j)) + " but H(" + show(j) +
+             ", " + show(i) + ") = " + show(H(j, i)));
+
+  // ---- copy into the workspace ----
+  qp_detail::Workspace& w = *work_;
+  qp_detail::DenseProblem& p = w.main.problem;
+  const int ne = static_cast<int>(A.rows()), m = static_cast<int>(C.rows());
+  p.ne = ne;
+  p.m = m;
+  p.H = 0.5 * (H + H.transpose());
+  p.g = g;
+  if (ne > 0) {
+    p.At.leftCols(ne) = A.transpose();
+    p.b.head(ne) = b;
+  }
+  if (m > 0) {
+    p.Ct.leftCols(m) = C.transpose();
+    if (lower.size()) p.lower.head(m) = lower; else p.lower.head(m).setConstant(-kInf);
+    if (upper.size()) p.upper.head(m) = upper; else p.upper.head(m).setConstant(kInf);
+  }
+  if (lb.size()) p.lb = lb; else p.lb.setConstant(-kInf);
+  if (ub.size()) p.ub = ub; else p.ub.setConstant(kInf);
+  p.computeRowNorms();
+
+  qp_detail::CoreLimits limits;
+  limits.feasibilityTolerance = settings_.feasibility_tolerance;
+  limits.dependencyTolerance = settings_.dependency_tolerance;
+  limits.maxIterations = settings_.max_iterations;
+  limits.hasDeadline = std::isfinite(settings_.time_limit);
+  if (limits.hasDeadline)
+    limits.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(settings_.time_limit));
+
+  const bool warm = start == QPStart::Warm && w.haveWarm;
+  const Eigen::VectorXd* centre0 = warm && w.haveInitialPoint ? &w.initialPoint : nullptr;
+  int iterations = 0;
+  QPStatus status = w.main.run(settings_, limits, warm, centre0, iterations);
+  const qp_detail::GoldfarbIdnani* answer = &w.main.core;
+
+  if (status == QPStatus::Infeasible && w.hasElastic && m > 0) {
+    // Phase A: the smallest squared violation of the rows of C (equalities and bounds hard).
+    qp_detail::DenseProblem& e = w.elastic.problem;
+    e.ne = ne;
+    e.m = 2 * m;
+    e.g.setZero();
+    if (ne > 0) {
+      e.At.topLeftCorner(n_, ne) = p.At.leftCols(ne);
+      e.At.bottomLeftCorner(nIneq_, ne).setZero();
+      e.b.head(ne) = p.b.head(ne);
+    }
+    e.Ct.setZero();
+    for (int i = 0; i < m; ++i) {
+      e.Ct.col(i).head(n_) = p.Ct.col(i);
+      e.Ct(n_ + i, i) = 1.0;
+      e.lower(i) = p.lower(i);
+      e.upper(i) = kInf;
+      e.Ct.col(m + i).head(n_) = p.Ct.col(i);
+      e.Ct(n_ + i, m + i) = -1.0;
+      e.lower(m + i) = -kInf;
+      e.upper(m + i) = p.upper(i);
+    }
+    e.lb.head(n_) = p.lb;
+    e.ub.head(n_) = p.ub;
+    e.lb.tail(nIneq_).setZero();
+    e.ub.tail(nIneq_).setConstant(kInf);
+    e.computeRowNorms();
+    const QPStatus a = w.elastic.run(settings_, limits, false, nullptr, iterations);
+    if (a == QPStatus::Optimal) {
+      // Phase B: the best objective among the least-violation points, by widening each row of C
+      // by its minimal violation (plus the feasibility tolerance, so rounding cannot make the
+      // widened problem infeasible).
+      const auto& s = w.elastic.core.x();
+      w.originalLower.head(m) = p.lower.head(m);
+      w.originalUpper.head(m) = p.upper.head(m);
+      for (int i = 0; i < m; ++i) {
+        const double norm = p.rowNorm(i);
+        if (s(n_ + i) <= settings_.feasibility_tolerance * norm) continue;
+        const double slack = s(n_ + i) + 2 * settings_.feasibility_tolerance * norm;
+        if (p.lower(i) > -kInf) p.lower(i) -= slack + settings_.feasibility_tolerance * std::abs(p.lower(i));
+        if (p.upper(i) < kInf) p.upper(i) += slack + settings_.feasibility_tolerance * std::abs(p.upper(i));
+      }
+      const QPStatus bStatus = w.main.run(settings_, limits, false, nullptr, iterations);
+      p.lower.head(m) = w.originalLower.head(m);
+      p.upper.head(m) = w.originalUpper.head(m);
+      if (bStatus == QPStatus::Optimal) {
+        status = QPStatus::Infeasible;
+      } else if (bStatus == QPStatus::MaxIterations || bStatus == QPStatus::TimeLimit) {
+        status = bStatus;
+      }
+    } else if (a == QPStatus::MaxIterations || a == QPStatus::TimeLimit) {
+      status = a;
+    }
+  }
+
+  // ---- result ----
+  QPResult& r = result_;
+  r.status = status;
+  r.x = answer->x();
+  w.Hx.noalias() = H * r.x;
+  r.objective = 0.5 * r.x.dot(w.Hx) + g.dot(r.x);
+  r.iterations = iterations;
+  const Eigen::VectorXi& st = answer->activeStatus();
+  r.active_set = st;
+  answer->multipliers(p, r.y, r.z, r.z_box);
+  if (status == QPStatus::Optimal || status == QPStatus::Infeasible) {
+    w.main.warm = st;
+    w.haveWarm = true;
+    w.haveInitialPoint = false;
+  }
+  double violation = 0;
+  for (int k = 0; k < ne; ++k) violation = std::max(violation, std::abs(A.row(k).dot(r.x) - b(k)) / p.eqNorm(k));
+  for (int i = 0; i < m; ++i) {
+    const double v = C.row(i).dot(r.x);
+    violation = std::max(violation, (p.lower(i) - v) / p.rowNorm(i));
+    violation = std::max(violation, (v - p.upper(i)) / p.rowNorm(i));
+  }
+  for (int j = 0; j < n_; ++j) violation = std::max({violation, p.lb(j) - r.x(j), r.x(j) - p.ub(j)});
+  r.violation = violation;
+  r.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace dbm

@@ -1,0 +1,43 @@
+#pragma once
+// Everything QPSolver::solve touches, allocated once at construction.
+#include "dense_problem.hpp"
+#include "goldfarb_idnani.hpp"
+
+#include <dbm/qp/result.hpp>
+#include <dbm/qp/settings.hpp>
+
+namespace dbm::qp_detail {
+
+/// One QP solved to the end: pure Goldfarb-Idnani when H is definite, proximal-point iterations
+/// around it otherwise.
+struct Phase {
+  DenseProblem problem;
+  GoldfarbIdnani core;
+  Eigen::VectorXd gProx, centre, step, scratch;
+  Eigen::VectorXi warm;  // starting active set (QPResult::active_set encoding)
+
+  void allocate(int n, int neCap, int mCap);
+  /// Runs to a final status; the answer is core.x(). centre0 (size n) is the first proximal
+  /// centre when not null. Throws std::invalid_argument when H is not positive semi-definite.
+  QPStatus run(const QPSettings& settings, const CoreLimits& limits, bool useWarm, const Eigen::VectorXd* centre0,
+               int& iterations);
+
+ private:
+  bool isUnboundedRay(const Eigen::VectorXd& d, double hScale) const;
+};
+
+class Workspace {
+ public:
+  Workspace(int n, int neCap, int mCap, bool leastViolation);
+
+  Phase main;
+  /// Least violation, phase A: min 1/2|s|^2 over (x, s) with l - s <= Cx <= u + s, s >= 0.
+  Phase elastic;
+  bool hasElastic = false;
+  Eigen::VectorXd originalLower, originalUpper, Hx;
+  Eigen::VectorXd initialPoint;
+  bool haveInitialPoint = false;
+  bool haveWarm = false;
+};
+
+}  // namespace dbm::qp_detail

@@ -1,0 +1,274 @@
+"""QPSolver against quadprog, proxsuite and daqp on thousands of random problems.
+
+Each family is generated around a known point x0 so that feasibility is decided by
+construction: feasible problems contain x0; infeasible ones add a row that contradicts another
+one. Verdicts must agree and optimal objectives must match to 1e-6 (relative to max(1, |f|)).
+"""
+import numpy as np
+import pytest
+
+import dynbal
+
+quadprog = pytest.importorskip("quadprog")
+daqp = pytest.importorskip("daqp")
+proxsuite = pytest.importorskip("proxsuite")
+
+INF = np.inf
+RTOL = 1e-6
+# ProxSuite (an augmented-Lagrangian solver) stops at eps_abs on residuals, which leaves its
+# objective up to a few 1e-5 off the active-set solvers' (which agree to 1e-6 between them) on
+# degenerate problems.
+PROXSUITE_RTOL = 1e-4
+
+
+class Problem:
+    def __init__(self, H, g, A, b, C, lower, upper, lb, ub, feasible, definite):
+        self.H, self.g, self.A, self.b, self.C = H, g, A, b, C
+        self.lower, self.upper, self.lb, self.ub = lower, upper, lb, ub
+        self.feasible, self.definite = feasible, definite
+
+    @property
+    def n(self):
+        return self.H.shape[0]
+
+
+def make_problem(rng, kind):
+    """kind: 'pd', 'psd' (rank-deficient H), 'lp', each feasible / 'infeasible' / 'degenerate'."""
+    hess, flavour = kind
+    n = int(rng.integers(2, 16))
+    ne = int(rng.integers(0, n // 2 + 1))
+    m = int(rng.integers(1, 2 * n + 1))
+    x0 = rng.normal(size=n)
+    if hess == "pd":
+        M = rng.normal(size=(n, n))
+        H = M @ M.T + 0.1 * np.eye(n)
+    elif hess == "psd":
+        k = int(rng.integers(1, n))
+        M = rng.normal(size=(n, k))
+        H = M @ M.T
+    else:
+        H = np.zeros((n, n))
+    g = rng.normal(size=n) * 3
+    A = rng.normal(size=(ne, n))
+    if flavour == "degenerate" and ne >= 2:
+        A[-1] = A[0] * 2.0  # rank-deficient but consistent equalities
+    b = A @ x0
+    C = rng.normal(size=(m, n))
+    cx = C @ x0
+    lower = cx - rng.uniform(0.0, 2.0, size=m)
+    upper = cx + rng.uniform(0.0, 2.0, size=m)
+    lower[rng.random(m) < 0.3] = -INF
+    upper[rng.random(m) < 0.3] = INF
+    if flavour == "degenerate":
+        # Many rows tight at x0 and duplicated rows: degenerate vertices.
+        tight = rng.random(m) < 0.6
+        lower[tight] = cx[tight]
+        if m >= 2:
+            C[1] = C[0]
+            lower[1], upper[1] = lower[0], upper[0]
+    lb = x0 - rng.uniform(0.5, 3.0, size=n)
+    ub = x0 + rng.uniform(0.5, 3.0, size=n)
+    if hess == "pd" and rng.random() < 0.5:
+        lb, ub = None, None
+    feasible = True
+    if flavour == "infeasible":
+        # Row 0 forced above its own upper side through a second, identical row.
+        if m < 2:
+            C = np.vstack([C, C[:1]])
+            lower = np.append(lower, 0.0)
+            upper = np.append(upper, 0.0)
+            m += 1
+        C[1] = C[0]
+        upper[0] = cx[0]
+        lower[1] = cx[0] + rng.uniform(0.1, 1.0)
+        upper[1] = INF
+        feasible = False
+    return Problem(H, g, A, b, C, lower, upper, lb, ub, feasible, hess == "pd")
+
+
+def solve_dynbal(p, solver=None, warm=False):
+    if solver is None:
+        solver = dynbal.QPSolver(p.n, p.A.shape[0], p.C.shape[0])
+    return solver.solve(p.H, p.g, A=p.A if p.A.shape[0] else None, b=p.b if p.A.shape[0] else None, C=p.C,
+                        lower=p.lower, upper=p.upper, lb=p.lb, ub=p.ub, warm_start=warm)
+
+
+def stacked_inequalities(p):
+    """All one-sided rows as G x >= h (for quadprog), bounds included."""
+    rows, rhs = [], []
+    for i in range(p.C.shape[0]):
+        if np.isfinite(p.lower[i]):
+            rows.append(p.C[i]); rhs.append(p.lower[i])
+        if np.isfinite(p.upper[i]):
+            rows.append(-p.C[i]); rhs.append(-p.upper[i])
+    if p.lb is not None:
+        I = np.eye(p.n)
+        for j in range(p.n):
+            rows.append(I[j]); rhs.append(p.lb[j])
+            rows.append(-I[j]); rhs.append(-p.ub[j])
+    return np.array(rows).reshape(-1, p.n), np.array(rhs)
+
+
+def solve_quadprog(p):
+    G, h = stacked_inequalities(p)
+    if p.A.shape[0] + G.shape[0] == 0:
+        x = np.linalg.solve(p.H, -p.g)
+        return "optimal", 0.5 * x @ p.H @ x + p.g @ x
+    Cq = np.vstack([p.A, G]).T
+    bq = np.concatenate([p.b, h])
+    try:
+        x, f, *_ = quadprog.solve_qp(p.H, -p.g, Cq, bq, p.A.shape[0])
+    except ValueError:
+        return "infeasible", None
+    return "optimal", 0.5 * x @ p.H @ x + p.g @ x
+
+
+def solve_daqp(p):
+    big = 1e30
+    A = np.vstack([p.A, p.C])
+    bu = np.concatenate([p.b, np.where(np.isfinite(p.upper), p.upper, big)])
+    bl = np.concatenate([p.b, np.where(np.isfinite(p.lower), p.lower, -big)])
+    sense = np.concatenate([np.full(p.A.shape[0], 5), np.zeros(p.C.shape[0])]).astype(np.int32)
+    if p.lb is not None:
+        bu = np.concatenate([p.ub, bu])
+        bl = np.concatenate([p.lb, bl])
+        sense = np.concatenate([np.zeros(p.n, dtype=np.int32), sense])
+    kwargs = {} if p.definite else {"eps_prox": 1e-6}
+    x, f, flag, info = daqp.solve(np.ascontiguousarray(p.H), p.g, np.ascontiguousarray(A), bu, bl, sense, **kwargs)
+    if flag == 1:
+        return "optimal", 0.5 * x @ p.H @ x + p.g @ x
+    if flag == -1:
+        return "infeasible", None
+    if flag == -3:
+        return "unbounded", None
+    return "other", None
+
+
+def solve_proxsuite(p):
+    big = 1e20
+    ne = p.A.shape[0]
+    C, lo, up = p.C, p.lower, p.upper
+    if p.lb is not None:
+        C = np.vstack([C, np.eye(p.n)])
+        lo = np.concatenate([lo, p.lb])
+        up = np.concatenate([up, p.ub])
+    qp = proxsuite.proxqp.dense.QP(p.n, ne, C.shape[0])
+    qp.settings.eps_abs = 1e-10
+    qp.settings.eps_rel = 0.0
+    qp.settings.max_iter = 10000
+    qp.settings.verbose = False
+    qp.init(p.H, p.g, p.A if ne else None, p.b if ne else None, C,
+            np.where(np.isfinite(lo), lo, -big), np.where(np.isfinite(up), up, big))
+    qp.solve()
+    status = qp.results.info.status
+    S = proxsuite.proxqp.QPSolverOutput
+    if status == S.PROXQP_SOLVED:
+        x = qp.results.x
+        return "optimal", 0.5 * x @ p.H @ x + p.g @ x
+    if status == S.PROXQP_PRIMAL_INFEASIBLE:
+        return "infeasible", None
+    return "other", None
+
+
+def close(a, b, rtol=RTOL):
+    return abs(a - b) <= rtol * max(1.0, abs(a), abs(b))
+
+
+KINDS = [(h, f) for h in ("pd", "psd", "lp") for f in ("feasible", "infeasible", "degenerate")]
+
+
+@pytest.mark.parametrize("kind", KINDS, ids=lambda k: "-".join(k))
+def test_random_problems_agree_with_reference_solvers(kind):
+    rng = np.random.default_rng(1000 + KINDS.index(kind))
+    count = 400
+    checked = {"quadprog": 0, "daqp": 0, "proxsuite": 0}
+    for trial in range(count):
+        p = make_problem(rng, kind)
+        res = solve_dynbal(p)
+        expected = "optimal" if p.feasible else "infeasible"
+        if p.feasible and kind[0] == "lp" and res.status == "unbounded":
+            expected = "unbounded"  # LP with a free direction: check the ray below
+        assert res.status == expected, (kind, trial, res.status)
+        if res.status == "optimal":
+            assert res.violation <= 1e-7, (kind, trial, res.violation)
+        if p.definite:
+            st, f = solve_quadprog(p)
+            # quadprog rejects dependent equalities as "inconsistent": no verdict to compare then.
+            if not (kind[1] == "degenerate" and st == "infeasible"):
+                assert st == res.status, ("quadprog", kind, trial, st, res.status)
+                if st == "optimal":
+                    assert close(f, res.objective), ("quadprog", kind, trial, f, res.objective)
+                checked["quadprog"] += 1
+        st, f = solve_daqp(p)
+        if st != "other":
+            assert st == res.status, ("daqp", kind, trial, st, res.status)
+            if st == "optimal":
+                assert close(f, res.objective), ("daqp", kind, trial, f, res.objective)
+            checked["daqp"] += 1
+        if p.feasible and trial % 4 == 0:
+            st, f = solve_proxsuite(p)
+            if st == "optimal" and res.status == "optimal":
+                assert close(f, res.objective, PROXSUITE_RTOL), ("proxsuite", kind, trial, f, res.objective)
+                checked["proxsuite"] += 1
+    assert checked["daqp"] >= count // 2
+    if kind[0] == "pd":
+        assert checked["quadprog"] >= count // 2
+
+
+def test_unbounded_lp_is_reported():
+    qp = dynbal.QPSolver(2, 0, 1)
+    res = qp.solve(None, np.array([-1.0, 0.0]), C=np.array([[0.0, 1.0]]), lower=[0.0], upper=[1.0])
+    assert res.status == "unbounded"
+    st, _ = solve_daqp(Problem(np.zeros((2, 2)), np.array([-1.0, 0.0]), np.zeros((0, 2)), np.zeros(0),
+                               np.array([[0.0, 1.0]]), np.array([0.0]), np.array([1.0]), None, None, True, False))
+    assert st == "unbounded"
+
+
+def test_warm_start_matches_cold_start():
+    rng = np.random.default_rng(7)
+    for trial in range(300):
+        p = make_problem(rng, (("pd", "psd", "lp")[trial % 3], "feasible"))
+        solver = dynbal.QPSolver(p.n, p.A.shape[0], p.C.shape[0])
+        cold = solve_dynbal(p, solver)
+        if cold.status != "optimal":
+            continue
+        # A slightly changed problem, warm-started from the previous active set.
+        p.g = p.g + 1e-3 * rng.normal(size=p.n)
+        warm = solve_dynbal(p, solver, warm=True)
+        fresh = solve_dynbal(p)
+        assert warm.status == fresh.status
+        if fresh.status == "optimal":
+            assert close(warm.objective, fresh.objective), (trial, warm.objective, fresh.objective)
+            assert np.allclose(warm.x, fresh.x, atol=1e-5 * max(1, np.abs(fresh.x).max())) or not p.definite
+
+
+def test_least_violation_point_matches_elastic_reference():
+    """Infeasible problems: res.x minimises the squared violation of l <= Cx <= u."""
+    rng = np.random.default_rng(11)
+    for trial in range(200):
+        p = make_problem(rng, ("pd", "infeasible"))
+        res = solve_dynbal(p)
+        assert res.status == "infeasible"
+        viol = np.maximum(0, np.maximum(p.lower - p.C @ res.x, p.C @ res.x - p.upper))
+        # Reference: min 1/2 |s|^2 over (x, s) with the same hard equalities/bounds, by quadprog
+        # on a slightly regularised x-block (the minimal |s| is unique).
+        n, m = p.n, p.C.shape[0]
+        H = np.zeros((n + m, n + m)); H[:n, :n] = 1e-9 * np.eye(n); H[n:, n:] = np.eye(m)
+        rows, rhs = [], []
+        for i in range(m):
+            e = np.zeros(m); e[i] = 1
+            if np.isfinite(p.lower[i]):
+                rows.append(np.concatenate([p.C[i], e])); rhs.append(p.lower[i])
+            if np.isfinite(p.upper[i]):
+                rows.append(np.concatenate([-p.C[i], e])); rhs.append(-p.upper[i])
+            rows.append(np.concatenate([np.zeros(n), e])); rhs.append(0.0)
+        if p.lb is not None:
+            for j in range(n):
+                e = np.zeros(n + m); e[j] = 1
+                rows.append(e); rhs.append(p.lb[j]); rows.append(-e); rhs.append(-p.ub[j])
+        Aeq = np.hstack([p.A, np.zeros((p.A.shape[0], m))])
+        Cq = np.vstack([Aeq, np.array(rows)]).T
+        x, *_ = quadprog.solve_qp(H, np.zeros(n + m), Cq, np.concatenate([p.b, rhs]), p.A.shape[0])
+        best = 0.5 * x[n:] @ x[n:]
+        assert 0.5 * viol @ viol <= best + 1e-6 * max(1, best), (trial, 0.5 * viol @ viol, best)
+        assert np.allclose(p.A @ res.x, p.b, atol=1e-7)
