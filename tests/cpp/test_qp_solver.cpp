@@ -1,0 +1,240 @@
+// QPSolver behaviour: statuses, least-violation answers, warm starts, multipliers, bad input.
+#include <catch2/catch.hpp>
+
+#include <dbm/qp/solver.hpp>
+
+#include "test_qp_problem.hpp"
+
+#include <random>
+#include <stdexcept>
+
+using dbm::QPStatus;
+using dbm::test::kInf;
+using dbm::test::QPData;
+
+namespace {
+
+const dbm::QPResult& run(dbm::QPSolver& s, const QPData& p, dbm::QPStart start = dbm::QPStart::Cold) {
+  return s.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, start);
+}
+
+// A random strictly convex or semi-definite QP that contains the point x0.
+QPData randomProblem(std::mt19937& rng, int n, int ne, int m, int rankH) {
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform(0.1, 2.0);
+  auto randn = [&](int r, int c) {
+    Eigen::MatrixXd M(r, c);
+    for (int j = 0; j < c; ++j)
+      for (int i = 0; i < r; ++i) M(i, j) = normal(rng);
+    return M;
+  };
+  QPData p(n);
+  const Eigen::MatrixXd F = randn(n, rankH);
+  p.H = F * F.transpose();
+  if (rankH == n) p.H.diagonal().array() += 0.1;
+  p.g = randn(n, 1);
+  const Eigen::VectorXd x0 = randn(n, 1);
+  p.A = randn(ne, n);
+  p.b = p.A * x0;
+  p.C = randn(m, n);
+  p.lower = p.C * x0;
+  p.upper = p.lower;
+  for (int i = 0; i < m; ++i) {
+    p.lower(i) -= uniform(rng);
+    p.upper(i) += uniform(rng);
+  }
+  p.lb = x0.array() - 3.0;
+  p.ub = x0.array() + 3.0;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("linear program: optimal vertex, and unbounded when a direction is free", "[qp]") {
+  QPData p(2);
+  p.g = Eigen::Vector2d(-1, -1);
+  p.C.resize(2, 2);
+  p.C << 1, 2, 3, 1;
+  p.lower = Eigen::VectorXd::Constant(2, -kInf);
+  p.upper = Eigen::Vector2d(4, 6);
+  p.lb = Eigen::VectorXd::Zero(2);
+  p.ub = Eigen::VectorXd::Constant(2, kInf);
+  dbm::QPSolver s(2, 0, 2);
+  const auto& r = run(s, p);
+  REQUIRE(r.status == QPStatus::Optimal);
+  CHECK(r.x.isApprox(Eigen::Vector2d(1.6, 1.2), 1e-9));
+  CHECK(r.objective == Approx(-2.8).epsilon(1e-12));
+
+  p.C(0, 1) = -2;  // x1 - 2 x2 <= 4 no longer bounds x2
+  p.upper(1) = kInf;
+  REQUIRE(run(s, p).status == QPStatus::Unbounded);
+}
+
+TEST_CASE("infeasible inequalities: the least-violation point", "[qp]") {
+  // x1 >= 1 and x1 <= 0 (plus a free x2): the squared violation is least at x1 = 1/2.
+  QPData p(2);
+  p.H.setIdentity();
+  p.C.resize(3, 2);
+  p.C << 1, 0, 1, 0, 0, 1;
+  p.lower = Eigen::Vector3d(1, -kInf, -kInf);
+  p.upper = Eigen::Vector3d(kInf, 0, 5);
+  dbm::QPSolver s(2, 0, 3);
+  const auto& r = run(s, p);
+  REQUIRE(r.status == QPStatus::Infeasible);
+  CHECK(r.x(0) == Approx(0.5).margin(1e-7));
+  CHECK(r.x(1) == Approx(0.0).margin(1e-7));
+  CHECK(r.violation == Approx(0.5).margin(1e-7));
+
+  SECTION("without the least-violation phase only the verdict is given") {
+    dbm::QPSettings settings;
+    settings.least_violation = false;
+    dbm::QPSolver plain(2, 0, 3, settings);
+    REQUIRE(run(plain, p).status == QPStatus::Infeasible);
+  }
+  SECTION("inconsistent equalities are infeasible whatever the inequalities") {
+    QPData q(2);
+    q.H.setIdentity();
+    q.A.resize(2, 2);
+    q.A << 1, 1, 2, 2;
+    q.b = Eigen::Vector2d(1, 3);
+    dbm::QPSolver e(2, 2, 0);
+    REQUIRE(run(e, q).status == QPStatus::Infeasible);
+  }
+}
+
+TEST_CASE("dependent but consistent equalities are fine", "[qp]") {
+  QPData p(3);
+  p.H.setIdentity();
+  p.A.resize(3, 3);
+  p.A << 1, 1, 0, 2, 2, 0, 0, 0, 1;
+  p.b = Eigen::Vector3d(2, 4, 1);
+  dbm::QPSolver s(3, 3, 0);
+  const auto& r = run(s, p);
+  REQUIRE(r.status == QPStatus::Optimal);
+  CHECK(r.x.isApprox(Eigen::Vector3d(1, 1, 1), 1e-9));
+}
+
+TEST_CASE("iteration cap and time limit report the last iterate", "[qp]") {
+  std::mt19937 rng(3);
+  const QPData p = randomProblem(rng, 30, 5, 120, 30);
+  dbm::QPSettings settings;
+  settings.max_iterations = 1;
+  dbm::QPSolver capped(30, 5, 120, settings);
+  const auto& r = run(capped, p);
+  REQUIRE(r.status == QPStatus::MaxIterations);
+  REQUIRE(r.x.size() == 30);
+  settings = dbm::QPSettings();
+  settings.time_limit = 1e-12;
+  dbm::QPSolver timed(30, 5, 120, settings);
+  REQUIRE(run(timed, p).status == QPStatus::TimeLimit);
+}
+
+TEST_CASE("multipliers satisfy the KKT conditions", "[qp]") {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const QPData p = randomProblem(rng, 12, 3, 30, 12);
+    dbm::QPSolver s(12, 3, 30);
+    const auto& r = run(s, p);
+    REQUIRE(r.status == QPStatus::Optimal);
+    const Eigen::VectorXd stationarity = p.H * r.x + p.g + p.A.transpose() * r.y + p.C.transpose() * r.z + r.z_box;
+    CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-8);
+    for (int i = 0; i < 30; ++i) {
+      if (r.active_set(i) == dbm::kAtLower) CHECK(r.z(i) <= 1e-12);
+      if (r.active_set(i) == dbm::kAtUpper) CHECK(r.z(i) >= -1e-12);
+      if (r.active_set(i) == dbm::kInactive) CHECK(r.z(i) == 0.0);
+    }
+  }
+}
+
+TEST_CASE("warm starts give the cold-start answer in fewer iterations", "[qp]") {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> normal;
+  int warmIterations = 0, coldIterations = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const int rank = trial % 2 ? 40 : 25;  // definite, then semi-definite
+    QPData p = randomProblem(rng, 40, 8, 150, rank);
+    dbm::QPSolver s(40, 8, 150);
+    REQUIRE(run(s, p).status == QPStatus::Optimal);
+    for (int i = 0; i < 40; ++i) p.g(i) += 1e-3 * normal(rng);
+    for (int i = 0; i < 150; ++i) p.upper(i) += 1e-3 * normal(rng);
+    const dbm::QPResult warm = run(s, p, dbm::QPStart::Warm);
+    dbm::QPSolver fresh(40, 8, 150);
+    const dbm::QPResult& cold = run(fresh, p);
+    REQUIRE(warm.status == cold.status);
+    CHECK(warm.objective == Approx(cold.objective).epsilon(1e-8).margin(1e-8));
+    if (rank == 40) CHECK((warm.x - cold.x).lpNorm<Eigen::Infinity>() <= 1e-7);
+    warmIterations += warm.iterations;
+    coldIterations += cold.iterations;
+  }
+  CHECK(warmIterations * 3 < coldIterations);
+}
+
+TEST_CASE("a problem may use fewer rows than the workspace holds", "[qp]") {
+  std::mt19937 rng(13);
+  const QPData p = randomProblem(rng, 10, 2, 15, 10);
+  dbm::QPSolver big(10, 6, 40), exact(10, 2, 15);
+  const auto& a = run(big, p);
+  const auto& b = run(exact, p);
+  REQUIRE(a.status == QPStatus::Optimal);
+  CHECK(a.objective == Approx(b.objective).epsilon(1e-12));
+}
+
+TEST_CASE("a warm start from a point seeds the constraints active there", "[qp]") {
+  std::mt19937 rng(17);
+  const QPData p = randomProblem(rng, 20, 4, 60, 20);
+  dbm::QPSolver s(20, 4, 60);
+  const dbm::QPResult cold = run(s, p);
+  dbm::QPSolver t(20, 4, 60);
+  t.setInitialPoint(cold.x, p.C, p.lower, p.upper, p.lb, p.ub);
+  const auto& warm = run(t, p, dbm::QPStart::Warm);
+  REQUIRE(warm.status == QPStatus::Optimal);
+  CHECK(warm.objective == Approx(cold.objective).epsilon(1e-10));
+  CHECK(warm.iterations <= 1);
+}
+
+TEST_CASE("bad input throws std::invalid_argument naming the value", "[qp]") {
+  QPData p(2);
+  p.H.setIdentity();
+  p.C.resize(1, 2);
+  p.C << 1, 1;
+  p.lower = Eigen::VectorXd::Constant(1, 0.0);
+  p.upper = Eigen::VectorXd::Constant(1, 1.0);
+  dbm::QPSolver s(2, 1, 1);
+  auto expectThrow = [&](const QPData& q, const char* needle) {
+    REQUIRE_THROWS_WITH(run(s, q), Catch::Contains(needle));
+    REQUIRE_THROWS_AS(run(s, q), std::invalid_argument);
+  };
+  REQUIRE(run(s, p).status == QPStatus::Optimal);
+  QPData q = p;
+  q.H = Eigen::MatrixXd::Identity(3, 3);
+  expectThrow(q, "H must be 2 x 2");
+  q = p;
+  q.g(1) = std::nan("");
+  expectThrow(q, "g must be finite");
+  q = p;
+  q.lower(0) = 2;
+  expectThrow(q, "lower[0] = 2 exceeds upper[0] = 1");
+  q = p;
+  q.upper(0) = std::nan("");
+  expectThrow(q, "upper[0] is NaN");
+  q = p;
+  q.H(0, 1) = 0.5;
+  expectThrow(q, "H must be symmetric");
+  q = p;
+  q.H(1, 1) = -1;
+  expectThrow(q, "positive semi-definite");
+  q = p;
+  q.A = Eigen::MatrixXd::Ones(2, 2);
+  q.b = Eigen::VectorXd::Ones(2);
+  expectThrow(q, "more than n_eq = 1");
+  q = p;
+  q.A = Eigen::MatrixXd::Ones(1, 2);
+  q.b = Eigen::VectorXd::Ones(2);
+  expectThrow(q, "b must have as many entries");
+  q = p;
+  q.lb = Eigen::VectorXd::Constant(2, 1.0);
+  q.ub = Eigen::VectorXd::Constant(2, 0.0);
+  expectThrow(q, "lb[0] = 1 exceeds ub[0] = 0");
+  REQUIRE_THROWS_AS(dbm::QPSolver(0, 0, 0), std::invalid_argument);
+  REQUIRE_THROWS_WITH(dbm::QPSolver(3, -1, 0), Catch::Contains("n_eq must be >= 0"));
+}
