@@ -2,6 +2,7 @@
 // A QP copied into solver-owned storage, so the solver can relax or extend it (least-violation
 // phases) without allocating. Only the first ne rows of A and m rows of C are in use.
 #include <Eigen/Core>
+#include <cmath>
 
 namespace dbm::qp_detail {
 
@@ -20,6 +21,11 @@ struct DenseProblem {
   Eigen::VectorXd lb, ub;        ///< size n, +-inf for a missing bound
   Eigen::VectorXd eqNorm;        ///< norms of the rows of A (1 for a zero row)
   Eigen::VectorXd rowNorm;       ///< norms of the rows of C (1 for a zero row)
+  Eigen::MatrixXd C;             ///< mCap x n, C itself (for the violation scan's C x)
+  // Scan thresholds: a side is violated when its raw violation exceeds
+  // tol * (|row| + |bound|), i.e. tol * (1 + |bound| / |row|) per unit row norm.
+  Eigen::VectorXd inverseRowNorm, lowerThreshold, upperThreshold;  // size mCap
+  Eigen::VectorXd lbThreshold, ubThreshold;                        // size n
 
   void allocate(int variables, int equalityCapacity, int inequalityCapacity) {
     n = variables;
@@ -37,9 +43,28 @@ struct DenseProblem {
     ub.setZero(n);
     eqNorm.setOnes(neCap);
     rowNorm.setOnes(mCap);
+    C.setZero(mCap, n);
+    inverseRowNorm.setOnes(mCap);
+    lowerThreshold.setZero(mCap);
+    upperThreshold.setZero(mCap);
+    lbThreshold.setZero(n);
+    ubThreshold.setZero(n);
   }
 
-  /// Recomputes eqNorm and rowNorm for the rows in use.
+  /// Recomputes the row norms, C from Ct and the scan thresholds for the rows in use; call
+  /// after every change of the data.
+  void prepare(double tolerance) {
+    computeRowNorms();
+    if (m > 0) C.topRows(m) = Ct.leftCols(m).transpose();
+    for (int i = 0; i < m; ++i) {
+      inverseRowNorm(i) = 1.0 / rowNorm(i);
+      lowerThreshold(i) = tolerance * (rowNorm(i) + std::abs(lower(i)));  // inf for a missing side
+      upperThreshold(i) = tolerance * (rowNorm(i) + std::abs(upper(i)));
+    }
+    lbThreshold = tolerance * (1.0 + lb.array().abs());
+    ubThreshold = tolerance * (1.0 + ub.array().abs());
+  }
+
   void computeRowNorms() {
     for (int k = 0; k < ne; ++k) {
       const double v = At.col(k).norm();

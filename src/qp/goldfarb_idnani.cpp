@@ -36,6 +36,8 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   activeId_.setZero(n);
   activeSign_.setZero(n);
   status_.setZero(mCap + n);
+  mask_.setZero(mCap + n);
+  score_.setZero(mCap + n);
 }
 
 bool GoldfarbIdnani::factorize(const Eigen::MatrixXd& H, double reg, double& smallestPivotRatio) {
@@ -108,10 +110,13 @@ void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
 }
 
 void GoldfarbIdnani::rotateColumnsOfJ(int j, double c, double s) {
+  // Columns are contiguous: a plain loop over two arrays vectorises.
+  double* __restrict a = J_.col(j).data();
+  double* __restrict b = J_.col(j + 1).data();
   for (int i = 0; i < n_; ++i) {
-    const double a = J_(i, j), b = J_(i, j + 1);
-    J_(i, j) = c * a + s * b;
-    J_(i, j + 1) = -s * a + c * b;
+    const double ai = a[i], bi = b[i];
+    a[i] = c * ai + s * bi;
+    b[i] = c * bi - s * ai;
   }
 }
 
@@ -125,7 +130,7 @@ GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, d
     const double b = d_(j);
     if (b == 0.0) continue;
     const double a = d_(j - 1);
-    const double h = std::hypot(a, b);
+    const double h = std::sqrt(a * a + b * b);  // entries are O(|row|/|L|): no overflow risk
     const double c = a / h, s = b / h;
     d_(j - 1) = h;
     d_(j) = 0.0;
@@ -135,14 +140,20 @@ GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, d
   activeId_(q_) = id;
   activeSign_(q_) = sign;
   u_(q_) = multiplier;
-  if (!isEquality(id)) status_(id - neCap_) = sign > 0 ? kAtLower : kAtUpper;
+  if (!isEquality(id)) {
+    status_(id - neCap_) = sign > 0 ? kAtLower : kAtUpper;
+    mask_(id - neCap_) = -kInf;
+  }
   ++q_;
   return AddResult::Added;
 }
 
 void GoldfarbIdnani::dropFromFactorization(int position) {
   const int id = activeId_(position);
-  if (!isEquality(id)) status_(id - neCap_) = kInactive;
+  if (!isEquality(id)) {
+    status_(id - neCap_) = kInactive;
+    mask_(id - neCap_) = 0.0;
+  }
   for (int k = position; k < q_ - 1; ++k) {
     R_.col(k).head(k + 2) = R_.col(k + 1).head(k + 2);
     activeId_(k) = activeId_(k + 1);
@@ -155,7 +166,7 @@ void GoldfarbIdnani::dropFromFactorization(int position) {
     const double b = R_(j + 1, j);
     if (b == 0.0) continue;
     const double a = R_(j, j);
-    const double h = std::hypot(a, b);
+    const double h = std::sqrt(a * a + b * b);
     const double c = a / h, s = b / h;
     R_(j, j) = h;
     R_(j + 1, j) = 0.0;
@@ -229,6 +240,7 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   R_.setZero();
   q_ = qEq_ = 0;
   status_.setZero();
+  mask_.setZero();
   if (!addEqualities(p, g)) return CoreStatus::Infeasible;
   if (warm != nullptr) {
     bool added = false;
@@ -266,47 +278,39 @@ CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen:
 }
 
 bool GoldfarbIdnani::mostViolated(const DenseProblem& p, double tolerance, int& id, int& sign) {
-  double best = 0;
+  (void)tolerance;  // folded into p's thresholds (DenseProblem::prepareScan)
   id = -1;
-  if (p.m > 0) cx_.head(p.m).noalias() = p.Ct.leftCols(p.m).transpose() * x_;
-  for (int i = 0; i < p.m; ++i) {
-    if (status_(i) != kInactive) continue;
-    const double norm = p.rowNorm(i);
-    const double lo = p.lower(i), hi = p.upper(i);
-    if (lo > -kInf) {
-      const double v = (lo - cx_(i)) / norm;
-      if (v > tolerance * (1.0 + std::abs(lo) / norm) && v > best) {
-        best = v;
-        id = neCap_ + i;
-        sign = +1;
-      }
-    }
-    if (hi < kInf) {
-      const double v = (cx_(i) - hi) / norm;
-      if (v > tolerance * (1.0 + std::abs(hi) / norm) && v > best) {
-        best = v;
-        id = neCap_ + i;
-        sign = -1;
-      }
+  double best = 0;
+  const int m = p.m;
+  if (m > 0) {
+    // Score of a row side: (violation - threshold) / |row|, -inf for active rows (mask).
+    auto cx = cx_.head(m).array();
+    cx_.head(m).noalias() = p.C.topRows(m) * x_;
+    auto lowScore = (p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * p.inverseRowNorm.head(m).array();
+    auto upScore = (cx - p.upper.head(m).array() - p.upperThreshold.head(m).array()) * p.inverseRowNorm.head(m).array();
+    score_.head(m) = lowScore.max(upScore) + mask_.head(m).array();
+    Eigen::Index i = 0;
+    const double v = score_.head(m).maxCoeff(&i);
+    if (v > best) {
+      best = v;
+      id = neCap_ + static_cast<int>(i);
+      sign = (p.lower(i) - cx_(i)) * p.inverseRowNorm(i) - p.lowerThreshold(i) * p.inverseRowNorm(i) >=
+                     (cx_(i) - p.upper(i)) * p.inverseRowNorm(i) - p.upperThreshold(i) * p.inverseRowNorm(i)
+                 ? +1
+                 : -1;
     }
   }
-  for (int j = 0; j < p.n; ++j) {
-    if (status_(mCap_ + j) != kInactive) continue;
-    if (p.lb(j) > -kInf) {
-      const double v = p.lb(j) - x_(j);
-      if (v > tolerance * (1.0 + std::abs(p.lb(j))) && v > best) {
-        best = v;
-        id = neCap_ + mCap_ + j;
-        sign = +1;
-      }
-    }
-    if (p.ub(j) < kInf) {
-      const double v = x_(j) - p.ub(j);
-      if (v > tolerance * (1.0 + std::abs(p.ub(j))) && v > best) {
-        best = v;
-        id = neCap_ + mCap_ + j;
-        sign = -1;
-      }
+  {
+    auto x = x_.array();
+    auto lowScore = p.lb.array() - x - p.lbThreshold.array();
+    auto upScore = x - p.ub.array() - p.ubThreshold.array();
+    score_.segment(mCap_, p.n) = lowScore.max(upScore) + mask_.segment(mCap_, p.n).array();
+    Eigen::Index j = 0;
+    const double v = score_.segment(mCap_, p.n).maxCoeff(&j);
+    if (v > best) {
+      best = v;
+      id = neCap_ + mCap_ + static_cast<int>(j);
+      sign = p.lb(j) - x_(j) - p.lbThreshold(j) >= x_(j) - p.ub(j) - p.ubThreshold(j) ? +1 : -1;
     }
   }
   return id >= 0;
@@ -327,10 +331,9 @@ CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& lim
       } else {
         z_.setZero();
       }
-      for (int i = q_ - 1; i >= 0; --i) {
-        double s = d_(i);
-        for (int k = i + 1; k < q_; ++k) s -= R_(i, k) * r_(k);
-        r_(i) = s / R_(i, i);
+      if (q_ > 0) {
+        r_.head(q_) = d_.head(q_);
+        R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>().solveInPlace(r_.head(q_));
       }
       // Dual (partial) step: the first active inequality whose multiplier would reach zero;
       // ties keep the lowest position.

@@ -91,6 +91,8 @@ class GoldfarbIdnani {
   Eigen::MatrixXd J0_, J_, R_;
   Eigen::VectorXd x_, d_, z_, r_, u_, work_, work2_, cx_;
   Eigen::VectorXi activeId_, activeSign_, status_;
+  Eigen::VectorXd mask_;   // 0 for an inactive row/bound, -inf for an active one (status_ layout)
+  Eigen::VectorXd score_;  // violation scores of the last scan (status_ layout)
   int q_ = 0;    // active constraints
   int qEq_ = 0;  // of which equalities (always the first qEq_)
 };

@@ -143,11 +143,12 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   requireOptionalSize(upper, C.rows(), "upper");
   requireOptionalSize(lb, n_, "lb");
   requireOptionalSize(ub, n_, "ub");
-  detail::requireFinite(H, "H");
-  detail::requireFinite(g, "g");
-  detail::requireFinite(A, "A");
-  detail::requireFinite(b, "b");
-  detail::requireFinite(C, "C");
+  // allFinite() is vectorised; the element-wise check only runs to name the bad entry.
+  if (!H.allFinite()) detail::requireFinite(H, "H");
+  if (!g.allFinite()) detail::requireFinite(g, "g");
+  if (!A.allFinite()) detail::requireFinite(A, "A");
+  if (!b.allFinite()) detail::requireFinite(b, "b");
+  if (!C.allFinite()) detail::requireFinite(C, "C");
   if (lower.size() || upper.size()) {
     // Compare side by side with missing sides as infinities.
     requireNoNaN(lower, "lower");
@@ -170,7 +171,8 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
       if (ub(j) == -kInf) fail("ub[" + show(j) + "] must be above -inf");
   }
   const double hScale = std::max(1.0, H.cwiseAbs().maxCoeff());
-  for (int j = 0; j < n_; ++j)
+  if ((H - H.transpose()).cwiseAbs().maxCoeff() > settings_.symmetry_tolerance * hScale)
+    for (int j = 0; j < n_; ++j)
     for (int i = j + 1; i < n_; ++i)
       if (std::abs(H(i, j) - H(j, i)) > settings_.symmetry_tolerance * hScale)
         fail("H must be symmetric: H(" + show(i) + ", " + show(j) + ") = " + show(H(i, j)) + " but H(" + show(j) +
@@ -182,7 +184,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   const int ne = static_cast<int>(A.rows()), m = static_cast<int>(C.rows());
   p.ne = ne;
   p.m = m;
-  p.H = 0.5 * (H + H.transpose());
+  p.H = H;  // symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle
   p.g = g;
   if (ne > 0) {
     p.At.leftCols(ne) = A.transpose();
@@ -195,7 +197,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   }
   if (lb.size()) p.lb = lb; else p.lb.setConstant(-kInf);
   if (ub.size()) p.ub = ub; else p.ub.setConstant(kInf);
-  p.computeRowNorms();
+  p.prepare(settings_.feasibility_tolerance);
 
   qp_detail::CoreLimits limits;
   limits.feasibilityTolerance = settings_.feasibility_tolerance;
@@ -238,7 +240,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
     e.ub.head(n_) = p.ub;
     e.lb.tail(nIneq_).setZero();
     e.ub.tail(nIneq_).setConstant(kInf);
-    e.computeRowNorms();
+    e.prepare(settings_.feasibility_tolerance);
     const QPStatus a = w.elastic.run(settings_, limits, false, nullptr, iterations);
     if (a == QPStatus::Optimal) {
       // Phase B: the best objective among the least-violation points, by widening each row of C
@@ -254,6 +256,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
         if (p.lower(i) > -kInf) p.lower(i) -= slack + settings_.feasibility_tolerance * std::abs(p.lower(i));
         if (p.upper(i) < kInf) p.upper(i) += slack + settings_.feasibility_tolerance * std::abs(p.upper(i));
       }
+      p.prepare(settings_.feasibility_tolerance);
       const QPStatus bStatus = w.main.run(settings_, limits, false, nullptr, iterations);
       p.lower.head(m) = w.originalLower.head(m);
       p.upper.head(m) = w.originalUpper.head(m);

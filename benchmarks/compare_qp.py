@@ -1,0 +1,146 @@
+"""dynbal.QPSolver against daqp, quadprog and proxsuite on the same QPs, in the same run.
+
+Problems have the whole-body controller's size (33-60 variables, 6-40 equalities, 40-300
+two-sided inequalities, box bounds) and are built like benchmarks/bench_qp.cpp's: strictly
+convex, feasible around a random point with about a third of the rows active. Each solver gets
+the same data; each problem is solved `--repeat` times and the per-solve median is reported.
+
+Two timings per solver:
+  * wall: the Python call (includes argument conversion; for dynbal that is a numpy -> Eigen
+    copy of every matrix and a result copy, ~10-30 us);
+  * core: the solver's own C/C++ time where it reports one (dynbal: QPResult.solve_time,
+    daqp: info["solve_time"] + setup, proxsuite: info.setup_time + solve_time). quadprog reports
+    none, so its wall time is used (its Cython wrapper is thin, but it also copies its inputs).
+The fair comparison is dynbal core vs the peers' core. "warm" re-solves a slightly changed
+problem (g and bounds nudged by 1e-3) from the previous active set.
+
+Usage: PYTHONPATH=<build>/python python benchmarks/compare_qp.py [--repeat 200]
+"""
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+import dynbal
+
+SIZES = [(33, 6, 40), (45, 20, 150), (60, 40, 300), (60, 18, 200)]
+
+
+def make_problem(n, ne, m, seed):
+    rng = np.random.default_rng(seed)
+    F = rng.normal(size=(n, n))
+    H = F @ F.T / n + 0.1 * np.eye(n)
+    g = 5.0 * rng.normal(size=n)
+    x0 = rng.normal(size=n)
+    A = rng.normal(size=(ne, n))
+    b = A @ x0
+    C = rng.normal(size=(m, n))
+    cx = C @ x0
+    lower = cx - rng.uniform(0.05, 1.0, size=m)
+    upper = cx + rng.uniform(0.05, 1.0, size=m)
+    return dict(H=H, g=g, A=A, b=b, C=C, lower=lower, upper=upper, lb=x0 - 2, ub=x0 + 2)
+
+
+def nudge(p, rng):
+    q = dict(p)
+    q["g"] = p["g"] + 1e-3 * rng.normal(size=p["g"].size)
+    shift = 1e-3 * rng.normal(size=p["lower"].size)
+    q["lower"], q["upper"] = p["lower"] + shift, p["upper"] + shift
+    return q
+
+
+def timed(fn, repeat):
+    wall, core = [], []
+    out = None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out, c = fn()
+        wall.append(time.perf_counter() - t0)
+        core.append(c if c is not None else wall[-1])
+    return statistics.median(wall), statistics.median(core), out
+
+
+def run_dynbal(p, solver, warm=False):
+    r = solver.solve(p["H"], p["g"], A=p["A"], b=p["b"], C=p["C"], lower=p["lower"], upper=p["upper"],
+                     lb=p["lb"], ub=p["ub"], warm_start=warm)
+    assert r.status == "optimal", r.status
+    return r.objective, r.solve_time
+
+
+def run_daqp(p, daqp):
+    n = p["g"].size
+    A = np.ascontiguousarray(np.vstack([p["A"], p["C"]]))
+    bu = np.concatenate([p["ub"], p["b"], p["upper"]])
+    bl = np.concatenate([p["lb"], p["b"], p["lower"]])
+    sense = np.concatenate([np.zeros(n), np.full(p["b"].size, 5), np.zeros(p["lower"].size)]).astype(np.int32)
+    x, f, flag, info = daqp.solve(p["H"], p["g"], A, bu, bl, sense)
+    assert flag == 1, flag
+    return 0.5 * x @ p["H"] @ x + p["g"] @ x, info["solve_time"] + info["setup_time"]
+
+
+def quadprog_data(p):
+    n = p["g"].size
+    I = np.eye(n)
+    G = np.vstack([p["A"], p["C"], -p["C"], I, -I]).T
+    h = np.concatenate([p["b"], p["lower"], -p["upper"], p["lb"], -p["ub"]])
+    return np.ascontiguousarray(G), h
+
+
+def run_quadprog(p, quadprog, G, h):
+    x, f, *_ = quadprog.solve_qp(p["H"], -p["g"], G, h, p["b"].size)
+    return 0.5 * x @ p["H"] @ x + p["g"] @ x, None
+
+
+def run_proxsuite(p, proxsuite):
+    n, ne, m = p["g"].size, p["b"].size, p["lower"].size
+    qp = proxsuite.proxqp.dense.QP(n, ne, m, True)
+    qp.settings.eps_abs = 1e-9
+    qp.settings.verbose = False
+    qp.settings.compute_timings = True
+    qp.init(p["H"], p["g"], p["A"], p["b"], p["C"], p["lower"], p["upper"], p["lb"], p["ub"])
+    qp.solve()
+    x = qp.results.x
+    return 0.5 * x @ p["H"] @ x + p["g"] @ x, (qp.results.info.setup_time + qp.results.info.solve_time) * 1e-6
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=200)
+    args = ap.parse_args()
+    import daqp
+    import proxsuite
+    import quadprog
+
+    print(f"{'size (n, n_eq, n_ineq)':24} {'solver':18} {'wall us':>9} {'core us':>9} {'core ratio':>10}  objective")
+    for n, ne, m in SIZES:
+        p = make_problem(n, ne, m, seed=n + ne + m)
+        solver = dynbal.QPSolver(n, ne, m)
+        rows = {}
+        rows["dynbal cold"] = timed(lambda: run_dynbal(p, solver), args.repeat)
+        rng = np.random.default_rng(0)
+        seq = [p]
+        for _ in range(63):
+            seq.append(nudge(seq[-1], rng))
+        k = [0]
+
+        def warm_tick():
+            k[0] = (k[0] + 1) % len(seq)
+            return run_dynbal(seq[k[0]], solver, warm=True)
+
+        run_dynbal(seq[0], solver)
+        w = timed(warm_tick, args.repeat)
+        rows["dynbal warm"] = (w[0], w[1], None)
+        rows["daqp"] = timed(lambda: run_daqp(p, daqp), args.repeat)
+        G, h = quadprog_data(p)
+        rows["quadprog"] = timed(lambda: run_quadprog(p, quadprog, G, h), args.repeat)
+        rows["proxsuite"] = timed(lambda: run_proxsuite(p, proxsuite), max(20, args.repeat // 10))
+        ref = rows["dynbal cold"][1]
+        for name, (wall, core, obj) in rows.items():
+            objs = "" if obj is None else f"{obj:.9g}"
+            print(f"{str((n, ne, m)):24} {name:18} {wall * 1e6:9.1f} {core * 1e6:9.1f} {core / ref:10.2f}  {objs}")
+        print()
+
+
+if __name__ == "__main__":
+    main()
