@@ -1,5 +1,117 @@
+// dynbal.check_motion, can_break, com_offset and MotionChecker: paper section 3 (eq. 19-21).
 #include "bindings.hpp"
 
+#include <dbm/feasibility.hpp>
+
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+namespace py = pybind11;
+
 namespace dynbal_bindings {
-void bindFeasibility(pybind11::module_& /*m*/) {}
+
+namespace {
+using Vec3 = Eigen::Vector3d;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+dbm::MotionDemand demandFrom(double mass, const Vec3& com, const Vec3& acc, const Vec3& ldot, const Vec3& gravity) {
+  dbm::MotionDemand d;
+  d.mass = mass;
+  d.com = com;
+  d.comAcceleration = acc;
+  d.angularMomentumRate = ldot;
+  d.gravity = gravity;
+  return d;
+}
+
+// bound=None: free; a number: the same box on every axis; three numbers: one per axis.
+Vec3 boxFrom(const py::object& bound) {
+  if (bound.is_none()) return Vec3::Constant(kInf);
+  if (py::isinstance<py::float_>(bound) || py::isinstance<py::int_>(bound)) return Vec3::Constant(bound.cast<double>());
+  return bound.cast<Vec3>();
+}
+
+#define DYNBAL_DEMAND_ARGS                                                                           \
+  py::kw_only(), py::arg("mass"), py::arg("com"), py::arg("com_acc") = Vec3::Zero(),               \
+      py::arg("angmom_rate") = Vec3::Zero()
+}  // namespace
+
+void bindFeasibility(py::module_& m) {
+  py::class_<dbm::MotionCheck>(m, "MotionCheck", "Outcome of the margin LP (eq. 19 with a margin).")
+      .def_readonly("feasible", &dbm::MotionCheck::feasible, "a valid F_ext exists (margin >= -tolerance)")
+      .def_readonly("margin", &dbm::MotionCheck::margin,
+                    "largest t with Zbar F_ext >= t (unit rows), capped at max(1, |m (a - g)|); -inf when the "
+                    "equalities cannot hold")
+      .def_readonly("wrenches", &dbm::MotionCheck::wrenches, "F_ext achieving the margin, in the stance's add() order")
+      .def_property_readonly("status", [](const dbm::MotionCheck& c) { return std::string(dbm::toString(c.status)); })
+      .def("__repr__", [](const dbm::MotionCheck& c) {
+        return std::string("MotionCheck(feasible=") + (c.feasible ? "True" : "False") +
+               ", margin=" + std::to_string(c.margin) + ")";
+      });
+
+  py::class_<dbm::ComOffset>(m, "ComOffset", "Outcome of eq. 21 with the smallest CoM shift.")
+      .def_readonly("feasible", &dbm::ComOffset::feasible, "some shift (within the bound) makes the motion feasible")
+      .def_readonly("delta", &dbm::ComOffset::delta, "the smallest shift r_D - r_C (zeros when infeasible)")
+      .def_readonly("wrenches", &dbm::ComOffset::wrenches, "F_ext for the shifted CoM")
+      .def_property_readonly("status", [](const dbm::ComOffset& c) { return std::string(dbm::toString(c.status)); })
+      .def("__repr__", [](const dbm::ComOffset& c) {
+        return std::string("ComOffset(feasible=") + (c.feasible ? "True" : "False") + ")";
+      });
+
+  py::class_<dbm::MotionChecker>(m, "MotionChecker",
+                                 "Feasibility programs on one stance with preallocated LP/QP workspaces\n"
+                                 "(no heap allocation per call in C++; consecutive calls warm-start).")
+      .def(py::init<const dbm::Stance&, double>(), py::arg("stance"), py::arg("tolerance") = 1e-9)
+      .def(
+          "check",
+          [](dbm::MotionChecker& c, double mass, const Vec3& com, const Vec3& acc, const Vec3& ldot, const Vec3& g) {
+            return c.check(demandFrom(mass, com, acc, ldot, g));
+          },
+          DYNBAL_DEMAND_ARGS, py::arg("gravity") = Vec3(0, 0, -9.81))
+      .def(
+          "can_break",
+          [](dbm::MotionChecker& c, const std::string& name, double mass, const Vec3& com, const Vec3& acc,
+             const Vec3& ldot, const Vec3& g) { return c.canBreak(name, demandFrom(mass, com, acc, ldot, g)); },
+          py::arg("name"), DYNBAL_DEMAND_ARGS, py::arg("gravity") = Vec3(0, 0, -9.81))
+      .def(
+          "check_without",
+          [](dbm::MotionChecker& c, const std::string& name, double mass, const Vec3& com, const Vec3& acc,
+             const Vec3& ldot, const Vec3& g) {
+            return c.checkWithout(c.stance().indexOf(name), demandFrom(mass, com, acc, ldot, g));
+          },
+          py::arg("name"), DYNBAL_DEMAND_ARGS, py::arg("gravity") = Vec3(0, 0, -9.81))
+      .def(
+          "com_offset",
+          [](dbm::MotionChecker& c, double mass, const Vec3& com, const Vec3& acc, const Vec3& ldot,
+             const py::object& bound, const Vec3& g) {
+            return c.comOffset(demandFrom(mass, com, acc, ldot, g), boxFrom(bound));
+          },
+          DYNBAL_DEMAND_ARGS, py::arg("bound") = py::none(), py::arg("gravity") = Vec3(0, 0, -9.81));
+
+  m.def(
+      "check_motion",
+      [](const dbm::Stance& s, double mass, const Vec3& com, const Vec3& acc, const Vec3& ldot, const Vec3& g) {
+        return dbm::checkMotion(s, demandFrom(mass, com, acc, ldot, g));
+      },
+      py::arg("stance"), DYNBAL_DEMAND_ARGS, py::arg("gravity") = Vec3(0, 0, -9.81),
+      "Is the CoM motion feasible on the stance (LP 19)? Returns feasible, margin and one F_ext.");
+  m.def(
+      "can_break",
+      [](const dbm::Stance& s, const std::string& name, double mass, const Vec3& com, const Vec3& acc,
+         const Vec3& ldot, const Vec3& g) { return dbm::canBreak(s, name, demandFrom(mass, com, acc, ldot, g)); },
+      py::arg("stance"), py::arg("name"), DYNBAL_DEMAND_ARGS, py::arg("gravity") = Vec3(0, 0, -9.81),
+      "Does the motion stay feasible without the named contact?");
+  m.def(
+      "com_offset",
+      [](const dbm::Stance& s, double mass, const Vec3& com, const Vec3& acc, const Vec3& ldot,
+         const py::object& bound, const Vec3& g) {
+        return dbm::comOffset(s, demandFrom(mass, com, acc, ldot, g), boxFrom(bound));
+      },
+      py::arg("stance"), DYNBAL_DEMAND_ARGS, py::arg("bound") = py::none(), py::arg("gravity") = Vec3(0, 0, -9.81),
+      "The smallest CoM shift making the motion feasible (eq. 21); bound: None, a number or 3 numbers\n"
+      "(|delta_i| <= bound_i).");
+}
+
 }  // namespace dynbal_bindings

@@ -88,6 +88,8 @@ void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) 
       fail("active set entries must be -1, 0 or 1, got " + show(activeSet(i)) + " at " + show(i));
   work_->main.warm = activeSet;
   work_->haveWarm = true;
+  work_->haveInitialPoint = false;
+  work_->haveLastX = false;  // an explicit active set comes without a matching point
 }
 
 void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::MatrixXd>& C,
@@ -209,7 +211,8 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
                                std::chrono::duration<double>(settings_.time_limit));
 
   const bool warm = start == QPStart::Warm && w.haveWarm;
-  const Eigen::VectorXd* centre0 = warm && w.haveInitialPoint ? &w.initialPoint : nullptr;
+  const Eigen::VectorXd* centre0 = nullptr;
+  if (warm) centre0 = w.haveInitialPoint ? &w.initialPoint : (w.haveLastX ? &w.lastX : nullptr);
   int iterations = 0;
   QPStatus status = w.main.run(settings_, limits, warm, centre0, iterations);
   const qp_detail::GoldfarbIdnani* answer = &w.main.core;
@@ -284,6 +287,10 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
     w.main.warm = st;
     w.haveWarm = true;
     w.haveInitialPoint = false;
+  }
+  if (status == QPStatus::Optimal) {
+    w.lastX = r.x;
+    w.haveLastX = true;
   }
   double violation = 0;
   for (int k = 0; k < ne; ++k) violation = std::max(violation, std::abs(A.row(k).dot(r.x) - b(k)) / p.eqNorm(k));

@@ -14,6 +14,7 @@ Workspace::Workspace(int n, int neCap, int mCap, bool leastViolation) {
   originalUpper.setZero(mCap);
   Hx.setZero(n);
   initialPoint.setZero(n);
+  lastX.setZero(n);
 }
 
 }  // namespace dbm::qp_detail

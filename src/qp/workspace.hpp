@@ -37,6 +37,9 @@ class Workspace {
   Eigen::VectorXd originalLower, originalUpper, Hx;
   Eigen::VectorXd initialPoint;
   bool haveInitialPoint = false;
+  // The last optimal x: the first proximal centre of a warm start (consecutive problems are close).
+  Eigen::VectorXd lastX;
+  bool haveLastX = false;
   bool haveWarm = false;
 };
 
