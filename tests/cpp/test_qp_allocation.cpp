@@ -8,6 +8,7 @@
 #include <dbm/qp/solver.hpp>
 
 #include "alloc_counter.hpp"
+#include "test_qp_heap_counter.hpp"
 #include "test_qp_problem.hpp"
 
 #include <atomic>
@@ -15,7 +16,6 @@
 #include <random>
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define DBM_QP_COUNT_MALLOC 1
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* __libc_calloc(std::size_t, std::size_t);
 extern "C" void* __libc_realloc(void*, std::size_t);
@@ -38,39 +38,23 @@ extern "C" void* realloc(void* p, std::size_t size) {
   noteMalloc();
   return __libc_realloc(p, size);
 }
+namespace dbm::test {
+bool mallocCounted() { return true; }
+std::size_t mallocCount() { return g_mallocCount.load(); }
+void armMallocCounter(bool armed) { g_mallocArmed.store(armed); }
+}  // namespace dbm::test
+#else
+namespace dbm::test {
+bool mallocCounted() { return false; }
+std::size_t mallocCount() { return 0; }
+void armMallocCounter(bool) {}
+}  // namespace dbm::test
 #endif
 
 using dbm::test::kInf;
 using dbm::test::QPData;
 
 namespace {
-
-// Counts operator new (the shared counter) and malloc (this file's) during its lifetime.
-class HeapScope {
- public:
-  HeapScope() {
-#ifdef DBM_QP_COUNT_MALLOC
-    start_ = g_mallocCount.load();
-    g_mallocArmed = true;
-#endif
-  }
-  ~HeapScope() { stop(); }
-  void stop() {
-#ifdef DBM_QP_COUNT_MALLOC
-    g_mallocArmed = false;
-#endif
-  }
-  std::size_t mallocs() const {
-#ifdef DBM_QP_COUNT_MALLOC
-    return g_mallocCount.load() - start_;
-#else
-    return 0;
-#endif
-  }
-
- private:
-  std::size_t start_ = 0;
-};
 
 QPData controllerSizedProblem(std::mt19937& rng, int n, int ne, int m, int rankH, bool infeasible) {
   std::normal_distribution<double> normal;
@@ -124,7 +108,7 @@ TEST_CASE("QPSolver::solve allocates no heap memory", "[qp][alloc]") {
       dbm::QPStatus cold, warm;
       {
         dbm::test::AllocationScope scope;
-        HeapScope heap;
+        dbm::test::HeapScope heap;
         cold = solver.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub).status;
         warm = solver.solve(q.H, q.g, q.A, q.b, q.C, q.lower, q.upper, q.lb, q.ub, dbm::QPStart::Warm).status;
         heap.stop();
@@ -144,7 +128,7 @@ TEST_CASE("the allocation counters see Eigen's and the solver's allocations", "[
   std::size_t news = 0, mallocs = 0;
   {
     dbm::test::AllocationScope scope;
-    HeapScope heap;
+    dbm::test::HeapScope heap;
     dbm::QPSolver solver(10, 2, 20);
     Eigen::MatrixXd m(50, 50);
     m.setZero();
@@ -153,7 +137,5 @@ TEST_CASE("the allocation counters see Eigen's and the solver's allocations", "[
     mallocs = heap.mallocs();
   }
   CHECK(news > 0);
-#ifdef DBM_QP_COUNT_MALLOC
-  CHECK(mallocs > 0);
-#endif
+  if (dbm::test::mallocCounted()) CHECK(mallocs > 0);
 }
