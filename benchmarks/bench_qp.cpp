@@ -46,8 +46,10 @@ Problem makeProblem(int n, int ne, int m, unsigned seed) {
   return p;
 }
 
-// A sequence of ticks: each problem is the previous one with g and the bounds nudged.
-std::vector<Problem> makeSequence(int n, int ne, int m, int length) {
+// A sequence of ticks: each problem is the previous one with g and the bounds nudged (and, with
+// newMatrices, also every entry of H, A and C, which makes each warm start re-add its active set
+// instead of keeping the previous factorisation).
+std::vector<Problem> makeSequence(int n, int ne, int m, int length, bool newMatrices = false) {
   std::vector<Problem> seq{makeProblem(n, ne, m, 1234u + n + ne + m)};
   std::mt19937 rng(99);
   std::normal_distribution<double> normal(0.0, 1e-3);
@@ -59,15 +61,23 @@ std::vector<Problem> makeSequence(int n, int ne, int m, int length) {
       p.lower(i) += shift;
       p.upper(i) += shift;
     }
+    if (newMatrices) {
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < m; ++i) p.C(i, j) += normal(rng);
+        for (int i = 0; i < ne; ++i) p.A(i, j) += normal(rng);
+        for (int i = 0; i <= j; ++i) p.H(i, j) = p.H(j, i) = p.H(j, i) + 0.1 * normal(rng);
+      }
+      p.H.diagonal().array() += 1e-4;  // stays definite
+    }
     seq.push_back(p);
   }
   return seq;
 }
 
-void solveSequence(benchmark::State& state, bool warm) {
+void solveSequence(benchmark::State& state, bool warm, bool newMatrices = false) {
   const int n = static_cast<int>(state.range(0)), ne = static_cast<int>(state.range(1)),
             m = static_cast<int>(state.range(2));
-  const std::vector<Problem> seq = makeSequence(n, ne, m, 64);
+  const std::vector<Problem> seq = makeSequence(n, ne, m, 64, newMatrices);
   dbm::QPSolver solver(n, ne, m);
   const Problem& first = seq.front();
   solver.solve(first.H, first.g, first.A, first.b, first.C, first.lower, first.upper, first.lb, first.ub);
@@ -88,6 +98,8 @@ void solveSequence(benchmark::State& state, bool warm) {
 
 void BM_QPCold(benchmark::State& state) { solveSequence(state, false); }
 void BM_QPWarm(benchmark::State& state) { solveSequence(state, true); }
+void BM_QPWarmNewMatrices(benchmark::State& state) { solveSequence(state, true, true); }
+void BM_QPColdNewMatrices(benchmark::State& state) { solveSequence(state, false, true); }
 
 void controllerSizes(benchmark::internal::Benchmark* b) {
   b->Args({33, 6, 40})->Args({45, 20, 150})->Args({60, 40, 300})->Args({60, 18, 200});
@@ -100,5 +112,7 @@ void controllerSizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_QPCold)->Apply(controllerSizes);
 BENCHMARK(BM_QPWarm)->Apply(controllerSizes);
+BENCHMARK(BM_QPColdNewMatrices)->Apply(controllerSizes);
+BENCHMARK(BM_QPWarmNewMatrices)->Apply(controllerSizes);
 
 BENCHMARK_MAIN();

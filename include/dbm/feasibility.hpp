@@ -67,6 +67,12 @@ class MotionChecker {
                              const Eigen::Vector3d& box = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()));
 
   const Stance& stance() const { return stance_; }
+  /// Makes the next calls start cold (from the equalities alone) instead of from the previous
+  /// active set, e.g. to time cold solves or after a jump in the demand.
+  void resetWarmStart() {
+    lastBroken_ = -2;
+    offsetWarm_ = false;
+  }
 
  private:
   const MotionCheck& runMargin(const MotionDemand& demand, int broken);

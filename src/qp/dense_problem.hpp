@@ -53,11 +53,14 @@ struct DenseProblem {
 
   /// Recomputes the row norms, C from Ct and the scan thresholds for the rows in use; call
   /// after every change of the data.
-  void prepare(double tolerance) {
-    computeRowNorms();
-    if (m > 0) C.topRows(m) = Ct.leftCols(m).transpose();
+  /// rowsChanged = false skips the parts that depend on A and C only.
+  void prepare(double tolerance, bool rowsChanged = true) {
+    if (rowsChanged) {
+      computeRowNorms();
+      if (m > 0) C.topRows(m) = Ct.leftCols(m).transpose();
+    }
     for (int i = 0; i < m; ++i) {
-      inverseRowNorm(i) = 1.0 / rowNorm(i);
+      if (rowsChanged) inverseRowNorm(i) = 1.0 / rowNorm(i);
       lowerThreshold(i) = tolerance * (rowNorm(i) + std::abs(lower(i)));  // inf for a missing side
       upperThreshold(i) = tolerance * (rowNorm(i) + std::abs(upper(i)));
     }

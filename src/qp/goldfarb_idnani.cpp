@@ -36,6 +36,7 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   activeId_.setZero(n);
   activeSign_.setZero(n);
   status_.setZero(mCap + n);
+  warmCopy_.setZero(mCap + n);
   mask_.setZero(mCap + n);
   score_.setZero(mCap + n);
 }
@@ -272,7 +273,17 @@ CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen:
                                              const CoreLimits& limits, int& iterations) {
   feasibilityTolerance_ = limits.feasibilityTolerance;
   dependencyTolerance_ = limits.dependencyTolerance;
+  for (int k = qEq_; k < q_; ++k)
+    if (!std::isfinite(rhs(p, activeId_(k), activeSign_(k)))) {
+      warmCopy_ = status_;
+      return solve(p, g, &warmCopy_, limits, iterations);
+    }
   recomputeIterate(p, g);
+  // Equalities skipped as dependent must still hold with the new b.
+  for (int k = 0; k < p.ne; ++k) {
+    const double residual = std::abs(p.At.col(k).dot(x_) - p.b(k)) / p.eqNorm(k);
+    if (residual > feasibilityTolerance_ * (1.0 + std::abs(p.b(k)) / p.eqNorm(k))) return CoreStatus::Infeasible;
+  }
   dropNegativeMultipliers(p, g, iterations);
   return mainLoop(p, limits, iterations);
 }

@@ -36,14 +36,23 @@ class GoldfarbIdnani {
   /// definite; sets smallestPivotRatio to min(L_ii^2) / max(H_ii + reg). Skips the work when H
   /// and reg equal those of the previous call.
   bool factorize(const Eigen::MatrixXd& H, double reg, double& smallestPivotRatio);
+  /// True when H equals the matrix of the last factorize() call; sets reg to that call's
+  /// regularisation (0 for a definite H).
+  bool holdsFactorOf(const Eigen::MatrixXd& H, double& reg) const {
+    if (!cacheValid_ || !cachedOk_ || !(H == cachedH_)) return false;
+    reg = cachedReg_;
+    return true;
+  }
 
   /// Minimises 1/2 x'(H + reg I)x + g'x over the constraints of p. Starts from the equalities
   /// alone (warm == nullptr) or from the equalities plus the inequalities marked in warm
   /// (encoding of QPResult::active_set, size mCap + n).
   CoreStatus solve(const DenseProblem& p, const Eigen::VectorXd& g, const Eigen::VectorXi* warm,
                    const CoreLimits& limits, int& iterations);
-  /// Solves again with a new linear term g, keeping the active set and its factorisation (the
-  /// proximal iterations change only g).
+  /// Solves again keeping the active set and its factorisation: valid when only g, b and the
+  /// bounds changed since the last solve (the proximal iterations change only g; a hot start
+  /// also changes b and the bounds). Falls back to a warm solve() when an active side has become
+  /// infinite.
   CoreStatus resolveLinearTerm(const DenseProblem& p, const Eigen::VectorXd& g, const CoreLimits& limits,
                                int& iterations);
 
@@ -91,6 +100,7 @@ class GoldfarbIdnani {
   Eigen::MatrixXd J0_, J_, R_;
   Eigen::VectorXd x_, d_, z_, r_, u_, work_, work2_, cx_;
   Eigen::VectorXi activeId_, activeSign_, status_;
+  Eigen::VectorXi warmCopy_;  // status_ copied as a warm start for solve()
   Eigen::VectorXd mask_;   // 0 for an inactive row/bound, -inf for an active one (status_ layout)
   Eigen::VectorXd score_;  // violation scores of the last scan (status_ layout)
   int q_ = 0;    // active constraints

@@ -62,12 +62,19 @@ bool Phase::isUnboundedRay(const Eigen::VectorXd& d, double hScale) const {
 }
 
 QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool useWarm,
-                    const Eigen::VectorXd* centre0, int& iterations) {
+                    const Eigen::VectorXd* centre0, int& iterations, bool hot) {
   const double hScale = std::max(1.0, problem.H.cwiseAbs().maxCoeff());
   double pivotRatio = 0;
-  const bool definite = problem.n == 0 ||
-                        (core.factorize(problem.H, 0.0, pivotRatio) && pivotRatio >= settings.definiteness_tolerance);
-  if (definite) return fromCore(core.solve(problem, problem.g, useWarm ? &warm : nullptr, limits, iterations));
+  // The same H as last time keeps its factor, and the verdict definite / semi-definite with it.
+  double cachedReg = 0;
+  const bool cached = core.holdsFactorOf(problem.H, cachedReg);
+  const bool definite =
+      cached ? cachedReg == 0.0
+             : (core.factorize(problem.H, 0.0, pivotRatio) && pivotRatio >= settings.definiteness_tolerance);
+  if (definite) {
+    if (hot && cached) return fromCore(core.resolveLinearTerm(problem, problem.g, limits, iterations));
+    return fromCore(core.solve(problem, problem.g, useWarm ? &warm : nullptr, limits, iterations));
+  }
 
   // The proximal weight follows the data's scale (largest |H_ij| or |g_i|), so that the first
   // proximal step |g| / rho is about 1 / proximal_weight whatever the units.
@@ -77,6 +84,7 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   // Proximal steps shrink by rho / (rho + mu) per iteration along a direction of curvature mu;
   // when they stall (mu << rho), rho is cut tenfold, down to this floor, and H + rho I refactorised.
   const double rhoFloor = rho * 1e-4;
+  const bool keepsFactor = hot && cached && cachedReg == rho;
   if (!core.factorize(problem.H, rho, pivotRatio))
     detail::fail("H must be positive semi-definite: H + " + detail::show(rho) +
                  " I (the proximal weight) has no Cholesky factor, so H has an eigenvalue below -" + detail::show(rho));
@@ -90,7 +98,9 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   for (int k = 0; k < settings.max_proximal_iterations; ++k) {
     gProx = problem.g - rho * centre;
     CoreStatus s;
-    if (k == 0) {
+    if (k == 0 && keepsFactor) {
+      s = core.resolveLinearTerm(problem, gProx, limits, iterations);
+    } else if (k == 0) {
       s = core.solve(problem, gProx, useWarm ? &warm : nullptr, limits, iterations);
     } else if (refactorised) {
       warm = core.activeStatus();

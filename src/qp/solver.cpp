@@ -37,6 +37,11 @@ void requireInterval(const Eigen::Ref<const Eigen::VectorXd>& lo, const Eigen::R
   }
 }
 
+template <class Derived>
+bool sumIsFinite(const Eigen::MatrixBase<Derived>& m) {
+  return m.size() == 0 || std::isfinite(m.sum());
+}
+
 void requireOptionalSize(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index size, const char* name) {
   if (v.size() != 0 && v.size() != size)
     fail(std::string(name) + " must have " + show(size) + " entries (or none), got " + show(v.size()));
@@ -90,6 +95,7 @@ void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) 
   work_->haveWarm = true;
   work_->haveInitialPoint = false;
   work_->haveLastX = false;  // an explicit active set comes without a matching point
+  work_->coreHoldsProblem = false;
 }
 
 void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::MatrixXd>& C,
@@ -122,6 +128,7 @@ void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const
   }
   work_->initialPoint = x;
   work_->haveInitialPoint = true;
+  work_->coreHoldsProblem = false;
   work_->haveWarm = true;
 }
 
@@ -145,12 +152,13 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   requireOptionalSize(upper, C.rows(), "upper");
   requireOptionalSize(lb, n_, "lb");
   requireOptionalSize(ub, n_, "ub");
-  // allFinite() is vectorised; the element-wise check only runs to name the bad entry.
-  if (!H.allFinite()) detail::requireFinite(H, "H");
-  if (!g.allFinite()) detail::requireFinite(g, "g");
-  if (!A.allFinite()) detail::requireFinite(A, "A");
-  if (!b.allFinite()) detail::requireFinite(b, "b");
-  if (!C.allFinite()) detail::requireFinite(C, "C");
+  // A NaN or infinite entry makes the (vectorised) sum non-finite; the element-wise check then
+  // names it (it also runs, and passes, in the rare case of a sum that overflows).
+  if (!sumIsFinite(H)) detail::requireFinite(H, "H");
+  if (!sumIsFinite(g)) detail::requireFinite(g, "g");
+  if (!sumIsFinite(A)) detail::requireFinite(A, "A");
+  if (!sumIsFinite(b)) detail::requireFinite(b, "b");
+  if (!sumIsFinite(C)) detail::requireFinite(C, "C");
   if (lower.size() || upper.size()) {
     // Compare side by side with missing sides as infinities.
     requireNoNaN(lower, "lower");
@@ -184,22 +192,28 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   qp_detail::Workspace& w = *work_;
   qp_detail::DenseProblem& p = w.main.problem;
   const int ne = static_cast<int>(A.rows()), m = static_cast<int>(C.rows());
+  // A warm start on the same H, A and C as the previous solve is hot: the core keeps the
+  // factorisation of the previous active set instead of rebuilding it.
+  const bool warm = start == QPStart::Warm && w.haveWarm;
+  const bool sameMatrices = p.ne == ne && p.m == m && p.H == H && (ne == 0 || p.At.leftCols(ne) == A.transpose()) &&
+                            (m == 0 || p.C.topRows(m) == C);
+  const bool hot = warm && w.coreHoldsProblem && sameMatrices;
   p.ne = ne;
   p.m = m;
-  p.H = H;  // symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle
-  p.g = g;
-  if (ne > 0) {
-    p.At.leftCols(ne) = A.transpose();
-    p.b.head(ne) = b;
+  if (!sameMatrices) {
+    p.H = H;  // symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle
+    if (ne > 0) p.At.leftCols(ne) = A.transpose();
+    if (m > 0) p.Ct.leftCols(m) = C.transpose();
   }
+  p.g = g;
+  if (ne > 0) p.b.head(ne) = b;
   if (m > 0) {
-    p.Ct.leftCols(m) = C.transpose();
     if (lower.size()) p.lower.head(m) = lower; else p.lower.head(m).setConstant(-kInf);
     if (upper.size()) p.upper.head(m) = upper; else p.upper.head(m).setConstant(kInf);
   }
   if (lb.size()) p.lb = lb; else p.lb.setConstant(-kInf);
   if (ub.size()) p.ub = ub; else p.ub.setConstant(kInf);
-  p.prepare(settings_.feasibility_tolerance);
+  p.prepare(settings_.feasibility_tolerance, !sameMatrices);
 
   qp_detail::CoreLimits limits;
   limits.feasibilityTolerance = settings_.feasibility_tolerance;
@@ -210,11 +224,12 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
     limits.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(settings_.time_limit));
 
-  const bool warm = start == QPStart::Warm && w.haveWarm;
   const Eigen::VectorXd* centre0 = nullptr;
   if (warm) centre0 = w.haveInitialPoint ? &w.initialPoint : (w.haveLastX ? &w.lastX : nullptr);
   int iterations = 0;
-  QPStatus status = w.main.run(settings_, limits, warm, centre0, iterations);
+  w.coreHoldsProblem = false;  // until main.run returns
+  QPStatus status = w.main.run(settings_, limits, warm, centre0, iterations, hot);
+  w.coreHoldsProblem = true;
   const qp_detail::GoldfarbIdnani* answer = &w.main.core;
 
   if (status == QPStatus::Infeasible && w.hasElastic && m > 0) {
@@ -259,10 +274,11 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
         if (p.lower(i) > -kInf) p.lower(i) -= slack + settings_.feasibility_tolerance * std::abs(p.lower(i));
         if (p.upper(i) < kInf) p.upper(i) += slack + settings_.feasibility_tolerance * std::abs(p.upper(i));
       }
-      p.prepare(settings_.feasibility_tolerance);
+      p.prepare(settings_.feasibility_tolerance, false);
       const QPStatus bStatus = w.main.run(settings_, limits, false, nullptr, iterations);
       p.lower.head(m) = w.originalLower.head(m);
       p.upper.head(m) = w.originalUpper.head(m);
+      p.prepare(settings_.feasibility_tolerance, false);
       if (bStatus == QPStatus::Optimal) {
         status = QPStatus::Infeasible;
       } else if (bStatus == QPStatus::MaxIterations || bStatus == QPStatus::TimeLimit) {
@@ -293,11 +309,13 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
     w.haveLastX = true;
   }
   double violation = 0;
-  for (int k = 0; k < ne; ++k) violation = std::max(violation, std::abs(A.row(k).dot(r.x) - b(k)) / p.eqNorm(k));
-  for (int i = 0; i < m; ++i) {
-    const double v = C.row(i).dot(r.x);
-    violation = std::max(violation, (p.lower(i) - v) / p.rowNorm(i));
-    violation = std::max(violation, (v - p.upper(i)) / p.rowNorm(i));
+  for (int k = 0; k < ne; ++k) violation = std::max(violation, std::abs(p.At.col(k).dot(r.x) - b(k)) / p.eqNorm(k));
+  if (m > 0) {
+    w.cx.head(m).noalias() = p.C.topRows(m) * r.x;
+    for (int i = 0; i < m; ++i) {
+      violation = std::max(violation, (p.lower(i) - w.cx(i)) / p.rowNorm(i));
+      violation = std::max(violation, (w.cx(i) - p.upper(i)) / p.rowNorm(i));
+    }
   }
   for (int j = 0; j < n_; ++j) violation = std::max({violation, p.lb(j) - r.x(j), r.x(j) - p.ub(j)});
   r.violation = violation;

@@ -13,6 +13,7 @@ Workspace::Workspace(int n, int neCap, int mCap, bool leastViolation) {
   originalLower.setZero(mCap);
   originalUpper.setZero(mCap);
   Hx.setZero(n);
+  cx.setZero(mCap);
   initialPoint.setZero(n);
   lastX.setZero(n);
 }

@@ -19,8 +19,10 @@ struct Phase {
   void allocate(int n, int neCap, int mCap);
   /// Runs to a final status; the answer is core.x(). centre0 (size n) is the first proximal
   /// centre when not null. Throws std::invalid_argument when H is not positive semi-definite.
+  /// hot: the core still holds the factorisation of this problem's H, A, C and of the previous
+  /// solve's active set (only g, b and the bounds changed), so it need not re-add constraints.
   QPStatus run(const QPSettings& settings, const CoreLimits& limits, bool useWarm, const Eigen::VectorXd* centre0,
-               int& iterations);
+               int& iterations, bool hot = false);
 
  private:
   bool isUnboundedRay(const Eigen::VectorXd& d, double hScale) const;
@@ -34,13 +36,15 @@ class Workspace {
   /// Least violation, phase A: min 1/2|s|^2 over (x, s) with l - s <= Cx <= u + s, s >= 0.
   Phase elastic;
   bool hasElastic = false;
-  Eigen::VectorXd originalLower, originalUpper, Hx;
+  Eigen::VectorXd originalLower, originalUpper, Hx, cx;
   Eigen::VectorXd initialPoint;
   bool haveInitialPoint = false;
   // The last optimal x: the first proximal centre of a warm start (consecutive problems are close).
   Eigen::VectorXd lastX;
   bool haveLastX = false;
   bool haveWarm = false;
+  /// main.core holds the factorisation of main.problem's H, A, C and its own active set.
+  bool coreHoldsProblem = false;
 };
 
 }  // namespace dbm::qp_detail
