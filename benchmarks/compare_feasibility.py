@@ -42,6 +42,18 @@ def two_feet():
     return st, placed, np.array([0, 0, 0.9])
 
 
+def sloped_feet():
+    """Both feet on a 45-degree slope (mu 0.8): a non-coplanar-normal double stance for cdd."""
+    st = dynbal.Stance()
+    foot = dynbal.SurfaceContact(vertices=feet.rectangle(0.22, 0.10), cone=dynbal.FrictionCone(mu=0.8, faces=4))
+    placed = []
+    for name, y, angle in (("left_foot", 0.1, -math.pi / 4), ("right_foot", -0.1, -math.pi / 6)):
+        R = rot_y(angle)
+        st.add(foot, rotation=R, position=[0, y, 0], name=name)
+        placed.append((foot, R, np.array([0, y, 0.0])))
+    return st, placed, np.array([0.0, 0, 0.9])
+
+
 def feet_and_hands():
     """The slope-and-ledge stance of tests/python/test_feasibility.py (section 5.2)."""
     st = dynbal.Stance()
@@ -99,7 +111,8 @@ def main(argv=None):
           "| cdd DD µs | DD / checker |")
     print("|---|---:|:-:|---:|---:|---:|---:|---:|")
     worst = math.inf
-    for label, build in (("2 feet", two_feet), ("2 feet + 2 hands", feet_and_hands)):
+    for label, build in (("2 feet (flat)", two_feet), ("2 feet (30/45 deg slopes)", sloped_feet),
+                         ("2 feet + 2 hands", feet_and_hands)):
         st, placed, com = build()
         checker = dynbal.MotionChecker(st)
         for ax in (0.0, 0.5, 3.0):
