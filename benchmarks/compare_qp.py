@@ -11,8 +11,11 @@ Two timings per solver:
   * core: the solver's own C/C++ time where it reports one (dynbal: QPResult.solve_time,
     daqp: info["solve_time"] + setup, proxsuite: info.setup_time + solve_time). quadprog reports
     none, so its wall time is used (its Cython wrapper is thin, but it also copies its inputs).
-The fair comparison is dynbal core vs the peers' core. "warm" re-solves a slightly changed
-problem (g and bounds nudged by 1e-3) from the previous active set.
+The fair comparison is dynbal core vs the peers' core (cold against cold). "dynbal warm"
+re-solves a sequence of slightly changed problems (g and the bounds nudged by 1e-3 per tick,
+H, A, C fixed, as in benchmarks/bench_qp.cpp's BM_QPWarm) from the previous active set; with
+the matrices fixed the solver keeps its factorisation (a hot start). bench_qp.cpp's
+BM_QPWarmNewMatrices times warm starts whose H, A and C change too.
 
 Usage: PYTHONPATH=<build>/python python benchmarks/compare_qp.py [--repeat 200]
 """

@@ -119,12 +119,10 @@ void bindQp(py::module_& m) {
               s.setInitialPoint(*x0, Cm, lo, up, lbv, ubv);
               warm = true;
             }
-            const dbm::QPResult* r;
-            {
-              py::gil_scoped_release release;
-              r = &s.solve(Hm, gv, Am, bv, Cm, lo, up, lbv, ubv, warm ? dbm::QPStart::Warm : dbm::QPStart::Cold);
-            }
-            return copyResult(*r);
+            // The GIL stays held: a solve takes microseconds, and the solver's workspace must not
+            // be entered by two Python threads at once.
+            return copyResult(
+                s.solve(Hm, gv, Am, bv, Cm, lo, up, lbv, ubv, warm ? dbm::QPStart::Warm : dbm::QPStart::Cold));
           },
           py::arg("H") = py::none(), py::arg("g") = py::none(), py::kw_only(), py::arg("A") = py::none(),
           py::arg("b") = py::none(), py::arg("C") = py::none(), py::arg("lower") = py::none(),
