@@ -288,48 +288,44 @@ CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen:
   return mainLoop(p, limits, iterations);
 }
 
-bool GoldfarbIdnani::mostViolated(const DenseProblem& p, double tolerance, int& id, int& sign) {
-  (void)tolerance;  // folded into p's thresholds (DenseProblem::prepareScan)
+bool GoldfarbIdnani::mostViolated(const DenseProblem& p, int& id, int& sign) {
+  // Score of a side: (violation - threshold) / |row|, branch-free over all rows; an active row's
+  // mask entry (-inf) keeps it out. The thresholds are DenseProblem::prepare's, and a missing
+  // side scores -inf. The largest positive score wins.
   id = -1;
   double best = 0;
   const int m = p.m;
   if (m > 0) {
-    // Score of a row side: (violation - threshold) / |row|, -inf for active rows (mask).
-    auto cx = cx_.head(m).array();
     cx_.head(m).noalias() = p.C.topRows(m) * x_;
-    auto lowScore = (p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * p.inverseRowNorm.head(m).array();
-    auto upScore = (cx - p.upper.head(m).array() - p.upperThreshold.head(m).array()) * p.inverseRowNorm.head(m).array();
-    score_.head(m) = lowScore.max(upScore) + mask_.head(m).array();
+    const auto cx = cx_.head(m).array();
+    const auto inv = p.inverseRowNorm.head(m).array();
+    const auto low = (p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * inv;
+    const auto up = (cx - p.upper.head(m).array() - p.upperThreshold.head(m).array()) * inv;
+    score_.head(m) = low.max(up) + mask_.head(m).array();
     Eigen::Index i = 0;
     const double v = score_.head(m).maxCoeff(&i);
     if (v > best) {
       best = v;
       id = neCap_ + static_cast<int>(i);
-      sign = (p.lower(i) - cx_(i)) * p.inverseRowNorm(i) - p.lowerThreshold(i) * p.inverseRowNorm(i) >=
-                     (cx_(i) - p.upper(i)) * p.inverseRowNorm(i) - p.upperThreshold(i) * p.inverseRowNorm(i)
-                 ? +1
-                 : -1;
+      sign = p.lower(i) - cx_(i) - p.lowerThreshold(i) >= cx_(i) - p.upper(i) - p.upperThreshold(i) ? +1 : -1;
     }
   }
-  {
-    auto x = x_.array();
-    auto lowScore = p.lb.array() - x - p.lbThreshold.array();
-    auto upScore = x - p.ub.array() - p.ubThreshold.array();
-    score_.segment(mCap_, p.n) = lowScore.max(upScore) + mask_.segment(mCap_, p.n).array();
-    Eigen::Index j = 0;
-    const double v = score_.segment(mCap_, p.n).maxCoeff(&j);
-    if (v > best) {
-      best = v;
-      id = neCap_ + mCap_ + static_cast<int>(j);
-      sign = p.lb(j) - x_(j) - p.lbThreshold(j) >= x_(j) - p.ub(j) - p.ubThreshold(j) ? +1 : -1;
-    }
+  const auto x = x_.array();
+  const auto low = p.lb.array() - x - p.lbThreshold.array();
+  const auto up = x - p.ub.array() - p.ubThreshold.array();
+  score_.segment(mCap_, p.n) = low.max(up) + mask_.segment(mCap_, p.n).array();
+  Eigen::Index j = 0;
+  const double v = score_.segment(mCap_, p.n).maxCoeff(&j);
+  if (v > best) {
+    id = neCap_ + mCap_ + static_cast<int>(j);
+    sign = p.lb(j) - x_(j) - p.lbThreshold(j) >= x_(j) - p.ub(j) - p.ubThreshold(j) ? +1 : -1;
   }
   return id >= 0;
 }
 
 CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
   int id = -1, sign = 0;
-  while (mostViolated(p, limits.feasibilityTolerance, id, sign)) {
+  while (mostViolated(p, id, sign)) {
     double slack = normalDot(p, id, sign, x_) - rhs(p, id, sign);  // negative while violated
     double newMultiplier = 0;
     for (;;) {
@@ -386,9 +382,7 @@ CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& lim
   return CoreStatus::Optimal;
 }
 
-void GoldfarbIdnani::multipliers(const DenseProblem& p, Eigen::VectorXd& y, Eigen::VectorXd& z,
-                                 Eigen::VectorXd& zBox) const {
-  (void)p;
+void GoldfarbIdnani::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::VectorXd& zBox) const {
   y.setZero();
   z.setZero();
   zBox.setZero();

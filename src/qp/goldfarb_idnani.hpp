@@ -60,7 +60,7 @@ class GoldfarbIdnani {
   /// Active inequalities and bounds in QPResult::active_set encoding (size mCap + n).
   const Eigen::VectorXi& activeStatus() const { return status_; }
   /// Multipliers in the convention H x + g + A'y + C'z + z_box = 0.
-  void multipliers(const DenseProblem& p, Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::VectorXd& zBox) const;
+  void multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::VectorXd& zBox) const;
 
  private:
   enum class AddResult { Added, Dependent };
@@ -85,7 +85,7 @@ class GoldfarbIdnani {
 
   CoreStatus mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations);
   // Most violated inactive constraint (id, sign); returns false when none is violated.
-  bool mostViolated(const DenseProblem& p, double tolerance, int& id, int& sign);
+  bool mostViolated(const DenseProblem& p, int& id, int& sign);
 
   int n_ = 0, neCap_ = 0, mCap_ = 0;
   Eigen::LLT<Eigen::MatrixXd> llt_;

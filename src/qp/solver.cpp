@@ -298,7 +298,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   r.iterations = iterations;
   const Eigen::VectorXi& st = answer->activeStatus();
   r.active_set = st;
-  answer->multipliers(p, r.y, r.z, r.z_box);
+  answer->multipliers(r.y, r.z, r.z_box);
   if (status == QPStatus::Optimal || status == QPStatus::Infeasible) {
     w.main.warm = st;
     w.haveWarm = true;
