@@ -177,6 +177,10 @@ void GoldfarbIdnani::dropFromFactorization(int position) {
       R_(j + 1, k) = -s * ra + c * rb;
     }
     rotateColumnsOfJ(j, c, s);
+    // d = J' n for the constraint being added turns with J's columns: keep it current.
+    const double dj = d_(j), dj1 = d_(j + 1);
+    d_(j) = c * dj + s * dj1;
+    d_(j + 1) = c * dj1 - s * dj;
   }
   --q_;
   R_.col(q_).setZero();
@@ -328,16 +332,26 @@ CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& lim
   while (mostViolated(p, id, sign)) {
     double slack = normalDot(p, id, sign, x_) - rhs(p, id, sign);  // negative while violated
     double newMultiplier = 0;
+    computeD(p, id, sign);  // after a removal, dropFromFactorization keeps d current
+    bool zCurrent = false;  // after a removal z gains one term (see removeAndUpdateZ)
     for (;;) {
       if (++iterations > limits.maxIterations) return CoreStatus::MaxIterations;
       if (limits.hasDeadline && std::chrono::steady_clock::now() > limits.deadline) return CoreStatus::TimeLimit;
-      computeD(p, id, sign);
       const int free = n_ - q_;
-      if (free > 0) {
-        z_.noalias() = J_.rightCols(free) * d_.tail(free);
-      } else {
-        z_.setZero();
+      if (!zCurrent) {
+        if (free > 0) {
+          z_.noalias() = J_.rightCols(free) * d_.tail(free);
+        } else {
+          z_.setZero();
+        }
       }
+      // Removing the constraint at `position` rotates only J's columns below q, so z = J2 d2
+      // just gains the column that moves from J1 to J2.
+      auto removeAndUpdateZ = [&](int position) {
+        dropFromFactorization(position);
+        z_.noalias() += d_(q_) * J_.col(q_);
+        zCurrent = true;
+      };
       if (q_ > 0) {
         r_.head(q_) = d_.head(q_);
         R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>().solveInPlace(r_.head(q_));
@@ -362,7 +376,7 @@ CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& lim
         if (leaving < 0) return CoreStatus::Infeasible;
         if (q_ > 0) u_.head(q_) -= partial * r_.head(q_);
         newMultiplier += partial;
-        dropFromFactorization(leaving);
+        removeAndUpdateZ(leaving);
         continue;
       }
       const double curvature = normalDot(p, id, sign, z_);  // = |d2|^2 > 0
@@ -376,7 +390,7 @@ CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& lim
         addToFactorization(id, sign, newMultiplier);
         break;
       }
-      dropFromFactorization(leaving);
+      removeAndUpdateZ(leaving);
     }
   }
   return CoreStatus::Optimal;
