@@ -6,7 +6,6 @@
 #include <dbm/feasibility.hpp>
 
 #include "alloc_counter.hpp"
-#include "test_qp_heap_counter.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -171,25 +170,21 @@ TEST_CASE("MotionChecker calls allocate no heap memory", "[feasibility][alloc]")
   dbm::MotionChecker checker(stance);
   dbm::MotionDemand d = standing(Eigen::Vector3d(0.15, 0, 0.75));
   checker.check(d);  // first calls size nothing new, but keep them out of the count anyway
-  std::size_t news = 0, mallocs = 0;
+  std::size_t allocations = 0;
   bool feasible = false, breakLeft = true, breakRight = false, offset = false;
   {
-    dbm::test::AllocationScope scope;
-    dbm::test::HeapScope heap;
+    dbm::test::AllocationScope scope;  // operator new and malloc
     d.comAcceleration.x() = 0.1;
     feasible = checker.check(d).feasible;
     breakLeft = checker.canBreak(2, d);
     breakRight = checker.canBreak(3, d);
     d.com.y() = 0.4;
     offset = checker.comOffset(d).feasible;
-    heap.stop();
-    news = scope.count();
-    mallocs = heap.mallocs();
+    allocations = scope.count();
   }
   CHECK(feasible);
   CHECK_FALSE(breakLeft);
   CHECK(breakRight);
   CHECK(offset);
-  CHECK(news == 0);
-  CHECK(mallocs == 0);
+  CHECK(allocations == 0);
 }

@@ -1,55 +1,16 @@
 // QPSolver::solve allocates no heap memory once the solver exists, on every path: cold and warm,
 // definite and semi-definite (proximal iterations), and infeasible (least-violation phases).
-//
-// Eigen allocates with malloc rather than operator new, which dbm::test::AllocationScope counts,
-// so this file also interposes malloc/calloc/realloc (forwarding to glibc) to count those calls.
+// dbm::test::AllocationScope counts operator new and (outside sanitizer builds) malloc, which
+// Eigen uses.
 #include <catch2/catch.hpp>
 
 #include <dbm/qp/solver.hpp>
 
 #include "alloc_counter.hpp"
-#include "test_qp_heap_counter.hpp"
 #include "test_qp_problem.hpp"
 
-#include <atomic>
 #include <cstddef>
 #include <random>
-
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-namespace {
-std::atomic<bool> g_mallocArmed{false};
-std::atomic<std::size_t> g_mallocCount{0};
-void noteMalloc() {
-  if (g_mallocArmed.load(std::memory_order_relaxed)) g_mallocCount.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-extern "C" void* malloc(std::size_t size) {
-  noteMalloc();
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) {
-  noteMalloc();
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* p, std::size_t size) {
-  noteMalloc();
-  return __libc_realloc(p, size);
-}
-namespace dbm::test {
-bool mallocCounted() { return true; }
-std::size_t mallocCount() { return g_mallocCount.load(); }
-void armMallocCounter(bool armed) { g_mallocArmed.store(armed); }
-}  // namespace dbm::test
-#else
-namespace dbm::test {
-bool mallocCounted() { return false; }
-std::size_t mallocCount() { return 0; }
-void armMallocCounter(bool) {}
-}  // namespace dbm::test
-#endif
 
 using dbm::test::kInf;
 using dbm::test::QPData;
@@ -104,38 +65,38 @@ TEST_CASE("QPSolver::solve allocates no heap memory", "[qp][alloc]") {
       QPData q = p;
       q.g.array() += 1e-3;
       dbm::QPSolver solver(40, 10, 120);
-      std::size_t news = 0, mallocs = 0;
-      dbm::QPStatus cold, warm;
+      std::size_t allocations = 0;
+      dbm::QPStatus cold, warm, hot;
       {
         dbm::test::AllocationScope scope;
-        dbm::test::HeapScope heap;
         cold = solver.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub).status;
-        warm = solver.solve(q.H, q.g, q.A, q.b, q.C, q.lower, q.upper, q.lb, q.ub, dbm::QPStart::Warm).status;
-        heap.stop();
-        news = scope.count();
-        mallocs = heap.mallocs();
+        // Warm on the same matrices (hot: the factorisation is kept), then on changed ones.
+        hot = solver.solve(q.H, q.g, q.A, q.b, q.C, q.lower, q.upper, q.lb, q.ub, dbm::QPStart::Warm).status;
+        warm = solver.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, dbm::QPStart::Warm).status;
+        allocations = scope.count();
       }
       REQUIRE(cold == c.expected);
+      REQUIRE(hot == c.expected);
       REQUIRE(warm == c.expected);
-      CHECK(news == 0);
-      CHECK(mallocs == 0);
+      CHECK(allocations == 0);
     }
   }
 }
 
-TEST_CASE("the allocation counters see Eigen's and the solver's allocations", "[qp][alloc]") {
-  // Guards the test above against counting nothing: building a solver must register.
-  std::size_t news = 0, mallocs = 0;
+TEST_CASE("the allocation counter sees the solver's and Eigen's allocations", "[qp][alloc]") {
+  // Guards the test above against counting nothing.
+  std::size_t construction = 0, eigenOnly = 0;
   {
     dbm::test::AllocationScope scope;
-    dbm::test::HeapScope heap;
     dbm::QPSolver solver(10, 2, 20);
-    Eigen::MatrixXd m(50, 50);
-    m.setZero();
-    heap.stop();
-    news = scope.count();
-    mallocs = heap.mallocs();
+    construction = scope.count();
   }
-  CHECK(news > 0);
-  if (dbm::test::mallocCounted()) CHECK(mallocs > 0);
+  {
+    dbm::test::AllocationScope scope;
+    Eigen::MatrixXd m(50, 50);  // Eigen allocates with malloc, not operator new
+    m.setZero();
+    eigenOnly = scope.count();
+  }
+  CHECK(construction > 0);
+  if (dbm::test::mallocCounted()) CHECK(eigenOnly > 0);
 }
