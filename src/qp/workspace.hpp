@@ -1,0 +1,50 @@
+#pragma once
+// Everything QPSolver::solve touches, allocated once at construction.
+#include "dense_problem.hpp"
+#include "goldfarb_idnani.hpp"
+
+#include <dbm/qp/result.hpp>
+#include <dbm/qp/settings.hpp>
+
+namespace dbm::qp_detail {
+
+/// One QP solved to the end: pure Goldfarb-Idnani when H is definite, proximal-point iterations
+/// around it otherwise.
+struct Phase {
+  DenseProblem problem;
+  GoldfarbIdnani core;
+  Eigen::VectorXd gProx, centre, step, scratch;
+  Eigen::VectorXi warm;  // starting active set (QPResult::active_set encoding)
+
+  void allocate(int n, int neCap, int mCap);
+  /// Runs to a final status; the answer is core.x(). centre0 (size n) is the first proximal
+  /// centre when not null. Throws std::invalid_argument when H is not positive semi-definite.
+  /// hot: the core still holds the factorisation of this problem's H, A, C and of the previous
+  /// solve's active set (only g, b and the bounds changed), so it need not re-add constraints.
+  QPStatus run(const QPSettings& settings, const CoreLimits& limits, bool useWarm, const Eigen::VectorXd* centre0,
+               int& iterations, bool hot = false);
+
+ private:
+  bool isUnboundedRay(const Eigen::VectorXd& d, double hScale) const;
+};
+
+class Workspace {
+ public:
+  Workspace(int n, int neCap, int mCap, bool leastViolation);
+
+  Phase main;
+  /// Least violation, phase A: min 1/2|s|^2 over (x, s) with l - s <= Cx <= u + s, s >= 0.
+  Phase elastic;
+  bool hasElastic = false;
+  Eigen::VectorXd originalLower, originalUpper, Hx, cx;
+  Eigen::VectorXd initialPoint;
+  bool haveInitialPoint = false;
+  // The last optimal x: the first proximal centre of a warm start (consecutive problems are close).
+  Eigen::VectorXd lastX;
+  bool haveLastX = false;
+  bool haveWarm = false;
+  /// main.core holds the factorisation of main.problem's H, A, C and its own active set.
+  bool coreHoldsProblem = false;
+};
+
+}  // namespace dbm::qp_detail

@@ -1,0 +1,102 @@
+// QPSolver::solve allocates no heap memory once the solver exists, on every path: cold and warm,
+// definite and semi-definite (proximal iterations), and infeasible (least-violation phases).
+// dbm::test::AllocationScope counts operator new and (outside sanitizer builds) malloc, which
+// Eigen uses.
+#include <catch2/catch.hpp>
+
+#include <dbm/qp/solver.hpp>
+
+#include "alloc_counter.hpp"
+#include "test_qp_problem.hpp"
+
+#include <cstddef>
+#include <random>
+
+using dbm::test::kInf;
+using dbm::test::QPData;
+
+namespace {
+
+QPData controllerSizedProblem(std::mt19937& rng, int n, int ne, int m, int rankH, bool infeasible) {
+  std::normal_distribution<double> normal;
+  auto randn = [&](int r, int c) {
+    Eigen::MatrixXd M(r, c);
+    for (int j = 0; j < c; ++j)
+      for (int i = 0; i < r; ++i) M(i, j) = normal(rng);
+    return M;
+  };
+  QPData p(n);
+  const Eigen::MatrixXd F = randn(n, rankH);
+  p.H = F * F.transpose();
+  p.g = randn(n, 1);
+  const Eigen::VectorXd x0 = randn(n, 1);
+  p.A = randn(ne, n);
+  p.b = p.A * x0;
+  p.C = randn(m, n);
+  p.lower = p.C * x0 - Eigen::VectorXd::Constant(m, 0.5);
+  p.upper = p.C * x0 + Eigen::VectorXd::Constant(m, 0.5);
+  p.lb = x0.array() - 2.0;
+  p.ub = x0.array() + 2.0;
+  if (infeasible) {
+    p.C.row(1) = p.C.row(0);
+    p.lower(1) = p.upper(0) + 1.0;
+    p.upper(1) = kInf;
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("QPSolver::solve allocates no heap memory", "[qp][alloc]") {
+  std::mt19937 rng(21);
+  struct Case {
+    const char* name;
+    int rank;
+    bool infeasible;
+    dbm::QPStatus expected;
+  };
+  const Case cases[] = {{"definite", 40, false, dbm::QPStatus::Optimal},
+                        {"semi-definite", 20, false, dbm::QPStatus::Optimal},
+                        {"linear program", 0, false, dbm::QPStatus::Optimal},
+                        {"infeasible (least violation)", 40, true, dbm::QPStatus::Infeasible}};
+  for (const Case& c : cases) {
+    DYNAMIC_SECTION(c.name) {
+      const QPData p = controllerSizedProblem(rng, 40, 10, 120, c.rank, c.infeasible);
+      QPData q = p;
+      q.g.array() += 1e-3;
+      dbm::QPSolver solver(40, 10, 120);
+      std::size_t allocations = 0;
+      dbm::QPStatus cold, warm, hot;
+      {
+        dbm::test::AllocationScope scope;
+        cold = solver.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub).status;
+        // Warm on the same matrices (hot: the factorisation is kept), then on changed ones.
+        hot = solver.solve(q.H, q.g, q.A, q.b, q.C, q.lower, q.upper, q.lb, q.ub, dbm::QPStart::Warm).status;
+        warm = solver.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, dbm::QPStart::Warm).status;
+        allocations = scope.count();
+      }
+      REQUIRE(cold == c.expected);
+      REQUIRE(hot == c.expected);
+      REQUIRE(warm == c.expected);
+      CHECK(allocations == 0);
+    }
+  }
+}
+
+TEST_CASE("the allocation counter sees the solver's and Eigen's allocations", "[qp][alloc]") {
+  // Guards the test above against counting nothing.
+  std::size_t construction = 0, eigenOnly = 0;
+  {
+    dbm::test::AllocationScope scope;
+    dbm::QPSolver solver(10, 2, 20);
+    construction = scope.count();
+  }
+  {
+    dbm::test::AllocationScope scope;
+    Eigen::MatrixXd m(50, 50);  // Eigen allocates with malloc, not operator new
+    m.setZero();
+    eigenOnly = scope.count();
+  }
+  CHECK(construction > 0);
+  if (dbm::test::mallocCounted()) CHECK(eigenOnly > 0);
+}
