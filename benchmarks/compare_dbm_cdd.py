@@ -21,16 +21,30 @@ from dynbal import feet
 
 
 def median_seconds(fn, repeats):
+    return paired_median_seconds([fn], repeats)[0]
+
+
+def paired_median_seconds(fns, repeats):
+    """Median time per call of each function, sampled in turn (one sample of each, then the
+    next round), so a change of load on this shared machine hits all of them alike."""
     # Calls per sample chosen so each sample lasts about 20 ms: short calls are otherwise
     # dominated by timer resolution and Python call overhead jitter.
-    timer = timeit.Timer(fn)
-    number, _ = timer.autorange()
-    number = max(1, number // 10)
-    return statistics.median(t / number for t in timer.repeat(repeats, number))
+    timers = [timeit.Timer(fn) for fn in fns]
+    numbers = [max(1, t.autorange()[0] // 10) for t in timers]
+    samples = [[] for _ in fns]
+    for _ in range(repeats):
+        for timer, number, out in zip(timers, numbers, samples):
+            out.append(timer.timeit(number) / number)
+    return [statistics.median(s) for s in samples]
 
 
-def cdd_inequalities(G):
-    mat = cdd.matrix_from_array([[0.0, *g] for g in G.T], rep_type=cdd.RepType.GENERATOR)
+def generator_rows(G):
+    """cdd's generator matrix: one row [0, g] per ray (built once, outside the timing)."""
+    return [[0.0, *g] for g in G.T]
+
+
+def cdd_inequalities(rows):
+    mat = cdd.matrix_from_array(rows, rep_type=cdd.RepType.GENERATOR)
     return cdd.copy_inequalities(cdd.polyhedron_from_matrix(mat))
 
 
@@ -55,15 +69,15 @@ def main(argv=None):
                 print(f"{orientation} m={m} {name} ...", file=sys.stderr, flush=True)
                 cone = dynbal.FrictionCone(mu=args.mu, faces=m, orientation=orientation)
                 contact = dynbal.SurfaceContact(verts, cone)
-                G = dynbal.wrench_generators(contact)
+                G = generator_rows(dynbal.wrench_generators(contact))
 
                 rows = len(dynbal.balance_matrix(contact, backend="qhull").Z)
                 H = cdd_inequalities(G)
                 cdd_rows = len(H.array) - len(H.lin_set)
 
-                t_q = median_seconds(lambda: dynbal.balance_matrix(contact, backend="qhull"),
-                                     args.repeats)
-                t_c = median_seconds(lambda: cdd_inequalities(G), args.repeats)
+                t_q, t_c = paired_median_seconds(
+                    [lambda: dynbal.balance_matrix(contact, backend="qhull"), lambda: cdd_inequalities(G)],
+                    args.repeats)
                 if args.no_cgal:
                     cgal = "-"
                 else:
