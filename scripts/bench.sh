@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Builds the Release benchmarks and runs every benchmark beside its peer, in one run:
+#   bash scripts/bench.sh            (after scripts/install.sh; results also in build/bench/)
+# The machine is shared and noisy: every table quotes medians, and peers run interleaved or
+# back to back with dbm so that both see the same load.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+py=.venv/bin/python
+out=build/bench
+mkdir -p "$out"
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DDBM_BUILD_TESTS=OFF >/dev/null
+cmake --build build/release -j"${JOBS:-2}"
+bench() { "build/release/benchmarks/$1" --benchmark_repetitions=9 --benchmark_report_aggregates_only=true \
+  --benchmark_filter="${2:-.}" 2>/dev/null | grep -E "_median|^Benchmark|^-" ; }
+
+echo "## DBM construction (C++) and composite assembly"; bench bench_dbm "Qhull|Composite" | tee "$out/bench_dbm.txt"
+echo "## DBM: dynbal vs pycddlib";                        $py benchmarks/compare_dbm_cdd.py --repeats 11 | tee "$out/compare_dbm_cdd.md"
+echo "## Dynamics: dbm vs Pinocchio";                     $py benchmarks/compare_dynamics_pinocchio.py --bench build/release/benchmarks/bench_dynamics | tee "$out/compare_dynamics.md"
+echo "## QP solver (C++)";                                bench bench_qp | tee "$out/bench_qp.txt"
+echo "## QP solver vs daqp, quadprog, proxsuite";         $py benchmarks/compare_qp.py --repeat 100 | tee "$out/compare_qp.md"
+echo "## Motion feasibility (C++)";                       bench bench_feasibility | tee "$out/bench_feasibility.txt"
+echo "## Motion feasibility vs double description";       $py benchmarks/compare_feasibility.py --repeats 9 | tee "$out/compare_feasibility.md"
