@@ -16,9 +16,9 @@ import numpy as np
 
 from . import _dynbal as core
 from . import feet
+from .heatmap import draw_heatmap
+from .table1 import PAPER_RECT_ROWS, table_data, format_table
 
-# Table 1 of the paper, rectangular foot, rows for orientation A and B; printed next to ours.
-PAPER_RECT_ROWS = {4: (16, 32), 6: (54, 50), 8: (80, 132), 10: (178, 186), 12: (240, 328)}
 
 
 class UsageError(Exception):
@@ -182,53 +182,6 @@ def cmd_dbm(args):
 
 # ----------------------------------------------------------------------------- table
 
-def _timed_rows(vertices, cone, backend, repeats):
-    contact = core.SurfaceContact(vertices=vertices, cone=cone)
-    best = math.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        d = core.balance_matrix(contact, backend=backend)
-        best = min(best, time.perf_counter() - t0)
-    return d.Z.shape[0], 1e3 * best
-
-
-def table_data(mu=0.5, backend="qhull", faces=range(4, 13), repeats=3, progress=None):
-    """Rows of Table 1 for both built-in feet: one dict per m."""
-    out = []
-    for m in faces:
-        if progress:
-            progress(f"m = {m} ...")
-        entry = {"faces": m}
-        a = core.FrictionCone(mu=mu, faces=m, orientation="A")
-        entry["volume_pct"] = 100 * a.volume_fraction
-        entry["force_pct"] = 100 * a.force_fraction
-        for foot, verts in (("rectangle", feet.RECTANGLE), ("pentagon", feet.PENTAGON)):
-            for o in "AB":
-                cone = core.FrictionCone(mu=mu, faces=m, orientation=o)
-                rows, ms = _timed_rows(verts, cone, backend, repeats)
-                entry[f"{foot}_{o}_rows"] = rows
-                entry[f"{foot}_{o}_ms"] = ms
-        out.append(entry)
-    return out
-
-
-def format_table(data):
-    cols = [("m", "faces", "{:d}"), ("vol %", "volume_pct", "{:.1f}"),
-            ("force %", "force_pct", "{:.1f}")]
-    for foot, short in (("rectangle", "rect"), ("pentagon", "pent")):
-        for o in "AB":
-            cols.append((f"{short} {o}", f"{foot}_{o}_rows", "{:d}"))
-    for foot, short in (("rectangle", "rect"), ("pentagon", "pent")):
-        for o in "AB":
-            cols.append((f"{short} {o} ms", f"{foot}_{o}_ms", "{:.2f}"))
-    cells = [[fmt.format(e[key]) for _, key, fmt in cols] for e in data]
-    widths = [max(len(h), *(len(r[i]) for r in cells)) for i, (h, _, _) in enumerate(cols)]
-    line = lambda items: "  ".join(s.rjust(w) for s, w in zip(items, widths))
-    text = [line([h for h, _, _ in cols]), line(["-" * w for w in widths])]
-    text += [line(r) for r in cells]
-    return "\n".join(text)
-
-
 def cmd_table(args):
     if not math.isfinite(args.mu) or args.mu <= 0:
         raise UsageError(f"--mu must be positive and finite, got {args.mu}")
@@ -251,29 +204,8 @@ def cmd_table(args):
     return 0
 
 
+
 # ----------------------------------------------------------------------------- heatmap
-
-FORCES = [(0.0, 0.0), (0.5, 0.0), (0.5, 0.5)]
-
-
-def heatmap_data(faces, force, mu=0.9, nx=120, ny=55, vertices=feet.RECTANGLE,
-                 backend="qhull"):
-    """Maximal normal torque Mz (about the sole's frame origin) over a grid of CoPs (cell
-    centres of the sole's bounding box), as in the paper's Fig. 4.
-
-    Returns xs (nx,), ys (ny,), and upper (ny, nx) with NaN where the CoP is impossible.
-    """
-    cone = core.FrictionCone(mu=mu, faces=faces, orientation="A")
-    d = core.balance_matrix(core.SurfaceContact(vertices=vertices, cone=cone), backend=backend)
-    lo, hi = vertices.min(axis=0), vertices.max(axis=0)
-    # cell centres, so no sample sits exactly on the sole's boundary
-    xs = lo[0] + (np.arange(nx) + 0.5) * (hi[0] - lo[0]) / nx
-    ys = lo[1] + (np.arange(ny) + 0.5) * (hi[1] - lo[1]) / ny
-    X, Y = np.meshgrid(xs, ys)
-    cops = np.column_stack([X.ravel(), Y.ravel()])
-    _, upper = core.yaw_torque_range(d, cops, tangential_force=list(force), normal_force=1.0)
-    return xs, ys, np.asarray(upper).reshape(ny, nx)
-
 
 def cmd_heatmap(args):
     if args.nx < 2 or args.ny < 2:
@@ -284,44 +216,9 @@ def cmd_heatmap(args):
     if ext not in (".png", ".pdf", ".svg"):
         raise UsageError(f"-o: {args.output!r} should end in .png, .pdf or .svg")
 
-    import matplotlib  # imported here so that `import dynbal` stays light
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import Normalize
-
-    faces_list = [4, 8, 12]
-    vmin, vmax = -0.05, 0.15
-    norm = Normalize(vmin=vmin, vmax=vmax)
-    cmap = plt.get_cmap("jet").with_extremes(bad="0.85")  # impossible CoPs: light grey
-    levels = np.arange(0.0, 0.12 + 1e-9, 0.02)
-
-    fig, axes = plt.subplots(3, 3, figsize=(13.5, 7.4), sharex=True, sharey=True,
-                             constrained_layout=True)
-    mesh = None
-    for i, m in enumerate(faces_list):
-        if not args.quiet:
-            print(f"heatmap: m = {m} ...", file=sys.stderr, flush=True)
-        for j, f in enumerate(FORCES):
-            xs, ys, up = heatmap_data(m, f, mu=args.mu, nx=args.nx, ny=args.ny,
-                                      backend=args.backend)
-            ax = axes[i, j]
-            data = np.ma.masked_invalid(up)
-            mesh = ax.pcolormesh(xs, ys, data, cmap=cmap, norm=norm, shading="nearest")
-            if np.isfinite(up).sum() > 3:
-                cs = ax.contour(xs, ys, data, levels=levels, colors="k", linewidths=0.7)
-                ax.clabel(cs, fmt="%.2f", fontsize=6.5, inline_spacing=2)
-            ax.set_aspect("equal")
-            ax.set_title(f"m = {m},  F$_t$ = ({f[0]:g}, {f[1]:g}) N", fontsize=10)
-            if i == 2:
-                ax.set_xlabel("CoP x [m]")
-            if j == 0:
-                ax.set_ylabel("CoP y [m]")
-    cb = fig.colorbar(mesh, ax=axes, shrink=0.85, pad=0.015, extend="both")
-    cb.set_label("maximal normal torque $M_z$ about the sole centre [N m]")
-    fig.suptitle(f"Maximal normal torque over the sole (0.22 x 0.10 m, $F_z$ = 1 N, "
-                 f"$\\mu$ = {args.mu:g}, orientation A); grey: CoP impossible", fontsize=11)
-    fig.savefig(args.output, dpi=args.dpi)
-    plt.close(fig)
+    say = None if args.quiet else (lambda s: print(s, file=sys.stderr, flush=True))
+    draw_heatmap(args.output, mu=args.mu, nx=args.nx, ny=args.ny, backend=args.backend, dpi=args.dpi,
+                 progress=say)
     print(f"wrote {args.output}")
     return 0
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import dynbal
-from dynbal import cli, feet
+from dynbal import cli, feet, heatmap
 
 
 def run(capsys, *argv):
@@ -105,7 +105,7 @@ def test_heatmap_writes_a_png(tmp_path, capsys):
 
 
 def test_heatmap_data_is_the_yaw_range():
-    xs, ys, up = cli.heatmap_data(8, (0.5, 0.0), nx=12, ny=6)
+    xs, ys, up = heatmap.heatmap_data(8, (0.5, 0.0), nx=12, ny=6)
     assert up.shape == (6, 12) and np.all(np.isfinite(up))
     d = dynbal.balance_matrix(dynbal.SurfaceContact(feet.RECTANGLE, dynbal.FrictionCone(0.9, 8)))
     _, hi = dynbal.yaw_torque_range(d, np.array([[xs[3], ys[2]]]), tangential_force=[0.5, 0])
