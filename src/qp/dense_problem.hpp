@@ -16,12 +16,11 @@ struct DenseProblem {
   Eigen::VectorXd g;
   Eigen::MatrixXd At;  ///< n x neCap: column k is row k of A
   Eigen::VectorXd b;
-  Eigen::MatrixXd Ct;  ///< n x mCap: column i is row i of C
   Eigen::VectorXd lower, upper;  ///< size mCap, +-inf for a missing side
   Eigen::VectorXd lb, ub;        ///< size n, +-inf for a missing bound
   Eigen::VectorXd eqNorm;        ///< norms of the rows of A (1 for a zero row)
   Eigen::VectorXd rowNorm;       ///< norms of the rows of C (1 for a zero row)
-  Eigen::MatrixXd C;             ///< mCap x n, C itself (for the violation scan's C x)
+  Eigen::MatrixXd C;             ///< mCap x n (copied as given: no transpose)
   // Scan thresholds: a side is violated when its raw violation exceeds
   // tol * (|row| + |bound|), i.e. tol * (1 + |bound| / |row|) per unit row norm.
   Eigen::VectorXd inverseRowNorm, lowerThreshold, upperThreshold;  // size mCap
@@ -36,7 +35,6 @@ struct DenseProblem {
     g.setZero(n);
     At.setZero(n, neCap);
     b.setZero(neCap);
-    Ct.setZero(n, mCap);
     lower.setZero(mCap);
     upper.setZero(mCap);
     lb.setZero(n);
@@ -51,13 +49,12 @@ struct DenseProblem {
     ubThreshold.setZero(n);
   }
 
-  /// Recomputes the row norms, C from Ct and the scan thresholds for the rows in use; call
+  /// Recomputes the row norms and the scan thresholds for the rows in use; call
   /// after every change of the data.
   /// rowsChanged = false skips the parts that depend on A and C only.
   void prepare(double tolerance, bool rowsChanged = true) {
     if (rowsChanged) {
       computeRowNorms();
-      if (m > 0) C.topRows(m) = Ct.leftCols(m).transpose();
     }
     for (int i = 0; i < m; ++i) {
       if (rowsChanged) inverseRowNorm(i) = 1.0 / rowNorm(i);
@@ -73,8 +70,12 @@ struct DenseProblem {
       const double v = At.col(k).norm();
       eqNorm(k) = v > 0 ? v : 1.0;
     }
+    if (m == 0) return;
+    // Column by column: contiguous and vectorised (C is column-major).
+    rowNorm.head(m).setZero();
+    for (int j = 0; j < n; ++j) rowNorm.head(m) += C.col(j).head(m).cwiseAbs2();
     for (int i = 0; i < m; ++i) {
-      const double v = Ct.col(i).norm();
+      const double v = std::sqrt(rowNorm(i));
       rowNorm(i) = v > 0 ? v : 1.0;
     }
   }

@@ -2,7 +2,9 @@
 
 #include <dbm/qp/result.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 namespace dbm::qp_detail {
@@ -33,6 +35,15 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   work_.setZero(n);
   work2_.setZero(n);
   cx_.setZero(mCap);
+  Jr_.setZero(n, n);
+  CZ_.setZero(mCap, n);
+  x0_.setZero(n);
+  c0_.setZero(mCap);
+  w_.setZero(n);
+  zr_.setZero(n);
+  tmp_.setZero(n);
+  v_.setZero(n);
+  reduced_ = false;
   activeId_.setZero(n);
   activeSign_.setZero(n);
   status_.setZero(mCap + n);
@@ -68,20 +79,18 @@ bool GoldfarbIdnani::factorize(const Eigen::MatrixXd& H, double reg, double& sma
   smallestPivotRatio = cachedRatio_;
   // J0 = L^-T, the inverse of the upper-triangular U = L', by back substitution per column.
   J0_.setZero();
+  // (Eigen's dot products vectorise; a plain loop here is a latency-bound scalar chain.)
   for (int c = 0; c < n_; ++c) {
     J0_(c, c) = 1.0 / LL(c, c);
-    for (int i = c - 1; i >= 0; --i) {
-      double s = 0;
-      for (int k = i + 1; k <= c; ++k) s += LL(k, i) * J0_(k, c);
-      J0_(i, c) = -s / LL(i, i);
-    }
+    for (int i = c - 1; i >= 0; --i)
+      J0_(i, c) = -LL.col(i).segment(i + 1, c - i).dot(J0_.col(c).segment(i + 1, c - i)) / LL(i, i);
   }
   return true;
 }
 
 double GoldfarbIdnani::normalDot(const DenseProblem& p, int id, int sign, const Eigen::VectorXd& v) const {
   if (isEquality(id)) return p.At.col(id).dot(v);
-  if (isRow(id)) return sign * p.Ct.col(id - neCap_).dot(v);
+  if (isRow(id)) return sign * p.C.row(id - neCap_).dot(v);
   return sign * v(id - neCap_ - mCap_);
 }
 
@@ -99,10 +108,30 @@ double GoldfarbIdnani::scale(const DenseProblem& p, int id) const {
 }
 
 void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
+  if (reduced_ && !isEquality(id)) {
+    // d = [Y' n; Jr' (Z' n)], with Z' n a row of C Z (rows of C) or of Z (bounds).
+    const int qe = qEq_, nr = nr_;
+    if (isRow(id)) {
+      const int i = id - neCap_;
+      if (qe > 0) {
+        v_ = p.C.row(i).transpose();  // contiguous copy of the row
+        d_.head(qe).noalias() = J_.leftCols(qe).transpose() * v_;
+      }
+      tmp_.head(nr) = CZ_.row(i).head(nr).transpose();
+    } else {
+      const int j = id - neCap_ - mCap_;
+      if (qe > 0) d_.head(qe) = J_.row(j).head(qe).transpose();
+      tmp_.head(nr) = J_.row(j).tail(nr).transpose();
+    }
+    d_.tail(nr).noalias() = Jr_.topLeftCorner(nr, nr).transpose() * tmp_.head(nr);
+    if (sign < 0) d_ = -d_;
+    return;
+  }
   if (isEquality(id)) {
     d_.noalias() = J_.transpose() * p.At.col(id);
   } else if (isRow(id)) {
-    d_.noalias() = J_.transpose() * p.Ct.col(id - neCap_);
+    v_ = p.C.row(id - neCap_).transpose();  // contiguous copy of the row
+    d_.noalias() = J_.transpose() * v_;
     if (sign < 0) d_ = -d_;
   } else {
     d_ = J_.row(id - neCap_ - mCap_).transpose();
@@ -111,10 +140,12 @@ void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
 }
 
 void GoldfarbIdnani::rotateColumnsOfJ(int j, double c, double s) {
-  // Columns are contiguous: a plain loop over two arrays vectorises.
-  double* __restrict a = J_.col(j).data();
-  double* __restrict b = J_.col(j + 1).data();
-  for (int i = 0; i < n_; ++i) {
+  // Columns are contiguous: a plain loop over two arrays vectorises. Once the equalities are
+  // eliminated, J's columns from qEq on are Z Jr and only Jr turns (j >= qEq always then).
+  double* __restrict a = reduced_ ? Jr_.col(j - qEq_).data() : J_.col(j).data();
+  double* __restrict b = reduced_ ? Jr_.col(j + 1 - qEq_).data() : J_.col(j + 1).data();
+  const int len = reduced_ ? nr_ : n_;
+  for (int i = 0; i < len; ++i) {
     const double ai = a[i], bi = b[i];
     a[i] = c * ai + s * bi;
     b[i] = c * bi - s * ai;
@@ -194,11 +225,27 @@ void GoldfarbIdnani::recomputeIterate(const DenseProblem& p, const Eigen::Vector
     for (int k = 0; k < i; ++k) s -= R_(k, i) * work_(k);
     work_(i) = s / R_(i, i);
   }
-  work2_.noalias() = J_.transpose() * g;
   const int free = n_ - q_;
-  x_.setZero();
-  if (q_ > 0) x_.noalias() += J_.leftCols(q_) * work_.head(q_);
-  if (free > 0) x_.noalias() -= J_.rightCols(free) * work2_.tail(free);
+  if (reduced_) {
+    // J = [Y, Z Jr]: J' g = [Y' g; Jr' Z' g] and x = J v = Y v1 + Z (Jr v2), v = [work; -work2].
+    const int qe = qEq_, nr = nr_;
+    if (qe > 0) work2_.head(qe).noalias() = J_.leftCols(qe).transpose() * g;
+    tmp_.head(nr).noalias() = J_.rightCols(nr).transpose() * g;
+    work2_.tail(nr).noalias() = Jr_.topLeftCorner(nr, nr).transpose() * tmp_.head(nr);
+    v_.head(q_) = work_.head(q_);
+    v_.tail(free) = -work2_.tail(free);
+    tmp_.head(nr).noalias() = Jr_.topLeftCorner(nr, nr) * v_.tail(nr);
+    x_.noalias() = J_.rightCols(nr) * tmp_.head(nr);
+    if (qe > 0) x_.noalias() += J_.leftCols(qe) * v_.head(qe);
+    x0_ = x_;
+    w_.head(nr).setZero();
+    c0Dirty_ = true;
+  } else {
+    work2_.noalias() = J_.transpose() * g;
+    x_.setZero();
+    if (q_ > 0) x_.noalias() += J_.leftCols(q_) * work_.head(q_);
+    if (free > 0) x_.noalias() -= J_.rightCols(free) * work2_.tail(free);
+  }
   for (int i = q_ - 1; i >= 0; --i) {
     double s = work_(i) + work2_(i);
     for (int k = i + 1; k < q_; ++k) s -= R_(i, k) * u_(k);
@@ -241,12 +288,14 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
                                  const CoreLimits& limits, int& iterations) {
   feasibilityTolerance_ = limits.feasibilityTolerance;
   dependencyTolerance_ = limits.dependencyTolerance;
+  reduced_ = false;
   J_ = J0_;
   R_.setZero();
   q_ = qEq_ = 0;
   status_.setZero();
   mask_.setZero();
   if (!addEqualities(p, g)) return CoreStatus::Infeasible;
+  reduce(p, warm != nullptr);
   if (warm != nullptr) {
     bool added = false;
     for (int i = 0; i < p.m; ++i) {
@@ -292,6 +341,39 @@ CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen:
   return mainLoop(p, limits, iterations);
 }
 
+void GoldfarbIdnani::reduce(const DenseProblem& p, bool warm) {
+  reduced_ = false;
+  nr_ = n_ - qEq_;
+  // Forming C Z costs m n nr once; each scan then saves m qEq (and each addition about n qEq),
+  // so it pays after about n nr / qEq scans. A cold solve of these problems takes about 1.5 n
+  // scans, a warm one a few.
+  static const int mode = [] {
+    const char* e = std::getenv("DBM_QP_REDUCE");
+    return e ? std::atoi(e) : -1;
+  }();
+  if (qEq_ == 0 || p.m == 0 || mode == 0) return;
+  const long expectedScans = warm ? 10 : (3L * n_) / 2;
+  if (mode < 0 && expectedScans * qEq_ <= static_cast<long>(n_) * nr_) return;
+  const int nr = nr_;
+  Jr_.topLeftCorner(nr, nr).setIdentity();
+  // In row blocks, so that the product's packing buffers fit Eigen's stack allocation limit.
+  constexpr int kBlock = 64;
+  for (int r0 = 0; r0 < p.m; r0 += kBlock) {
+    const int rows = std::min(kBlock, p.m - r0);
+    CZ_.block(r0, 0, rows, nr).noalias() = p.C.middleRows(r0, rows) * J_.rightCols(nr);
+  }
+  x0_ = x_;
+  w_.head(nr).setZero();
+  c0Dirty_ = true;
+  reduced_ = true;
+}
+
+void GoldfarbIdnani::syncX() {
+  if (!reduced_) return;
+  x_ = x0_;
+  x_.noalias() += J_.rightCols(nr_) * w_.head(nr_);
+}
+
 bool GoldfarbIdnani::mostViolated(const DenseProblem& p, int& id, int& sign) {
   // Score of a side: (violation - threshold) / |row|, branch-free over all rows; an active row's
   // mask entry (-inf) keeps it out. The thresholds are DenseProblem::prepare's, and a missing
@@ -299,8 +381,18 @@ bool GoldfarbIdnani::mostViolated(const DenseProblem& p, int& id, int& sign) {
   id = -1;
   double best = 0;
   const int m = p.m;
+  syncX();
   if (m > 0) {
-    cx_.head(m).noalias() = p.C.topRows(m) * x_;
+    if (reduced_) {
+      if (c0Dirty_) {
+        c0_.head(m).noalias() = p.C.topRows(m) * x0_;
+        c0Dirty_ = false;
+      }
+      cx_.head(m) = c0_.head(m);
+      cx_.head(m).noalias() += CZ_.topLeftCorner(m, nr_) * w_.head(nr_);
+    } else {
+      cx_.head(m).noalias() = p.C.topRows(m) * x_;
+    }
     const auto cx = cx_.head(m).array();
     const auto inv = p.inverseRowNorm.head(m).array();
     const auto low = (p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * inv;
@@ -328,6 +420,12 @@ bool GoldfarbIdnani::mostViolated(const DenseProblem& p, int& id, int& sign) {
 }
 
 CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
+  const CoreStatus s = mainLoopImpl(p, limits, iterations);
+  syncX();
+  return s;
+}
+
+CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
   int id = -1, sign = 0;
   while (mostViolated(p, id, sign)) {
     double slack = normalDot(p, id, sign, x_) - rhs(p, id, sign);  // negative while violated
@@ -338,7 +436,15 @@ CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& lim
       if (++iterations > limits.maxIterations) return CoreStatus::MaxIterations;
       if (limits.hasDeadline && std::chrono::steady_clock::now() > limits.deadline) return CoreStatus::TimeLimit;
       const int free = n_ - q_;
-      if (!zCurrent) {
+      if (reduced_) {
+        if (!zCurrent) {
+          if (free > 0) {
+            zr_.head(nr_).noalias() = Jr_.block(0, nr_ - free, nr_, free) * d_.tail(free);
+          } else {
+            zr_.head(nr_).setZero();
+          }
+        }
+      } else if (!zCurrent) {
         if (free > 0) {
           z_.noalias() = J_.rightCols(free) * d_.tail(free);
         } else {
@@ -349,7 +455,11 @@ CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& lim
       // just gains the column that moves from J1 to J2.
       auto removeAndUpdateZ = [&](int position) {
         dropFromFactorization(position);
-        z_.noalias() += d_(q_) * J_.col(q_);
+        if (reduced_) {
+          zr_.head(nr_).noalias() += d_(q_) * Jr_.col(q_ - qEq_).head(nr_);
+        } else {
+          z_.noalias() += d_(q_) * J_.col(q_);
+        }
         zCurrent = true;
       };
       if (q_ > 0) {
@@ -379,10 +489,15 @@ CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& lim
         removeAndUpdateZ(leaving);
         continue;
       }
-      const double curvature = normalDot(p, id, sign, z_);  // = |d2|^2 > 0
+      const double curvature =
+          reduced_ ? d_.tail(free).squaredNorm() : normalDot(p, id, sign, z_);  // = |d2|^2 > 0
       const double full = -slack / curvature;
       const double step = std::min(full, partial);
-      x_ += step * z_;
+      if (reduced_) {
+        w_.head(nr_).noalias() += step * zr_.head(nr_);
+      } else {
+        x_ += step * z_;
+      }
       slack += step * curvature;
       if (q_ > 0) u_.head(q_) -= step * r_.head(q_);
       newMultiplier += step;

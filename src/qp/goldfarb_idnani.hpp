@@ -78,12 +78,21 @@ class GoldfarbIdnani {
   void dropFromFactorization(int position);
   void rotateColumnsOfJ(int j, double c, double s);
 
+  // Null-space elimination of the equalities (see reduce()): after the equalities are added,
+  // J's first qEq columns (Y) and the rest (Z, with A Z = 0) stay fixed; the later rotations
+  // act on the small orthogonal Jr (nr x nr, nr = n - qEq), the current J being [Y, Z Jr]. The
+  // iterate is x = x0 + Z w, and C x = c0 + (C Z) w with C Z formed once per factorisation,
+  // so a scan costs m nr instead of m n.
+  void reduce(const DenseProblem& p, bool warm);
+  void syncX();
+
   // Primal-dual pair of the current active set (for warm starts).
   void recomputeIterate(const DenseProblem& p, const Eigen::VectorXd& g);
   bool dropNegativeMultipliers(const DenseProblem& p, const Eigen::VectorXd& g, int& iterations);
   bool addEqualities(const DenseProblem& p, const Eigen::VectorXd& g);
 
   CoreStatus mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations);
+  CoreStatus mainLoopImpl(const DenseProblem& p, const CoreLimits& limits, int& iterations);
   // Most violated inactive constraint (id, sign); returns false when none is violated.
   bool mostViolated(const DenseProblem& p, int& id, int& sign);
 
@@ -103,6 +112,12 @@ class GoldfarbIdnani {
   Eigen::VectorXi warmCopy_;  // status_ copied as a warm start for solve()
   Eigen::VectorXd mask_;   // 0 for an inactive row/bound, -inf for an active one (status_ layout)
   Eigen::VectorXd score_;  // violation scores of the last scan (status_ layout)
+  bool reduced_ = false;
+  int nr_ = 0;
+  Eigen::MatrixXd Jr_;  // n x n storage, top-left nr x nr in use
+  Eigen::MatrixXd CZ_;  // mCap x n storage, top-left m x nr in use
+  Eigen::VectorXd x0_, c0_, w_, zr_, tmp_, v_;
+  bool c0Dirty_ = true;
   int q_ = 0;    // active constraints
   int qEq_ = 0;  // of which equalities (always the first qEq_)
 };

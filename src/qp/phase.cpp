@@ -49,7 +49,7 @@ bool Phase::isUnboundedRay(const Eigen::VectorXd& d, double hScale) const {
   for (int k = 0; k < p.ne; ++k)
     if (std::abs(p.At.col(k).dot(d)) / dn > kRayTolerance * p.eqNorm(k)) return false;
   for (int i = 0; i < p.m; ++i) {
-    const double v = p.Ct.col(i).dot(d) / dn;
+    const double v = p.C.row(i).dot(d) / dn;
     if (p.lower(i) > -kInf && v < -kRayTolerance * p.rowNorm(i)) return false;
     if (p.upper(i) < kInf && v > kRayTolerance * p.rowNorm(i)) return false;
   }

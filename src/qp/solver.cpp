@@ -203,7 +203,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   if (!sameMatrices) {
     p.H = H;  // symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle
     if (ne > 0) p.At.leftCols(ne) = A.transpose();
-    if (m > 0) p.Ct.leftCols(m) = C.transpose();
+    if (m > 0) p.C.topRows(m) = C;
   }
   p.g = g;
   if (ne > 0) p.b.head(ne) = b;
@@ -243,14 +243,14 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
       e.At.bottomLeftCorner(nIneq_, ne).setZero();
       e.b.head(ne) = p.b.head(ne);
     }
-    e.Ct.setZero();
+    e.C.setZero();
+    e.C.topLeftCorner(m, n_) = p.C.topRows(m);
+    e.C.block(m, 0, m, n_) = p.C.topRows(m);
     for (int i = 0; i < m; ++i) {
-      e.Ct.col(i).head(n_) = p.Ct.col(i);
-      e.Ct(n_ + i, i) = 1.0;
+      e.C(i, n_ + i) = 1.0;
       e.lower(i) = p.lower(i);
       e.upper(i) = kInf;
-      e.Ct.col(m + i).head(n_) = p.Ct.col(i);
-      e.Ct(n_ + i, m + i) = -1.0;
+      e.C(m + i, n_ + i) = -1.0;
       e.lower(m + i) = -kInf;
       e.upper(m + i) = p.upper(i);
     }
