@@ -288,6 +288,7 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
                                  const CoreLimits& limits, int& iterations) {
   feasibilityTolerance_ = limits.feasibilityTolerance;
   dependencyTolerance_ = limits.dependencyTolerance;
+  g_ = &g;
   reduced_ = false;
   J_ = J0_;
   R_.setZero();
@@ -326,6 +327,7 @@ CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen:
                                              const CoreLimits& limits, int& iterations) {
   feasibilityTolerance_ = limits.feasibilityTolerance;
   dependencyTolerance_ = limits.dependencyTolerance;
+  g_ = &g;
   for (int k = qEq_; k < q_; ++k)
     if (!std::isfinite(rhs(p, activeId_(k), activeSign_(k)))) {
       warmCopy_ = status_;
@@ -422,7 +424,21 @@ bool GoldfarbIdnani::mostViolated(const DenseProblem& p, int& id, int& sign) {
 CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
   const CoreStatus s = mainLoopImpl(p, limits, iterations);
   syncX();
+  equalityMultipliers();
   return s;
+}
+
+void GoldfarbIdnani::equalityMultipliers() {
+  // At a solution of the active set, (H + reg I) x + g = N u, so J1' ((H + reg I) x + g) = R u;
+  // its first qEq rows give R_eq u_eq = Y' ((H + reg I) x + g) - R_eq,ineq u_ineq.
+  if (qEq_ == 0 || g_ == nullptr) return;
+  const int qe = qEq_, qi = q_ - qEq_;
+  work_.noalias() = factorInput_ * x_;
+  work_ += *g_;
+  work2_.head(qe).noalias() = J_.leftCols(qe).transpose() * work_;
+  if (qi > 0) work2_.head(qe).noalias() -= R_.block(0, qe, qe, qi) * u_.segment(qe, qi);
+  R_.topLeftCorner(qe, qe).triangularView<Eigen::Upper>().solveInPlace(work2_.head(qe));
+  u_.head(qe) = work2_.head(qe);
 }
 
 CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
@@ -462,9 +478,13 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
         }
         zCurrent = true;
       };
-      if (q_ > 0) {
-        r_.head(q_) = d_.head(q_);
-        R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>().solveInPlace(r_.head(q_));
+      // Only the inequalities' multipliers take part in the ratio test: solve with R's lower
+      // right block (the equalities' multipliers are recovered once at the end, see
+      // equalityMultipliers()).
+      const int qi = q_ - qEq_;
+      if (qi > 0) {
+        r_.segment(qEq_, qi) = d_.segment(qEq_, qi);
+        R_.block(qEq_, qEq_, qi, qi).triangularView<Eigen::Upper>().solveInPlace(r_.segment(qEq_, qi));
       }
       // Dual (partial) step: the first active inequality whose multiplier would reach zero;
       // ties keep the lowest position.
@@ -484,7 +504,7 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
         // The new normal lies in the span of the active ones: only the multipliers move, and
         // if none can be released no point satisfies all constraints.
         if (leaving < 0) return CoreStatus::Infeasible;
-        if (q_ > 0) u_.head(q_) -= partial * r_.head(q_);
+        if (qi > 0) u_.segment(qEq_, qi) -= partial * r_.segment(qEq_, qi);
         newMultiplier += partial;
         removeAndUpdateZ(leaving);
         continue;
@@ -499,7 +519,7 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
         x_ += step * z_;
       }
       slack += step * curvature;
-      if (q_ > 0) u_.head(q_) -= step * r_.head(q_);
+      if (qi > 0) u_.segment(qEq_, qi) -= step * r_.segment(qEq_, qi);
       newMultiplier += step;
       if (full <= partial) {
         addToFactorization(id, sign, newMultiplier);

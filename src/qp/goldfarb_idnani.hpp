@@ -85,6 +85,8 @@ class GoldfarbIdnani {
   // so a scan costs m nr instead of m n.
   void reduce(const DenseProblem& p, bool warm);
   void syncX();
+  void equalityMultipliers();
+  const Eigen::VectorXd* g_ = nullptr;  // linear term of the current solve
 
   // Primal-dual pair of the current active set (for warm starts).
   void recomputeIterate(const DenseProblem& p, const Eigen::VectorXd& g);
