@@ -358,11 +358,23 @@ void GoldfarbIdnani::reduce(const DenseProblem& p, bool warm) {
   if (mode < 0 && expectedScans * qEq_ <= static_cast<long>(n_) * nr_) return;
   const int nr = nr_;
   Jr_.topLeftCorner(nr, nr).setIdentity();
-  // In row blocks, so that the product's packing buffers fit Eigen's stack allocation limit.
+  // In blocks of at most 64 in every dimension, so that the product's packing buffers stay
+  // within Eigen's stack allocation limit (no heap).
   constexpr int kBlock = 64;
   for (int r0 = 0; r0 < p.m; r0 += kBlock) {
     const int rows = std::min(kBlock, p.m - r0);
-    CZ_.block(r0, 0, rows, nr).noalias() = p.C.middleRows(r0, rows) * J_.rightCols(nr);
+    for (int c0 = 0; c0 < nr; c0 += kBlock) {
+      const int cols = std::min(kBlock, nr - c0);
+      auto out = CZ_.block(r0, c0, rows, cols);
+      for (int k0 = 0; k0 < n_; k0 += kBlock) {
+        const int depth = std::min(kBlock, n_ - k0);
+        if (k0 == 0) {
+          out.noalias() = p.C.block(r0, k0, rows, depth) * J_.block(k0, qEq_ + c0, depth, cols);
+        } else {
+          out.noalias() += p.C.block(r0, k0, rows, depth) * J_.block(k0, qEq_ + c0, depth, cols);
+        }
+      }
+    }
   }
   x0_ = x_;
   w_.head(nr).setZero();
