@@ -12,6 +12,8 @@ struct DenseProblem {
   int m = 0;
   int neCap = 0;
   int mCap = 0;
+  /// Bumped whenever H, A or C change (the solver's caches key on it).
+  unsigned long version = 0;
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
   Eigen::MatrixXd At;  ///< n x neCap: column k is row k of A
@@ -31,6 +33,7 @@ struct DenseProblem {
     neCap = equalityCapacity;
     mCap = inequalityCapacity;
     ne = m = 0;
+    ++version;
     H.setZero(n, n);
     g.setZero(n);
     At.setZero(n, neCap);

@@ -44,6 +44,10 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   tmp_.setZero(n);
   v_.setZero(n);
   reduced_ = false;
+  Jeq_.setZero(n, n);
+  Req_.setZero(n, n);
+  eqId_.setZero(n);
+  eqCacheValid_ = eqHasCZ_ = false;
   activeId_.setZero(n);
   activeSign_.setZero(n);
   status_.setZero(mCap + n);
@@ -65,6 +69,7 @@ bool GoldfarbIdnani::factorize(const Eigen::MatrixXd& H, double reg, double& sma
   llt_.compute(factorInput_);
   cachedOk_ = llt_.info() == Eigen::Success;
   cachedRatio_ = 0;
+  eqCacheValid_ = false;
   if (!cachedOk_) {
     smallestPivotRatio = 0;
     return false;
@@ -271,11 +276,30 @@ bool GoldfarbIdnani::dropNegativeMultipliers(const DenseProblem& p, const Eigen:
 }
 
 bool GoldfarbIdnani::addEqualities(const DenseProblem& p, const Eigen::VectorXd& g) {
-  for (int k = 0; k < p.ne; ++k) {
-    computeD(p, k, +1);
-    addToFactorization(k, +1, 0.0);  // a dependent equality is checked for consistency below
+  // The factorisation of the equalities depends on H, reg and A only: reuse the last one when
+  // none of them changed (p.version and the factor are the same).
+  if (eqCacheValid_ && eqVersion_ == p.version) {
+    J_ = Jeq_;
+    q_ = qEq_ = eqCount_;
+    if (q_ > 0) R_.topLeftCorner(q_, q_) = Req_.topLeftCorner(q_, q_);
+    activeId_.head(q_) = eqId_.head(q_);
+    activeSign_.head(q_).setOnes();
+    u_.head(q_).setZero();
+  } else {
+    J_ = J0_;
+    for (int k = 0; k < p.ne; ++k) {
+      computeD(p, k, +1);
+      addToFactorization(k, +1, 0.0);  // a dependent equality is checked for consistency below
+    }
+    qEq_ = q_;
+    Jeq_ = J_;
+    eqCount_ = q_;
+    if (q_ > 0) Req_.topLeftCorner(q_, q_) = R_.topLeftCorner(q_, q_);
+    eqId_.head(q_) = activeId_.head(q_);
+    eqVersion_ = p.version;
+    eqCacheValid_ = true;
+    eqHasCZ_ = false;
   }
-  qEq_ = q_;
   recomputeIterate(p, g);
   for (int k = 0; k < p.ne; ++k) {
     const double residual = std::abs(p.At.col(k).dot(x_) - p.b(k)) / p.eqNorm(k);
@@ -290,7 +314,6 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   dependencyTolerance_ = limits.dependencyTolerance;
   g_ = &g;
   reduced_ = false;
-  J_ = J0_;
   R_.setZero();
   q_ = qEq_ = 0;
   status_.setZero();
@@ -354,10 +377,24 @@ void GoldfarbIdnani::reduce(const DenseProblem& p, bool warm) {
     return e ? std::atoi(e) : -1;
   }();
   if (qEq_ == 0 || p.m == 0 || mode == 0) return;
+  const int nr = nr_;
+  if (!eqHasCZ_) computeCZ(p, warm);
+  if (!eqHasCZ_) return;
+  Jr_.topLeftCorner(nr, nr).setIdentity();
+  x0_ = x_;
+  w_.head(nr).setZero();
+  c0Dirty_ = true;
+  reduced_ = true;
+}
+
+void GoldfarbIdnani::computeCZ(const DenseProblem& p, bool warm) {
+  static const int mode = [] {
+    const char* e = std::getenv("DBM_QP_REDUCE");
+    return e ? std::atoi(e) : -1;
+  }();
   const long expectedScans = warm ? 10 : (3L * n_) / 2;
   if (mode < 0 && expectedScans * qEq_ <= static_cast<long>(n_) * nr_) return;
   const int nr = nr_;
-  Jr_.topLeftCorner(nr, nr).setIdentity();
   // In blocks of at most 64 in every dimension, so that the product's packing buffers stay
   // within Eigen's stack allocation limit (no heap).
   constexpr int kBlock = 64;
@@ -376,10 +413,7 @@ void GoldfarbIdnani::reduce(const DenseProblem& p, bool warm) {
       }
     }
   }
-  x0_ = x_;
-  w_.head(nr).setZero();
-  c0Dirty_ = true;
-  reduced_ = true;
+  eqHasCZ_ = true;
 }
 
 void GoldfarbIdnani::syncX() {

@@ -85,6 +85,7 @@ class GoldfarbIdnani {
   // so a scan costs m nr instead of m n.
   void reduce(const DenseProblem& p, bool warm);
   void syncX();
+  void computeCZ(const DenseProblem& p, bool warm);
   void equalityMultipliers();
   const Eigen::VectorXd* g_ = nullptr;  // linear term of the current solve
 
@@ -120,6 +121,13 @@ class GoldfarbIdnani {
   Eigen::MatrixXd CZ_;  // mCap x n storage, top-left m x nr in use
   Eigen::VectorXd x0_, c0_, w_, zr_, tmp_, v_;
   bool c0Dirty_ = true;
+  // The factorisation right after the equalities, for problems with the same H, reg and A.
+  Eigen::MatrixXd Jeq_, Req_;
+  Eigen::VectorXi eqId_;
+  int eqCount_ = 0;
+  unsigned long eqVersion_ = 0;
+  bool eqCacheValid_ = false;
+  bool eqHasCZ_ = false;  // CZ_ holds C Z for that factorisation (and the same C)
   int q_ = 0;    // active constraints
   int qEq_ = 0;  // of which equalities (always the first qEq_)
 };

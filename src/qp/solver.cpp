@@ -204,6 +204,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
     p.H = H;  // symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle
     if (ne > 0) p.At.leftCols(ne) = A.transpose();
     if (m > 0) p.C.topRows(m) = C;
+    ++p.version;
   }
   p.g = g;
   if (ne > 0) p.b.head(ne) = b;
@@ -243,6 +244,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
       e.At.bottomLeftCorner(nIneq_, ne).setZero();
       e.b.head(ne) = p.b.head(ne);
     }
+    ++e.version;
     e.C.setZero();
     e.C.topLeftCorner(m, n_) = p.C.topRows(m);
     e.C.block(m, 0, m, n_) = p.C.topRows(m);
