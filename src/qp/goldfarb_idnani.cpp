@@ -278,7 +278,8 @@ bool GoldfarbIdnani::dropNegativeMultipliers(const DenseProblem& p, const Eigen:
 bool GoldfarbIdnani::addEqualities(const DenseProblem& p, const Eigen::VectorXd& g) {
   // The factorisation of the equalities depends on H, reg and A only: reuse the last one when
   // none of them changed (p.version and the factor are the same).
-  if (eqCacheValid_ && eqVersion_ == p.version) {
+  eqReused_ = eqCacheValid_ && eqVersion_ == p.version;
+  if (eqReused_) {
     J_ = Jeq_;
     q_ = qEq_ = eqCount_;
     if (q_ > 0) R_.topLeftCorner(q_, q_) = Req_.topLeftCorner(q_, q_);
@@ -392,7 +393,8 @@ void GoldfarbIdnani::computeCZ(const DenseProblem& p, bool warm) {
     const char* e = std::getenv("DBM_QP_REDUCE");
     return e ? std::atoi(e) : -1;
   }();
-  const long expectedScans = warm ? 10 : (3L * n_) / 2;
+  // Matrices that stay the same between solves amortise C Z over them.
+  const long expectedScans = eqReused_ ? 1000L * n_ : (warm ? 10 : (3L * n_) / 2);
   if (mode < 0 && expectedScans * qEq_ <= static_cast<long>(n_) * nr_) return;
   const int nr = nr_;
   // In blocks of at most 64 in every dimension, so that the product's packing buffers stay
@@ -446,9 +448,11 @@ bool GoldfarbIdnani::mostViolated(const DenseProblem& p, int& id, int& sign) {
     const auto low = (p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * inv;
     const auto up = (cx - p.upper.head(m).array() - p.upperThreshold.head(m).array()) * inv;
     score_.head(m) = low.max(up) + mask_.head(m).array();
-    Eigen::Index i = 0;
-    const double v = score_.head(m).maxCoeff(&i);
+    // A vectorised maximum, then the first row that attains it (maxCoeff(&i) is a scalar loop).
+    const double v = score_.head(m).maxCoeff();
     if (v > best) {
+      int i = 0;
+      while (score_(i) != v) ++i;
       best = v;
       id = neCap_ + static_cast<int>(i);
       sign = p.lower(i) - cx_(i) - p.lowerThreshold(i) >= cx_(i) - p.upper(i) - p.upperThreshold(i) ? +1 : -1;
@@ -458,9 +462,10 @@ bool GoldfarbIdnani::mostViolated(const DenseProblem& p, int& id, int& sign) {
   const auto low = p.lb.array() - x - p.lbThreshold.array();
   const auto up = x - p.ub.array() - p.ubThreshold.array();
   score_.segment(mCap_, p.n) = low.max(up) + mask_.segment(mCap_, p.n).array();
-  Eigen::Index j = 0;
-  const double v = score_.segment(mCap_, p.n).maxCoeff(&j);
+  const double v = score_.segment(mCap_, p.n).maxCoeff();
   if (v > best) {
+    int j = 0;
+    while (score_(mCap_ + j) != v) ++j;
     id = neCap_ + mCap_ + static_cast<int>(j);
     sign = p.lb(j) - x_(j) - p.lbThreshold(j) >= x_(j) - p.ub(j) - p.ubThreshold(j) ? +1 : -1;
   }
@@ -529,8 +534,14 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
       // equalityMultipliers()).
       const int qi = q_ - qEq_;
       if (qi > 0) {
+        // Back substitution by columns (contiguous axpys; Eigen's blocked solver has too much
+        // overhead at these sizes).
         r_.segment(qEq_, qi) = d_.segment(qEq_, qi);
-        R_.block(qEq_, qEq_, qi, qi).triangularView<Eigen::Upper>().solveInPlace(r_.segment(qEq_, qi));
+        for (int i = qi - 1; i >= 0; --i) {
+          const int c = qEq_ + i;
+          r_(c) /= R_(c, c);
+          if (i > 0) r_.segment(qEq_, i).noalias() -= r_(c) * R_.col(c).segment(qEq_, i);
+        }
       }
       // Dual (partial) step: the first active inequality whose multiplier would reach zero;
       // ties keep the lowest position.

@@ -127,6 +127,7 @@ class GoldfarbIdnani {
   int eqCount_ = 0;
   unsigned long eqVersion_ = 0;
   bool eqCacheValid_ = false;
+  bool eqReused_ = false;
   bool eqHasCZ_ = false;  // CZ_ holds C Z for that factorisation (and the same C)
   int q_ = 0;    // active constraints
   int qEq_ = 0;  // of which equalities (always the first qEq_)
