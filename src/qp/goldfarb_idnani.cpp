@@ -43,6 +43,9 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   zr_.setZero(n);
   tmp_.setZero(n);
   v_.setZero(n);
+  hv_.setZero(n);
+  hw_.setZero(n);
+  Linv_.setZero(n, n);
   reduced_ = false;
   Jeq_.setZero(n, n);
   Req_.setZero(n, n);
@@ -83,13 +86,16 @@ bool GoldfarbIdnani::factorize(const Eigen::MatrixXd& H, double reg, double& sma
   cachedRatio_ = n_ == 0 ? 1.0 : (maxDiag > 0 ? minPivot / maxDiag : 0.0);
   smallestPivotRatio = cachedRatio_;
   // J0 = L^-T, the inverse of the upper-triangular U = L', by back substitution per column.
-  J0_.setZero();
-  // (Eigen's dot products vectorise; a plain loop here is a latency-bound scalar chain.)
-  for (int c = 0; c < n_; ++c) {
-    J0_(c, c) = 1.0 / LL(c, c);
-    for (int i = c - 1; i >= 0; --i)
-      J0_(i, c) = -LL.col(i).segment(i + 1, c - i).dot(J0_.col(c).segment(i + 1, c - i)) / LL(i, i);
+  // L^-1 by right-looking forward substitution (contiguous column updates that vectorise),
+  // then J0 = L^-T.
+  Linv_.setIdentity();
+  for (int i = 0; i < n_; ++i) {
+    Linv_.row(i).head(i + 1) /= LL(i, i);
+    const int below = n_ - i - 1;
+    if (below > 0)
+      Linv_.block(i + 1, 0, below, i + 1).noalias() -= LL.col(i).tail(below) * Linv_.row(i).head(i + 1);
   }
+  J0_ = Linv_.transpose();
   return true;
 }
 
@@ -161,17 +167,38 @@ GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, d
   if (q_ >= n_) return AddResult::Dependent;
   const double outside = d_.tail(n_ - q_).norm();
   if (outside <= dependencyTolerance_ * d_.norm() || outside == 0.0) return AddResult::Dependent;
-  // Rotate d's entries q+1..n-1 into entry q; the same rotations turn J's columns so that
-  // J' n keeps equal to d.
-  for (int j = n_ - 1; j > q_; --j) {
-    const double b = d_(j);
-    if (b == 0.0) continue;
-    const double a = d_(j - 1);
-    const double h = std::sqrt(a * a + b * b);  // entries are O(|row|/|L|): no overflow risk
-    const double c = a / h, s = b / h;
-    d_(j - 1) = h;
-    d_(j) = 0.0;
-    rotateColumnsOfJ(j - 1, c, s);
+  // One Householder reflection P maps d's entries q..n-1 onto entry q; J's columns q..n-1 turn
+  // by the same P (J <- J P keeps J' H J = I), so that J' n stays equal to d. (A sweep of Givens
+  // rotations does the same with 1.5x the flops and a chain of square roots.)
+  const int len = n_ - q_;
+  if (len > 1) {
+    auto essential = hv_.head(len - 1);
+    double tau = 0, beta = 0;
+    d_.tail(len).makeHouseholder(essential, tau, beta);
+    if (tau != 0.0) {
+      if (reduced_) {
+        Jr_.block(0, q_ - qEq_, nr_, len).applyHouseholderOnTheRight(essential, tau, hw_.data());
+      } else {
+        J_.rightCols(len).applyHouseholderOnTheRight(essential, tau, hw_.data());
+      }
+    }
+    if (beta < 0) {  // keep R's diagonal positive: turn J's column q around
+      beta = -beta;
+      if (reduced_) {
+        Jr_.col(q_ - qEq_).head(nr_) *= -1.0;
+      } else {
+        J_.col(q_) *= -1.0;
+      }
+    }
+    d_(q_) = beta;
+    d_.tail(len - 1).setZero();
+  } else if (d_(q_) < 0) {
+    d_(q_) = -d_(q_);
+    if (reduced_) {
+      Jr_.col(q_ - qEq_).head(nr_) *= -1.0;
+    } else {
+      J_.col(q_) *= -1.0;
+    }
   }
   R_.col(q_).head(q_ + 1) = d_.head(q_ + 1);
   activeId_(q_) = id;

@@ -13,6 +13,7 @@
 #include "dense_problem.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Householder>
 #include <Eigen/Core>
 #include <chrono>
 
@@ -119,7 +120,8 @@ class GoldfarbIdnani {
   int nr_ = 0;
   Eigen::MatrixXd Jr_;  // n x n storage, top-left nr x nr in use
   Eigen::MatrixXd CZ_;  // mCap x n storage, top-left m x nr in use
-  Eigen::VectorXd x0_, c0_, w_, zr_, tmp_, v_;
+  Eigen::VectorXd x0_, c0_, w_, zr_, tmp_, v_, hv_, hw_;
+  Eigen::MatrixXd Linv_;
   bool c0Dirty_ = true;
   // The factorisation right after the equalities, for problems with the same H, reg and A.
   Eigen::MatrixXd Jeq_, Req_;
