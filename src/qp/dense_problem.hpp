@@ -16,6 +16,7 @@ struct DenseProblem {
   unsigned long version = 0;
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
+  Eigen::MatrixXd A;   ///< neCap x n, A as given (to recognise an unchanged A)
   Eigen::MatrixXd At;  ///< n x neCap: column k is row k of A
   Eigen::VectorXd b;
   Eigen::VectorXd lower, upper;  ///< size mCap, +-inf for a missing side
@@ -36,6 +37,7 @@ struct DenseProblem {
     ++version;
     H.setZero(n, n);
     g.setZero(n);
+    A.setZero(neCap, n);
     At.setZero(n, neCap);
     b.setZero(neCap);
     lower.setZero(mCap);

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace dbm {
@@ -40,6 +41,16 @@ void requireInterval(const Eigen::Ref<const Eigen::VectorXd>& lo, const Eigen::R
 template <class Derived>
 bool sumIsFinite(const Eigen::MatrixBase<Derived>& m) {
   return m.size() == 0 || std::isfinite(m.sum());
+}
+
+// Bitwise equality of the first `rows` rows of stored and given (column by column; both are
+// column-major with contiguous columns). Equal bits imply equal values.
+bool sameBits(const Eigen::MatrixXd& stored, const Eigen::Ref<const Eigen::MatrixXd>& given, Eigen::Index rows) {
+  if (rows == 0) return true;
+  for (Eigen::Index j = 0; j < given.cols(); ++j)
+    if (std::memcmp(stored.col(j).data(), given.col(j).data(), static_cast<std::size_t>(rows) * sizeof(double)) != 0)
+      return false;
+  return true;
 }
 
 void requireOptionalSize(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index size, const char* name) {
@@ -152,13 +163,21 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   requireOptionalSize(upper, C.rows(), "upper");
   requireOptionalSize(lb, n_, "lb");
   requireOptionalSize(ub, n_, "ub");
+  qp_detail::Workspace& w = *work_;
+  qp_detail::DenseProblem& p = w.main.problem;
+  const int ne = static_cast<int>(A.rows()), m = static_cast<int>(C.rows());
+  // Matrices bit-for-bit equal to the previous solve's were checked then: skip their checks and
+  // their copies, and keep what the solver derived from them.
+  const bool sameH = sameBits(p.H, H, n_);
+  const bool sameA = p.ne == ne && (ne == 0 || sameBits(p.A, A, ne));
+  const bool sameC = p.m == m && (m == 0 || sameBits(p.C, C, m));
   // A NaN or infinite entry makes the (vectorised) sum non-finite; the element-wise check then
   // names it (it also runs, and passes, in the rare case of a sum that overflows).
-  if (!sumIsFinite(H)) detail::requireFinite(H, "H");
+  if (!sameH && !sumIsFinite(H)) detail::requireFinite(H, "H");
   if (!sumIsFinite(g)) detail::requireFinite(g, "g");
-  if (!sumIsFinite(A)) detail::requireFinite(A, "A");
+  if (!sameA && !sumIsFinite(A)) detail::requireFinite(A, "A");
   if (!sumIsFinite(b)) detail::requireFinite(b, "b");
-  if (!sumIsFinite(C)) detail::requireFinite(C, "C");
+  if (!sameC && !sumIsFinite(C)) detail::requireFinite(C, "C");
   if (lower.size() || upper.size()) {
     // Compare side by side with missing sides as infinities.
     requireNoNaN(lower, "lower");
@@ -180,8 +199,8 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
     for (Eigen::Index j = 0; j < ub.size(); ++j)
       if (ub(j) == -kInf) fail("ub[" + show(j) + "] must be above -inf");
   }
-  const double hScale = std::max(1.0, H.cwiseAbs().maxCoeff());
-  if ((H - H.transpose()).cwiseAbs().maxCoeff() > settings_.symmetry_tolerance * hScale)
+  const double hScale = sameH ? 1.0 : std::max(1.0, H.cwiseAbs().maxCoeff());
+  if (!sameH && (H - H.transpose()).cwiseAbs().maxCoeff() > settings_.symmetry_tolerance * hScale)
     for (int j = 0; j < n_; ++j)
     for (int i = j + 1; i < n_; ++i)
       if (std::abs(H(i, j) - H(j, i)) > settings_.symmetry_tolerance * hScale)
@@ -189,20 +208,19 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
              ", " + show(i) + ") = " + show(H(j, i)));
 
   // ---- copy into the workspace ----
-  qp_detail::Workspace& w = *work_;
-  qp_detail::DenseProblem& p = w.main.problem;
-  const int ne = static_cast<int>(A.rows()), m = static_cast<int>(C.rows());
   // A warm start on the same H, A and C as the previous solve is hot: the core keeps the
   // factorisation of the previous active set instead of rebuilding it.
   const bool warm = start == QPStart::Warm && w.haveWarm;
-  const bool sameMatrices = p.ne == ne && p.m == m && p.H == H && (ne == 0 || p.At.leftCols(ne) == A.transpose()) &&
-                            (m == 0 || p.C.topRows(m) == C);
+  const bool sameMatrices = sameH && sameA && sameC;
   const bool hot = warm && w.coreHoldsProblem && sameMatrices;
   p.ne = ne;
   p.m = m;
   if (!sameMatrices) {
     p.H = H;  // symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle
-    if (ne > 0) p.At.leftCols(ne) = A.transpose();
+    if (ne > 0) {
+      p.A.topRows(ne) = A;
+      p.At.leftCols(ne) = A.transpose();
+    }
     if (m > 0) p.C.topRows(m) = C;
     ++p.version;
   }
