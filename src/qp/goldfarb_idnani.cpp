@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 
 namespace dbm::qp_detail {
@@ -397,14 +396,7 @@ CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen:
 void GoldfarbIdnani::reduce(const DenseProblem& p, bool warm) {
   reduced_ = false;
   nr_ = n_ - qEq_;
-  // Forming C Z costs m n nr once; each scan then saves m qEq (and each addition about n qEq),
-  // so it pays after about n nr / qEq scans. A cold solve of these problems takes about 1.5 n
-  // scans, a warm one a few.
-  static const int mode = [] {
-    const char* e = std::getenv("DBM_QP_REDUCE");
-    return e ? std::atoi(e) : -1;
-  }();
-  if (qEq_ == 0 || p.m == 0 || mode == 0) return;
+  if (qEq_ == 0 || p.m == 0) return;
   const int nr = nr_;
   if (!eqHasCZ_) computeCZ(p, warm);
   if (!eqHasCZ_) return;
@@ -416,13 +408,12 @@ void GoldfarbIdnani::reduce(const DenseProblem& p, bool warm) {
 }
 
 void GoldfarbIdnani::computeCZ(const DenseProblem& p, bool warm) {
-  static const int mode = [] {
-    const char* e = std::getenv("DBM_QP_REDUCE");
-    return e ? std::atoi(e) : -1;
-  }();
-  // Matrices that stay the same between solves amortise C Z over them.
+  // Forming C Z costs m n nr once; each scan then saves m qEq (and each addition about n qEq),
+  // so it pays after about n nr / qEq scans. A cold solve of controller-sized problems takes
+  // about 1.5 n scans, a warm one a few; matrices that stay the same between solves amortise
+  // C Z over all of them.
   const long expectedScans = eqReused_ ? 1000L * n_ : (warm ? 10 : (3L * n_) / 2);
-  if (mode < 0 && expectedScans * qEq_ <= static_cast<long>(n_) * nr_) return;
+  if (expectedScans * qEq_ <= static_cast<long>(n_) * nr_) return;
   const int nr = nr_;
   // In blocks of at most 64 in every dimension, so that the product's packing buffers stay
   // within Eigen's stack allocation limit (no heap).

@@ -169,6 +169,47 @@ TEST_CASE("warm starts give the cold-start answer in fewer iterations", "[qp]") 
   CHECK(warmIterations * 3 < coldIterations);
 }
 
+TEST_CASE("eliminating many equalities gives the full-space answer, and repeats reuse it", "[qp]") {
+  // With most variables fixed by equalities a cold solve works in their null space (C Z formed
+  // once); a warm start from an empty active set iterates in the full space. Solving the same
+  // matrices again reuses the factorisation of the equalities and C Z. All must agree, with
+  // multipliers that satisfy the KKT conditions (the equalities' are recovered at the end).
+  std::mt19937 rng(17);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 30; ++trial) {
+    const int n = 30, ne = 12 + trial % 14, m = 90;
+    const int rank = trial % 3 == 0 ? 20 : n;  // some semi-definite (proximal iterations)
+    QPData p = randomProblem(rng, n, ne, m, rank);
+    dbm::QPSolver reduced(n, ne, m), full(n, ne, m);
+    const dbm::QPResult a = run(reduced, p);
+    full.setActiveSet(Eigen::VectorXi::Zero(m + n));
+    const dbm::QPResult b = run(full, p, dbm::QPStart::Warm);
+    REQUIRE(a.status == QPStatus::Optimal);
+    REQUIRE(b.status == QPStatus::Optimal);
+    CHECK(a.objective == Approx(b.objective).epsilon(1e-8).margin(1e-8));
+    if (rank == n) CHECK((a.x - b.x).lpNorm<Eigen::Infinity>() <= 1e-7);
+    for (const dbm::QPResult* r : {&a, &b}) {
+      const Eigen::VectorXd stationarity =
+          p.H * r->x + p.g + p.A.transpose() * r->y + p.C.transpose() * r->z + r->z_box;
+      CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-6 * (1 + r->y.lpNorm<Eigen::Infinity>()));
+    }
+    // Same H, A, C with new g and bounds, cold again (the cached factorisation) and warm.
+    for (int i = 0; i < n; ++i) p.g(i) += 1e-2 * normal(rng);
+    for (int i = 0; i < m; ++i) p.lower(i) -= 1e-2 * std::abs(normal(rng));
+    const dbm::QPResult again = run(reduced, p);
+    dbm::QPSolver fresh(n, ne, m);
+    const dbm::QPResult& ref = run(fresh, p);
+    REQUIRE(again.status == QPStatus::Optimal);
+    CHECK(again.objective == Approx(ref.objective).epsilon(1e-8).margin(1e-8));
+    if (rank == n) {
+      CHECK((again.x - ref.x).lpNorm<Eigen::Infinity>() <= 1e-7);
+      CHECK((again.y - ref.y).lpNorm<Eigen::Infinity>() <= 1e-6 * (1 + ref.y.lpNorm<Eigen::Infinity>()));
+    }
+    const dbm::QPResult warm = run(reduced, p, dbm::QPStart::Warm);
+    CHECK(warm.objective == Approx(ref.objective).epsilon(1e-8).margin(1e-8));
+  }
+}
+
 TEST_CASE("a problem may use fewer rows than the workspace holds", "[qp]") {
   std::mt19937 rng(13);
   const QPData p = randomProblem(rng, 10, 2, 15, 10);
