@@ -14,8 +14,13 @@ Two timings per solver:
 The fair comparison is dynbal core vs the peers' core (cold against cold). "dynbal warm"
 re-solves a sequence of slightly changed problems (g and the bounds nudged by 1e-3 per tick,
 H, A, C fixed, as in benchmarks/bench_qp.cpp's BM_QPWarm) from the previous active set; with
-the matrices fixed the solver keeps its factorisation (a hot start). bench_qp.cpp's
-BM_QPWarmNewMatrices times warm starts whose H, A and C change too.
+the matrices fixed the solver keeps its factorisation (a hot start). "dynbal cold" solves the
+same problem again and again, so it also keeps the Cholesky factor of H, the factorisation of
+the equalities and C Z between calls (a cold start still begins from an empty active set). The
+peers redo everything on every call, so the rows "dynbal cold, new mat." and "dynbal warm, new
+mat." are the like-for-like ones: a sequence in which H, A, C, g and the bounds all change
+slightly from one problem to the next (as between control ticks, and as bench_qp.cpp's
+BM_QPColdNewMatrices / BM_QPWarmNewMatrices), solved cold or warm.
 
 Usage: PYTHONPATH=<build>/python python benchmarks/compare_qp.py [--repeat 200]
 """
@@ -50,6 +55,16 @@ def nudge(p, rng):
     q["g"] = p["g"] + 1e-3 * rng.normal(size=p["g"].size)
     shift = 1e-3 * rng.normal(size=p["lower"].size)
     q["lower"], q["upper"] = p["lower"] + shift, p["upper"] + shift
+    return q
+
+
+def nudge_matrices(p, rng):
+    q = nudge(p, rng)
+    n = p["g"].size
+    E = 1e-4 * rng.normal(size=(n, n))
+    q["H"] = p["H"] + (E + E.T) / 2 + 1e-4 * np.eye(n)
+    q["A"] = p["A"] + 1e-3 * rng.normal(size=p["A"].shape)
+    q["C"] = p["C"] + 1e-3 * rng.normal(size=p["C"].shape)
     return q
 
 
@@ -115,7 +130,7 @@ def main():
     import proxsuite
     import quadprog
 
-    print(f"{'size (n, n_eq, n_ineq)':24} {'solver':18} {'wall us':>9} {'core us':>9} {'core ratio':>10}  objective")
+    print(f"{'size (n, n_eq, n_ineq)':24} {'solver':22} {'wall us':>9} {'core us':>9} {'core ratio':>10}  objective")
     for n, ne, m in SIZES:
         p = make_problem(n, ne, m, seed=n + ne + m)
         solver = dynbal.QPSolver(n, ne, m)
@@ -134,6 +149,23 @@ def main():
         run_dynbal(seq[0], solver)
         w = timed(warm_tick, args.repeat)
         rows["dynbal warm"] = (w[0], w[1], None)
+        rng = np.random.default_rng(1)
+        seq_m = [p]
+        for _ in range(63):
+            seq_m.append(nudge_matrices(seq_m[-1], rng))
+        km = [0]
+
+        def tick_new(warm):
+            km[0] = (km[0] + 1) % len(seq_m)
+            return run_dynbal(seq_m[km[0]], solver, warm=warm)
+
+        run_dynbal(seq_m[0], solver)
+        c = timed(lambda: tick_new(False), args.repeat)
+        rows["dynbal cold, new mat."] = (c[0], c[1], None)
+        run_dynbal(seq_m[0], solver)
+        km[0] = 0
+        w = timed(lambda: tick_new(True), args.repeat)
+        rows["dynbal warm, new mat."] = (w[0], w[1], None)
         rows["daqp"] = timed(lambda: run_daqp(p, daqp), args.repeat)
         G, h = quadprog_data(p)
         rows["quadprog"] = timed(lambda: run_quadprog(p, quadprog, G, h), args.repeat)
@@ -141,7 +173,7 @@ def main():
         ref = rows["dynbal cold"][1]
         for name, (wall, core, obj) in rows.items():
             objs = "" if obj is None else f"{obj:.9g}"
-            print(f"{str((n, ne, m)):24} {name:18} {wall * 1e6:9.1f} {core * 1e6:9.1f} {core / ref:10.2f}  {objs}")
+            print(f"{str((n, ne, m)):24} {name:22} {wall * 1e6:9.1f} {core * 1e6:9.1f} {core / ref:10.2f}  {objs}")
         print()
 
 
