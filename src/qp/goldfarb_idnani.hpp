@@ -4,8 +4,9 @@
 // Notation (Goldfarb & Idnani 1983; Powell 1985): H = L L', J = L^-T Q, and J' N = [R; 0] for the
 // matrix N whose columns are the normals of the active constraints. Then H^-1 = J J', the primal
 // step direction for a new normal n is z = J2 J2' n and the change of the active multipliers is
-// r = R^-1 J1' n. Adding a constraint rotates J' n into R's new column with Givens rotations;
-// removing one restores R's triangular shape with Givens rotations; neither refactorises.
+// r = R^-1 J1' n. Adding a constraint reflects J' n into R's new column with one Householder
+// reflection of J's trailing columns; removing one restores R's triangular shape with Givens
+// rotations; neither refactorises.
 //
 // Every constraint is held in the form  sign * row' x >= rhs  (an equality with "="):
 // constraint ids 0..neCap-1 are the rows of A, neCap..neCap+mCap-1 the rows of C (sign +1 for

@@ -27,7 +27,11 @@ enum class QPStart {
 /// with fewer rows, or empty ones for "none"). Empty lb/ub mean no variable bounds.
 ///
 /// Method: the dual active-set method of Goldfarb and Idnani (1983) on the factor J = L^-T Q of
-/// H = L L', with Givens updates of Q and R when a constraint enters or leaves the active set.
+/// H = L L', updated (a Householder reflection when a constraint enters, Givens rotations when
+/// one leaves) rather than refactorised. When the equalities fix a good part of the variables,
+/// a cold solve iterates in their null space (C Z formed once, so each scan of the rows costs
+/// n_ineq (n - n_eq)); the factorisation of the equalities and C Z are kept while H, A and C
+/// stay bit-for-bit the same between solves.
 /// The iterate is dual feasible throughout and the dual objective never decreases, so a
 /// constraint that cannot enter (no primal step, no active multiplier to release) proves
 /// infeasibility. Ties in the ratio test go to the lowest active position (a Bland-type rule)
