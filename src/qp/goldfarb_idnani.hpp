@@ -4,8 +4,9 @@
 // Notation (Goldfarb & Idnani 1983; Powell 1985): H = L L', J = L^-T Q, and J' N = [R; 0] for the
 // matrix N whose columns are the normals of the active constraints. Then H^-1 = J J', the primal
 // step direction for a new normal n is z = J2 J2' n and the change of the active multipliers is
-// r = R^-1 J1' n. Adding a constraint rotates J' n into R's new column with Givens rotations;
-// removing one restores R's triangular shape with Givens rotations; neither refactorises.
+// r = R^-1 J1' n. Adding a constraint reflects J' n into R's new column with one Householder
+// reflection of J's trailing columns; removing one restores R's triangular shape with Givens
+// rotations; neither refactorises.
 //
 // Every constraint is held in the form  sign * row' x >= rhs  (an equality with "="):
 // constraint ids 0..neCap-1 are the rows of A, neCap..neCap+mCap-1 the rows of C (sign +1 for
@@ -13,6 +14,7 @@
 #include "dense_problem.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Householder>
 #include <Eigen/Core>
 #include <chrono>
 
@@ -78,12 +80,24 @@ class GoldfarbIdnani {
   void dropFromFactorization(int position);
   void rotateColumnsOfJ(int j, double c, double s);
 
+  // Null-space elimination of the equalities (see reduce()): after the equalities are added,
+  // J's first qEq columns (Y) and the rest (Z, with A Z = 0) stay fixed; the later rotations
+  // act on the small orthogonal Jr (nr x nr, nr = n - qEq), the current J being [Y, Z Jr]. The
+  // iterate is x = x0 + Z w, and C x = c0 + (C Z) w with C Z formed once per factorisation,
+  // so a scan costs m nr instead of m n.
+  void reduce(const DenseProblem& p, bool warm);
+  void syncX();
+  void computeCZ(const DenseProblem& p, bool warm);
+  void equalityMultipliers();
+  const Eigen::VectorXd* g_ = nullptr;  // linear term of the current solve
+
   // Primal-dual pair of the current active set (for warm starts).
   void recomputeIterate(const DenseProblem& p, const Eigen::VectorXd& g);
   bool dropNegativeMultipliers(const DenseProblem& p, const Eigen::VectorXd& g, int& iterations);
   bool addEqualities(const DenseProblem& p, const Eigen::VectorXd& g);
 
   CoreStatus mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations);
+  CoreStatus mainLoopImpl(const DenseProblem& p, const CoreLimits& limits, int& iterations);
   // Most violated inactive constraint (id, sign); returns false when none is violated.
   bool mostViolated(const DenseProblem& p, int& id, int& sign);
 
@@ -103,6 +117,21 @@ class GoldfarbIdnani {
   Eigen::VectorXi warmCopy_;  // status_ copied as a warm start for solve()
   Eigen::VectorXd mask_;   // 0 for an inactive row/bound, -inf for an active one (status_ layout)
   Eigen::VectorXd score_;  // violation scores of the last scan (status_ layout)
+  bool reduced_ = false;
+  int nr_ = 0;
+  Eigen::MatrixXd Jr_;  // n x n storage, top-left nr x nr in use
+  Eigen::MatrixXd CZ_;  // mCap x n storage, top-left m x nr in use
+  Eigen::VectorXd x0_, c0_, w_, zr_, tmp_, v_, hv_, hw_;
+  Eigen::MatrixXd Linv_;
+  bool c0Dirty_ = true;
+  // The factorisation right after the equalities, for problems with the same H, reg and A.
+  Eigen::MatrixXd Jeq_, Req_;
+  Eigen::VectorXi eqId_;
+  int eqCount_ = 0;
+  unsigned long eqVersion_ = 0;
+  bool eqCacheValid_ = false;
+  bool eqReused_ = false;
+  bool eqHasCZ_ = false;  // CZ_ holds C Z for that factorisation (and the same C)
   int q_ = 0;    // active constraints
   int qEq_ = 0;  // of which equalities (always the first qEq_)
 };
