@@ -267,7 +267,7 @@ def build_parser():
     _add_common(p, 0.5)
     p.set_defaults(func=cmd_table)
 
-    p = sub.add_parser("heatmap", help="Fig. 4: maximal yaw torque over the sole",
+    p = sub.add_parser("heatmap", help="Fig. 4: maximal normal (yaw) torque over the sole",
                        description="Fig. 4 of the paper as a PNG (3 x 3 panels).")
     p.add_argument("-o", "--output", default="heatmap.png", metavar="FILE.png",
                    help="output image (default heatmap.png)")
