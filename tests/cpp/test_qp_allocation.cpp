@@ -18,13 +18,7 @@ using dbm::test::QPData;
 namespace {
 
 QPData controllerSizedProblem(std::mt19937& rng, int n, int ne, int m, int rankH, bool infeasible) {
-  std::normal_distribution<double> normal;
-  auto randn = [&](int r, int c) {
-    Eigen::MatrixXd M(r, c);
-    for (int j = 0; j < c; ++j)
-      for (int i = 0; i < r; ++i) M(i, j) = normal(rng);
-    return M;
-  };
+  const auto randn = [&](int r, int c) { return dbm::test::randomNormal(rng, r, c); };
   QPData p(n);
   const Eigen::MatrixXd F = randn(n, rankH);
   p.H = F * F.transpose();

@@ -2,6 +2,7 @@
 // A QP held by value for the solver tests (missing parts are empty).
 #include <Eigen/Core>
 #include <limits>
+#include <random>
 
 namespace dbm::test {
 
@@ -17,6 +18,15 @@ struct QPData {
   explicit QPData(int n) : H(Eigen::MatrixXd::Zero(n, n)), g(Eigen::VectorXd::Zero(n)), A(0, n), b(0), C(0, n) {}
   int n() const { return static_cast<int>(H.rows()); }
 };
+
+/// An r x c matrix of standard normal entries.
+inline Eigen::MatrixXd randomNormal(std::mt19937& rng, int r, int c) {
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd M(r, c);
+  for (int j = 0; j < c; ++j)
+    for (int i = 0; i < r; ++i) M(i, j) = normal(rng);
+  return M;
+}
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

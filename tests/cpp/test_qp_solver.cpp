@@ -20,14 +20,8 @@ const dbm::QPResult& run(dbm::QPSolver& s, const QPData& p, dbm::QPStart start =
 
 // A random strictly convex or semi-definite QP that contains the point x0.
 QPData randomProblem(std::mt19937& rng, int n, int ne, int m, int rankH) {
-  std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> uniform(0.1, 2.0);
-  auto randn = [&](int r, int c) {
-    Eigen::MatrixXd M(r, c);
-    for (int j = 0; j < c; ++j)
-      for (int i = 0; i < r; ++i) M(i, j) = normal(rng);
-    return M;
-  };
+  const auto randn = [&](int r, int c) { return dbm::test::randomNormal(rng, r, c); };
   QPData p(n);
   const Eigen::MatrixXd F = randn(n, rankH);
   p.H = F * F.transpose();
