@@ -13,12 +13,42 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Multiplier-change entries below this are treated as zero in the ratio test: such a constraint
 // would only leave after an enormous dual step, and dividing by them amplifies rounding.
 constexpr double kRatioThreshold = 1e-14;
+
+// out = lhs * rhs in blocks of at most 64 in every dimension, so that the product's packing
+// buffers stay within Eigen's stack allocation limit (no heap).
+template <typename Lhs, typename Rhs, typename Out>
+void productInBlocks(const Lhs& lhs, const Rhs& rhs, Out&& out) {
+  constexpr int kBlock = 64;
+  const int rowsAll = static_cast<int>(lhs.rows()), colsAll = static_cast<int>(rhs.cols()),
+            depthAll = static_cast<int>(lhs.cols());
+  if (depthAll == 0) {
+    out.setZero();
+    return;
+  }
+  for (int r0 = 0; r0 < rowsAll; r0 += kBlock) {
+    const int rows = std::min(kBlock, rowsAll - r0);
+    for (int c0 = 0; c0 < colsAll; c0 += kBlock) {
+      const int cols = std::min(kBlock, colsAll - c0);
+      auto o = out.block(r0, c0, rows, cols);
+      for (int k0 = 0; k0 < depthAll; k0 += kBlock) {
+        const int depth = std::min(kBlock, depthAll - k0);
+        if (k0 == 0) {
+          o.noalias() = lhs.block(r0, k0, rows, depth) * rhs.block(k0, c0, depth, cols);
+        } else {
+          o.noalias() += lhs.block(r0, k0, rows, depth) * rhs.block(k0, c0, depth, cols);
+        }
+      }
+    }
+  }
+}
 }  // namespace
 
 void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   n_ = n;
   neCap_ = neCap;
   mCap_ = mCap;
+  dim_ = n;
+  eliminated_ = false;
   llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
   factorInput_.setZero(n, n);
   cachedH_.setZero(n, n);
@@ -34,22 +64,28 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   work_.setZero(n);
   work2_.setZero(n);
   cx_.setZero(mCap);
-  Jr_.setZero(n, n);
-  CZ_.setZero(mCap, n);
-  x0_.setZero(n);
-  c0_.setZero(mCap);
-  w_.setZero(n);
-  zr_.setZero(n);
-  tmp_.setZero(n);
-  v_.setZero(n);
+  rowCopy_.setZero(n);
   hv_.setZero(n);
   hw_.setZero(n);
   Linv_.setZero(n, n);
-  reduced_ = false;
+  basis_.allocate(n, neCap);
+  HZ_.setZero(n, n);
+  Hr_.setZero(n, n);
+  Lr_.setZero(n, n);
+  CZ_.setZero(mCap, n);
+  czValid_ = false;
+  solvedBefore_ = false;
+  xp_.setZero(n);
+  hxp_.setZero(n);
+  w_.setZero(n);
+  gw_.setZero(n);
+  c0_.setZero(mCap);
+  znormal_.setZero(n);
+  yElim_.setZero(neCap);
   Jeq_.setZero(n, n);
   Req_.setZero(n, n);
   eqId_.setZero(n);
-  eqCacheValid_ = eqHasCZ_ = false;
+  eqCacheValid_ = false;
   activeId_.setZero(n);
   activeSign_.setZero(n);
   status_.setZero(mCap + n);
@@ -58,44 +94,82 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   score_.setZero(mCap + n);
 }
 
-bool GoldfarbIdnani::factorize(const Eigen::MatrixXd& H, double reg, double& smallestPivotRatio) {
-  if (cacheValid_ && reg == cachedReg_ && H == cachedH_) {
+bool GoldfarbIdnani::holdsFactorOf(const DenseProblem& p, double& reg) const {
+  if (!cacheValid_ || !cachedOk_ || eliminates(p) != eliminated_) return false;
+  if (eliminated_ ? (p.version != cachedVersion_ || p.ne != cachedNe_) : !(p.H == cachedH_)) return false;
+  reg = cachedReg_;
+  return true;
+}
+
+bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double dependencyTolerance,
+                               double& smallestPivotRatio) {
+  const bool eliminate = eliminates(p);
+  const bool sameMatrices = cacheValid_ && eliminate == eliminated_ &&
+                            (eliminate ? p.version == cachedVersion_ && p.ne == cachedNe_ : p.H == cachedH_);
+  if (sameMatrices && reg == cachedReg_) {
     smallestPivotRatio = cachedRatio_;
     return cachedOk_;
   }
-  cachedH_ = H;
-  cachedReg_ = reg;
+  eliminated_ = eliminate;
   cacheValid_ = true;
-  factorInput_ = H;
-  factorInput_.diagonal().array() += reg;
-  llt_.compute(factorInput_);
-  cachedOk_ = llt_.info() == Eigen::Success;
+  cachedReg_ = reg;
   cachedRatio_ = 0;
   eqCacheValid_ = false;
+  if (eliminate) {
+    if (!sameMatrices) {
+      // Z, H Z and Z' H Z depend on H and A only: a new proximal weight reuses them.
+      basis_.compute(p.At, p.ne, dependencyTolerance);
+      dim_ = basis_.nullity();
+      const auto Z = basis_.Z().leftCols(dim_);
+      productInBlocks(p.H, Z, HZ_.leftCols(dim_));
+      productInBlocks(Z.transpose(), HZ_.leftCols(dim_), Hr_.topLeftCorner(dim_, dim_));
+      cachedVersion_ = p.version;
+      cachedNe_ = p.ne;
+      czValid_ = false;
+    }
+    const int nr = dim_;
+    factorInput_.topLeftCorner(nr, nr) = Hr_.topLeftCorner(nr, nr);
+    factorInput_.topLeftCorner(nr, nr).diagonal().array() += reg;
+    Lr_.topLeftCorner(nr, nr) = factorInput_.topLeftCorner(nr, nr);
+    Eigen::Ref<Eigen::MatrixXd> block(Lr_.topLeftCorner(nr, nr));
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> inPlace(block);  // factorises Lr_ in place, no heap
+    cachedOk_ = nr == 0 || inPlace.info() == Eigen::Success;
+  } else {
+    cachedH_ = p.H;
+    dim_ = n_;
+    factorInput_ = p.H;
+    factorInput_.diagonal().array() += reg;
+    llt_.compute(factorInput_);
+    cachedOk_ = llt_.info() == Eigen::Success;
+  }
   if (!cachedOk_) {
     smallestPivotRatio = 0;
     return false;
   }
-  const Eigen::MatrixXd& LL = llt_.matrixLLT();  // L in the lower triangle
+  const Eigen::MatrixXd& L = eliminate ? Lr_ : llt_.matrixLLT();  // L in the lower triangle
   double maxDiag = 0, minPivot = kInf;
-  for (int i = 0; i < n_; ++i) {
+  for (int i = 0; i < dim_; ++i) {
     maxDiag = std::max(maxDiag, factorInput_(i, i));
-    minPivot = std::min(minPivot, LL(i, i) * LL(i, i));
+    minPivot = std::min(minPivot, L(i, i) * L(i, i));
   }
-  cachedRatio_ = n_ == 0 ? 1.0 : (maxDiag > 0 ? minPivot / maxDiag : 0.0);
+  cachedRatio_ = dim_ == 0 ? 1.0 : (maxDiag > 0 ? minPivot / maxDiag : 0.0);
   smallestPivotRatio = cachedRatio_;
-  // J0 = L^-T, the inverse of the upper-triangular U = L', by back substitution per column.
+  formInverseFactor(L);
+  return true;
+}
+
+void GoldfarbIdnani::formInverseFactor(const Eigen::MatrixXd& L) {
   // L^-1 by right-looking forward substitution (contiguous column updates that vectorise),
   // then J0 = L^-T.
-  Linv_.setIdentity();
-  for (int i = 0; i < n_; ++i) {
-    Linv_.row(i).head(i + 1) /= LL(i, i);
-    const int below = n_ - i - 1;
-    if (below > 0)
-      Linv_.block(i + 1, 0, below, i + 1).noalias() -= LL.col(i).tail(below) * Linv_.row(i).head(i + 1);
+  const int dim = dim_;
+  auto Li = Linv_.topLeftCorner(dim, dim);
+  Li.setIdentity();
+  for (int i = 0; i < dim; ++i) {
+    Li.row(i).head(i + 1) /= L(i, i);
+    const int below = dim - i - 1;
+    if (below > 0) Li.block(i + 1, 0, below, i + 1).noalias() -= L.col(i).segment(i + 1, below) * Li.row(i).head(i + 1);
   }
-  J0_ = Linv_.transpose();
-  return true;
+  J0_.topLeftCorner(dim, dim) = Li.transpose();
 }
 
 double GoldfarbIdnani::normalDot(const DenseProblem& p, int id, int sign, const Eigen::VectorXd& v) const {
@@ -111,50 +185,39 @@ double GoldfarbIdnani::rhs(const DenseProblem& p, int id, int sign) const {
   return sign > 0 ? p.lb(j) : -p.ub(j);
 }
 
-double GoldfarbIdnani::scale(const DenseProblem& p, int id) const {
-  if (isEquality(id)) return p.eqNorm(id);
-  if (isRow(id)) return p.rowNorm(id - neCap_);
-  return 1.0;
-}
-
 void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
-  if (reduced_ && !isEquality(id)) {
-    // d = [Y' n; Jr' (Z' n)], with Z' n a row of C Z (rows of C) or of Z (bounds).
-    const int qe = qEq_, nr = nr_;
+  const int dim = dim_;
+  if (eliminated_) {
+    // The normal in w-space, Z' n: a row of C Z, or computed now; for a bound, a row of Z.
+    const auto Z = basis_.Z().leftCols(dim);
     if (isRow(id)) {
       const int i = id - neCap_;
-      if (qe > 0) {
-        v_ = p.C.row(i).transpose();  // contiguous copy of the row
-        d_.head(qe).noalias() = J_.leftCols(qe).transpose() * v_;
+      if (czValid_) {
+        znormal_.head(dim) = CZ_.row(i).head(dim).transpose();
+      } else {
+        rowCopy_ = p.C.row(i).transpose();  // contiguous copy of the row
+        znormal_.head(dim).noalias() = Z.transpose() * rowCopy_;
       }
-      tmp_.head(nr) = CZ_.row(i).head(nr).transpose();
     } else {
-      const int j = id - neCap_ - mCap_;
-      if (qe > 0) d_.head(qe) = J_.row(j).head(qe).transpose();
-      tmp_.head(nr) = J_.row(j).tail(nr).transpose();
+      znormal_.head(dim) = Z.row(id - neCap_ - mCap_).transpose();
     }
-    d_.tail(nr).noalias() = Jr_.topLeftCorner(nr, nr).transpose() * tmp_.head(nr);
-    if (sign < 0) d_ = -d_;
-    return;
-  }
-  if (isEquality(id)) {
+    d_.head(dim).noalias() = J_.topLeftCorner(dim, dim).transpose() * znormal_.head(dim);
+  } else if (isEquality(id)) {
     d_.noalias() = J_.transpose() * p.At.col(id);
   } else if (isRow(id)) {
-    v_ = p.C.row(id - neCap_).transpose();  // contiguous copy of the row
-    d_.noalias() = J_.transpose() * v_;
-    if (sign < 0) d_ = -d_;
+    rowCopy_ = p.C.row(id - neCap_).transpose();  // contiguous copy of the row
+    d_.noalias() = J_.transpose() * rowCopy_;
   } else {
     d_ = J_.row(id - neCap_ - mCap_).transpose();
-    if (sign < 0) d_ = -d_;
   }
+  if (sign < 0) d_.head(dim) = -d_.head(dim);
 }
 
 void GoldfarbIdnani::rotateColumnsOfJ(int j, double c, double s) {
-  // Columns are contiguous: a plain loop over two arrays vectorises. Once the equalities are
-  // eliminated, J's columns from qEq on are Z Jr and only Jr turns (j >= qEq always then).
-  double* __restrict a = reduced_ ? Jr_.col(j - qEq_).data() : J_.col(j).data();
-  double* __restrict b = reduced_ ? Jr_.col(j + 1 - qEq_).data() : J_.col(j + 1).data();
-  const int len = reduced_ ? nr_ : n_;
+  // Columns are contiguous: a plain loop over two arrays vectorises.
+  double* __restrict a = J_.col(j).data();
+  double* __restrict b = J_.col(j + 1).data();
+  const int len = dim_;
   for (int i = 0; i < len; ++i) {
     const double ai = a[i], bi = b[i];
     a[i] = c * ai + s * bi;
@@ -163,41 +226,28 @@ void GoldfarbIdnani::rotateColumnsOfJ(int j, double c, double s) {
 }
 
 GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, double multiplier) {
-  if (q_ >= n_) return AddResult::Dependent;
-  const double outside = d_.tail(n_ - q_).norm();
-  if (outside <= dependencyTolerance_ * d_.norm() || outside == 0.0) return AddResult::Dependent;
-  // One Householder reflection P maps d's entries q..n-1 onto entry q; J's columns q..n-1 turn
-  // by the same P (J <- J P keeps J' H J = I), so that J' n stays equal to d. (A sweep of Givens
-  // rotations does the same with 1.5x the flops and a chain of square roots.)
-  const int len = n_ - q_;
+  const int dim = dim_;
+  if (q_ >= dim) return AddResult::Dependent;
+  const double outside = d_.segment(q_, dim - q_).norm();
+  if (outside <= dependencyTolerance_ * d_.head(dim).norm() || outside == 0.0) return AddResult::Dependent;
+  // One Householder reflection P maps d's entries q..dim-1 onto entry q; J's columns q..dim-1
+  // turn by the same P (J <- J P keeps J' H J = I), so that J' n stays equal to d. (A sweep of
+  // Givens rotations does the same with 1.5x the flops and a chain of square roots.)
+  const int len = dim - q_;
   if (len > 1) {
     auto essential = hv_.head(len - 1);
     double tau = 0, beta = 0;
-    d_.tail(len).makeHouseholder(essential, tau, beta);
-    if (tau != 0.0) {
-      if (reduced_) {
-        Jr_.block(0, q_ - qEq_, nr_, len).applyHouseholderOnTheRight(essential, tau, hw_.data());
-      } else {
-        J_.rightCols(len).applyHouseholderOnTheRight(essential, tau, hw_.data());
-      }
-    }
+    d_.segment(q_, len).makeHouseholder(essential, tau, beta);
+    if (tau != 0.0) J_.block(0, q_, dim, len).applyHouseholderOnTheRight(essential, tau, hw_.data());
     if (beta < 0) {  // keep R's diagonal positive: turn J's column q around
       beta = -beta;
-      if (reduced_) {
-        Jr_.col(q_ - qEq_).head(nr_) *= -1.0;
-      } else {
-        J_.col(q_) *= -1.0;
-      }
+      J_.col(q_).head(dim) *= -1.0;
     }
     d_(q_) = beta;
-    d_.tail(len - 1).setZero();
+    d_.segment(q_ + 1, len - 1).setZero();
   } else if (d_(q_) < 0) {
     d_(q_) = -d_(q_);
-    if (reduced_) {
-      Jr_.col(q_ - qEq_).head(nr_) *= -1.0;
-    } else {
-      J_.col(q_) *= -1.0;
-    }
+    J_.col(q_).head(dim) *= -1.0;
   }
   R_.col(q_).head(q_ + 1) = d_.head(q_ + 1);
   activeId_(q_) = id;
@@ -249,39 +299,36 @@ void GoldfarbIdnani::dropFromFactorization(int position) {
 }
 
 void GoldfarbIdnani::recomputeIterate(const DenseProblem& p, const Eigen::VectorXd& g) {
-  // With b_A the right-hand sides of the active set: x = J1 R^-T b_A - J2 J2' g and
-  // u = R^-1 (R^-T b_A + J1' g) (the KKT point of the active set taken as equalities).
+  // With b_A the right-hand sides of the active set: v = J1 R^-T b_A - J2 J2' g and
+  // u = R^-1 (R^-T b_A + J1' g) (the KKT point of the active set taken as equalities). When
+  // eliminating, v is w, b_A is taken relative to xp and g is the reduced gradient
+  // Z'(g + (H + reg I) xp).
   for (int i = 0; i < q_; ++i) {
     double s = rhs(p, activeId_(i), activeSign_(i));
+    if (eliminated_) s -= normalDot(p, activeId_(i), activeSign_(i), xp_);
     for (int k = 0; k < i; ++k) s -= R_(k, i) * work_(k);
     work_(i) = s / R_(i, i);
   }
-  const int free = n_ - q_;
-  if (reduced_) {
-    // J = [Y, Z Jr]: J' g = [Y' g; Jr' Z' g] and x = J v = Y v1 + Z (Jr v2), v = [work; -work2].
-    const int qe = qEq_, nr = nr_;
-    if (qe > 0) work2_.head(qe).noalias() = J_.leftCols(qe).transpose() * g;
-    tmp_.head(nr).noalias() = J_.rightCols(nr).transpose() * g;
-    work2_.tail(nr).noalias() = Jr_.topLeftCorner(nr, nr).transpose() * tmp_.head(nr);
-    v_.head(q_) = work_.head(q_);
-    v_.tail(free) = -work2_.tail(free);
-    tmp_.head(nr).noalias() = Jr_.topLeftCorner(nr, nr) * v_.tail(nr);
-    x_.noalias() = J_.rightCols(nr) * tmp_.head(nr);
-    if (qe > 0) x_.noalias() += J_.leftCols(qe) * v_.head(qe);
-    x0_ = x_;
-    w_.head(nr).setZero();
-    c0Dirty_ = true;
+  const int dim = dim_, free = dim - q_;
+  const auto J = J_.topLeftCorner(dim, dim);
+  if (eliminated_) {
+    hw_ = hxp_ + g;
+    gw_.head(dim).noalias() = basis_.Z().leftCols(dim).transpose() * hw_;
+    work2_.head(dim).noalias() = J.transpose() * gw_.head(dim);
   } else {
     work2_.noalias() = J_.transpose() * g;
-    x_.setZero();
-    if (q_ > 0) x_.noalias() += J_.leftCols(q_) * work_.head(q_);
-    if (free > 0) x_.noalias() -= J_.rightCols(free) * work2_.tail(free);
   }
+  // v = J [work; -work2] from its two parts.
+  auto v = eliminated_ ? w_.head(dim) : x_.head(dim);
+  v.setZero();
+  if (q_ > 0) v.noalias() += J.leftCols(q_) * work_.head(q_);
+  if (free > 0) v.noalias() -= J.rightCols(free) * work2_.segment(q_, free);
   for (int i = q_ - 1; i >= 0; --i) {
     double s = work_(i) + work2_(i);
     for (int k = i + 1; k < q_; ++k) s -= R_(i, k) * u_(k);
     u_(i) = s / R_(i, i);
   }
+  syncX();
 }
 
 bool GoldfarbIdnani::dropNegativeMultipliers(const DenseProblem& p, const Eigen::VectorXd& g, int& iterations) {
@@ -304,8 +351,7 @@ bool GoldfarbIdnani::dropNegativeMultipliers(const DenseProblem& p, const Eigen:
 bool GoldfarbIdnani::addEqualities(const DenseProblem& p, const Eigen::VectorXd& g) {
   // The factorisation of the equalities depends on H, reg and A only: reuse the last one when
   // none of them changed (p.version and the factor are the same).
-  eqReused_ = eqCacheValid_ && eqVersion_ == p.version;
-  if (eqReused_) {
+  if (eqCacheValid_ && eqVersion_ == p.version) {
     J_ = Jeq_;
     q_ = qEq_ = eqCount_;
     if (q_ > 0) R_.topLeftCorner(q_, q_) = Req_.topLeftCorner(q_, q_);
@@ -325,7 +371,6 @@ bool GoldfarbIdnani::addEqualities(const DenseProblem& p, const Eigen::VectorXd&
     eqId_.head(q_) = activeId_.head(q_);
     eqVersion_ = p.version;
     eqCacheValid_ = true;
-    eqHasCZ_ = false;
   }
   recomputeIterate(p, g);
   for (int k = 0; k < p.ne; ++k) {
@@ -335,18 +380,55 @@ bool GoldfarbIdnani::addEqualities(const DenseProblem& p, const Eigen::VectorXd&
   return true;
 }
 
+bool GoldfarbIdnani::placeEqualities(const DenseProblem& p) {
+  basis_.particular(p.b, xp_);
+  // Equalities found dependent must hold at xp too.
+  for (int k = 0; k < p.ne; ++k) {
+    const double residual = std::abs(p.At.col(k).dot(xp_) - p.b(k)) / p.eqNorm(k);
+    if (residual > feasibilityTolerance_ * (1.0 + std::abs(p.b(k)) / p.eqNorm(k))) return false;
+  }
+  hxp_.noalias() = p.H * xp_;
+  hxp_ += cachedReg_ * xp_;
+  c0Dirty_ = true;
+  return true;
+}
+
+void GoldfarbIdnani::startEliminated(const DenseProblem& p, bool warm) {
+  J_.topLeftCorner(dim_, dim_) = J0_.topLeftCorner(dim_, dim_);
+  if (czValid_ || p.m == 0) return;
+  // Forming C Z costs m n dim once; each scan then costs m dim instead of m n (C x), so it pays
+  // after n dim / (n - dim) scans. A cold solve of controller-sized problems takes about 1.5 n
+  // scans, a warm one a few; matrices that stay the same between solves amortise C Z over all
+  // of them.
+  const bool sameAsLastSolve = solvedBefore_ && lastSolveVersion_ == p.version;
+  const long expectedScans = sameAsLastSolve ? 1000L * n_ : (warm ? 10 : (3L * n_) / 2);
+  if (expectedScans * (n_ - dim_) > static_cast<long>(n_) * dim_) formCZ(p);
+}
+
+void GoldfarbIdnani::formCZ(const DenseProblem& p) {
+  productInBlocks(p.C.topRows(p.m), basis_.Z().leftCols(dim_), CZ_.topLeftCorner(p.m, dim_));
+  czValid_ = true;
+}
+
 CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g, const Eigen::VectorXi* warm,
                                  const CoreLimits& limits, int& iterations) {
   feasibilityTolerance_ = limits.feasibilityTolerance;
   dependencyTolerance_ = limits.dependencyTolerance;
   g_ = &g;
-  reduced_ = false;
   R_.setZero();
   q_ = qEq_ = 0;
+  shortCount_ = 0;
   status_.setZero();
   mask_.setZero();
-  if (!addEqualities(p, g)) return CoreStatus::Infeasible;
-  reduce(p, warm != nullptr);
+  if (eliminated_) {
+    if (!placeEqualities(p)) return CoreStatus::Infeasible;
+    startEliminated(p, warm != nullptr);
+    recomputeIterate(p, g);
+  } else if (!addEqualities(p, g)) {
+    return CoreStatus::Infeasible;
+  }
+  solvedBefore_ = true;
+  lastSolveVersion_ = p.version;
   if (warm != nullptr) {
     bool added = false;
     for (int i = 0; i < p.m; ++i) {
@@ -378,86 +460,107 @@ CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen:
   feasibilityTolerance_ = limits.feasibilityTolerance;
   dependencyTolerance_ = limits.dependencyTolerance;
   g_ = &g;
+  shortCount_ = 0;
   for (int k = qEq_; k < q_; ++k)
     if (!std::isfinite(rhs(p, activeId_(k), activeSign_(k)))) {
       warmCopy_ = status_;
       return solve(p, g, &warmCopy_, limits, iterations);
     }
-  recomputeIterate(p, g);
-  // Equalities skipped as dependent must still hold with the new b.
-  for (int k = 0; k < p.ne; ++k) {
-    const double residual = std::abs(p.At.col(k).dot(x_) - p.b(k)) / p.eqNorm(k);
-    if (residual > feasibilityTolerance_ * (1.0 + std::abs(p.b(k)) / p.eqNorm(k))) return CoreStatus::Infeasible;
+  if (eliminated_) {
+    if (!placeEqualities(p)) return CoreStatus::Infeasible;
+    recomputeIterate(p, g);
+  } else {
+    recomputeIterate(p, g);
+    // Equalities skipped as dependent must still hold with the new b.
+    for (int k = 0; k < p.ne; ++k) {
+      const double residual = std::abs(p.At.col(k).dot(x_) - p.b(k)) / p.eqNorm(k);
+      if (residual > feasibilityTolerance_ * (1.0 + std::abs(p.b(k)) / p.eqNorm(k))) return CoreStatus::Infeasible;
+    }
   }
   dropNegativeMultipliers(p, g, iterations);
   return mainLoop(p, limits, iterations);
 }
 
-void GoldfarbIdnani::reduce(const DenseProblem& p, bool warm) {
-  reduced_ = false;
-  nr_ = n_ - qEq_;
-  if (qEq_ == 0 || p.m == 0) return;
-  const int nr = nr_;
-  if (!eqHasCZ_) computeCZ(p, warm);
-  if (!eqHasCZ_) return;
-  Jr_.topLeftCorner(nr, nr).setIdentity();
-  x0_ = x_;
-  w_.head(nr).setZero();
-  c0Dirty_ = true;
-  reduced_ = true;
+void GoldfarbIdnani::syncX() {
+  if (!eliminated_) return;
+  x_ = xp_;
+  if (dim_ > 0) x_.noalias() += basis_.Z().leftCols(dim_) * w_.head(dim_);
 }
 
-void GoldfarbIdnani::computeCZ(const DenseProblem& p, bool warm) {
-  // Forming C Z costs m n nr once; each scan then saves m qEq (and each addition about n qEq),
-  // so it pays after about n nr / qEq scans. A cold solve of controller-sized problems takes
-  // about 1.5 n scans, a warm one a few; matrices that stay the same between solves amortise
-  // C Z over all of them.
-  const long expectedScans = eqReused_ ? 1000L * n_ : (warm ? 10 : (3L * n_) / 2);
-  if (expectedScans * qEq_ <= static_cast<long>(n_) * nr_) return;
-  const int nr = nr_;
-  // In blocks of at most 64 in every dimension, so that the product's packing buffers stay
-  // within Eigen's stack allocation limit (no heap).
-  constexpr int kBlock = 64;
-  for (int r0 = 0; r0 < p.m; r0 += kBlock) {
-    const int rows = std::min(kBlock, p.m - r0);
-    for (int c0 = 0; c0 < nr; c0 += kBlock) {
-      const int cols = std::min(kBlock, nr - c0);
-      auto out = CZ_.block(r0, c0, rows, cols);
-      for (int k0 = 0; k0 < n_; k0 += kBlock) {
-        const int depth = std::min(kBlock, n_ - k0);
-        if (k0 == 0) {
-          out.noalias() = p.C.block(r0, k0, rows, depth) * J_.block(k0, qEq_ + c0, depth, cols);
-        } else {
-          out.noalias() += p.C.block(r0, k0, rows, depth) * J_.block(k0, qEq_ + c0, depth, cols);
-        }
-      }
+double GoldfarbIdnani::score(const DenseProblem& p, int index, double v, int& sign, double& slack) const {
+  double low, up, lowerSide, upperSide;
+  if (index < mCap_) {
+    lowerSide = p.lower(index);
+    upperSide = p.upper(index);
+    low = (lowerSide - v - p.lowerThreshold(index)) * p.inverseRowNorm(index);
+    up = (v - upperSide - p.upperThreshold(index)) * p.inverseRowNorm(index);
+  } else {
+    const int j = index - mCap_;
+    lowerSide = p.lb(j);
+    upperSide = p.ub(j);
+    low = lowerSide - v - p.lbThreshold(j);
+    up = v - upperSide - p.ubThreshold(j);
+  }
+  sign = low >= up ? +1 : -1;
+  slack = sign > 0 ? v - lowerSide : upperSide - v;
+  return std::max(low, up);
+}
+
+bool GoldfarbIdnani::chooseViolated(const DenseProblem& p, int& id, int& sign, double& slack) {
+  // Shortlisted rows are evaluated from C Z and c0 = C xp, so a stale c0 needs the full scan.
+  if (shortCount_ > 0 && !(eliminated_ && czValid_ && c0Dirty_) && fromShortlist(p, id, sign, slack)) return true;
+  return fullScan(p, id, sign, slack);
+}
+
+bool GoldfarbIdnani::fromShortlist(const DenseProblem& p, int& id, int& sign, double& slack) {
+  const bool fromCZ = eliminated_ && czValid_;
+  if (!fromCZ) syncX();
+  int bestK = -1;
+  double best = 0;
+  for (int k = 0; k < shortCount_; ++k) {
+    const int index = shortlist_[k];
+    if (status_(index) != kInactive) continue;
+    double v;
+    if (index < mCap_) {
+      v = fromCZ ? c0_(index) + CZ_.row(index).head(dim_).dot(w_.head(dim_)) : p.C.row(index).dot(x_);
+    } else {
+      const int j = index - mCap_;
+      v = fromCZ ? xp_(j) + basis_.Z().row(j).head(dim_).dot(w_.head(dim_)) : x_(j);
+    }
+    int s = 0;
+    double sl = 0;
+    const double value = score(p, index, v, s, sl);
+    if (value > best) {
+      best = value;
+      bestK = k;
+      sign = s;
+      slack = sl;
     }
   }
-  eqHasCZ_ = true;
+  if (bestK < 0) {
+    shortCount_ = 0;
+    return false;
+  }
+  const int index = shortlist_[bestK];
+  id = neCap_ + index;
+  shortlist_[bestK] = shortlist_[--shortCount_];
+  return true;
 }
 
-void GoldfarbIdnani::syncX() {
-  if (!reduced_) return;
-  x_ = x0_;
-  x_.noalias() += J_.rightCols(nr_) * w_.head(nr_);
-}
-
-bool GoldfarbIdnani::mostViolated(const DenseProblem& p, int& id, int& sign) {
+bool GoldfarbIdnani::fullScan(const DenseProblem& p, int& id, int& sign, double& slack) {
   // Score of a side: (violation - threshold) / |row|, branch-free over all rows; an active row's
   // mask entry (-inf) keeps it out. The thresholds are DenseProblem::prepare's, and a missing
-  // side scores -inf. The largest positive score wins.
-  id = -1;
-  double best = 0;
+  // side scores -inf.
   const int m = p.m;
   syncX();
   if (m > 0) {
-    if (reduced_) {
+    if (eliminated_ && czValid_) {
       if (c0Dirty_) {
-        c0_.head(m).noalias() = p.C.topRows(m) * x0_;
+        c0_.head(m).noalias() = p.C.topRows(m) * xp_;
         c0Dirty_ = false;
       }
       cx_.head(m) = c0_.head(m);
-      cx_.head(m).noalias() += CZ_.topLeftCorner(m, nr_) * w_.head(nr_);
+      if (dim_ > 0) cx_.head(m).noalias() += CZ_.topLeftCorner(m, dim_) * w_.head(dim_);
     } else {
       cx_.head(m).noalias() = p.C.topRows(m) * x_;
     }
@@ -466,41 +569,74 @@ bool GoldfarbIdnani::mostViolated(const DenseProblem& p, int& id, int& sign) {
     const auto low = (p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * inv;
     const auto up = (cx - p.upper.head(m).array() - p.upperThreshold.head(m).array()) * inv;
     score_.head(m) = low.max(up) + mask_.head(m).array();
-    // A vectorised maximum, then the first row that attains it (maxCoeff(&i) is a scalar loop).
-    const double v = score_.head(m).maxCoeff();
-    if (v > best) {
-      int i = 0;
-      while (score_(i) != v) ++i;
-      best = v;
-      id = neCap_ + static_cast<int>(i);
-      sign = p.lower(i) - cx_(i) - p.lowerThreshold(i) >= cx_(i) - p.upper(i) - p.upperThreshold(i) ? +1 : -1;
+  }
+  {
+    const auto x = x_.array();
+    const auto low = p.lb.array() - x - p.lbThreshold.array();
+    const auto up = x - p.ub.array() - p.ubThreshold.array();
+    score_.segment(mCap_, p.n) = low.max(up) + mask_.segment(mCap_, p.n).array();
+  }
+  // The kShortlist + 1 largest positive scores, in decreasing order (first index on ties).
+  shortCount_ = 0;
+  auto consider = [&](int index) {
+    const double s = score_(index);
+    if (!(s > 0)) return;
+    if (shortCount_ == kShortlist + 1 && !(s > shortScore_[kShortlist])) return;
+    int k = shortCount_ < kShortlist + 1 ? shortCount_++ : kShortlist;
+    while (k > 0 && shortScore_[k - 1] < s) {
+      shortScore_[k] = shortScore_[k - 1];
+      shortlist_[k] = shortlist_[k - 1];
+      --k;
     }
-  }
-  const auto x = x_.array();
-  const auto low = p.lb.array() - x - p.lbThreshold.array();
-  const auto up = x - p.ub.array() - p.ubThreshold.array();
-  score_.segment(mCap_, p.n) = low.max(up) + mask_.segment(mCap_, p.n).array();
-  const double v = score_.segment(mCap_, p.n).maxCoeff();
-  if (v > best) {
-    int j = 0;
-    while (score_(mCap_ + j) != v) ++j;
-    id = neCap_ + mCap_ + static_cast<int>(j);
-    sign = p.lb(j) - x_(j) - p.lbThreshold(j) >= x_(j) - p.ub(j) - p.ubThreshold(j) ? +1 : -1;
-  }
-  return id >= 0;
+    shortScore_[k] = s;
+    shortlist_[k] = index;
+  };
+  // A vectorised maximum first: most scans find few violated rows, so only those are visited.
+  if (m > 0 && score_.head(m).maxCoeff() > 0)
+    for (int i = 0; i < m; ++i) consider(i);
+  if (score_.segment(mCap_, p.n).maxCoeff() > 0)
+    for (int j = 0; j < p.n; ++j) consider(mCap_ + j);
+  if (shortCount_ == 0) return false;
+  const int index = shortlist_[0];
+  const double v = index < mCap_ ? cx_(index) : x_(index - mCap_);
+  score(p, index, v, sign, slack);
+  id = neCap_ + index;
+  // The rest stay for the next choices.
+  for (int k = 1; k < shortCount_; ++k) shortlist_[k - 1] = shortlist_[k];
+  --shortCount_;
+  return true;
 }
 
 CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
   const CoreStatus s = mainLoopImpl(p, limits, iterations);
   syncX();
-  equalityMultipliers();
+  equalityMultipliers(p);
   return s;
 }
 
-void GoldfarbIdnani::equalityMultipliers() {
+void GoldfarbIdnani::equalityMultipliers(const DenseProblem& p) {
+  if (g_ == nullptr) return;
+  if (eliminated_) {
+    // A' u_eq = (H + reg I) x + g - N_ineq u_ineq (the convention H x + g = N u), solved with
+    // the QR of A'.
+    if (p.ne == 0) return;
+    work_.noalias() = p.H * x_;
+    work_ += cachedReg_ * x_ + *g_;
+    for (int k = 0; k < q_; ++k) {
+      const int id = activeId_(k);
+      const double value = activeSign_(k) * u_(k);
+      if (isRow(id)) {
+        work_ -= value * p.C.row(id - neCap_).transpose();
+      } else {
+        work_(id - neCap_ - mCap_) -= value;
+      }
+    }
+    basis_.solveTransposed(work_, yElim_);
+    return;
+  }
   // At a solution of the active set, (H + reg I) x + g = N u, so J1' ((H + reg I) x + g) = R u;
   // its first qEq rows give R_eq u_eq = Y' ((H + reg I) x + g) - R_eq,ineq u_ineq.
-  if (qEq_ == 0 || g_ == nullptr) return;
+  if (qEq_ == 0) return;
   const int qe = qEq_, qi = q_ - qEq_;
   work_.noalias() = factorInput_ * x_;
   work_ += *g_;
@@ -512,39 +648,31 @@ void GoldfarbIdnani::equalityMultipliers() {
 
 CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
   int id = -1, sign = 0;
-  while (mostViolated(p, id, sign)) {
-    double slack = normalDot(p, id, sign, x_) - rhs(p, id, sign);  // negative while violated
+  const int dim = dim_;
+  // The working iterate: x itself, or w when the equalities are eliminated (x = xp + Z w).
+  auto v = eliminated_ ? w_.head(dim) : x_.head(dim);
+  auto z = z_.head(dim);
+  double slack = 0;  // of the constraint being added: negative while violated
+  while (chooseViolated(p, id, sign, slack)) {
     double newMultiplier = 0;
     computeD(p, id, sign);  // after a removal, dropFromFactorization keeps d current
     bool zCurrent = false;  // after a removal z gains one term (see removeAndUpdateZ)
     for (;;) {
       if (++iterations > limits.maxIterations) return CoreStatus::MaxIterations;
       if (limits.hasDeadline && std::chrono::steady_clock::now() > limits.deadline) return CoreStatus::TimeLimit;
-      const int free = n_ - q_;
-      if (reduced_) {
-        if (!zCurrent) {
-          if (free > 0) {
-            zr_.head(nr_).noalias() = Jr_.block(0, nr_ - free, nr_, free) * d_.tail(free);
-          } else {
-            zr_.head(nr_).setZero();
-          }
-        }
-      } else if (!zCurrent) {
+      const int free = dim - q_;
+      if (!zCurrent) {
         if (free > 0) {
-          z_.noalias() = J_.rightCols(free) * d_.tail(free);
+          z.noalias() = J_.block(0, q_, dim, free) * d_.segment(q_, free);
         } else {
-          z_.setZero();
+          z.setZero();
         }
       }
       // Removing the constraint at `position` rotates only J's columns below q, so z = J2 d2
       // just gains the column that moves from J1 to J2.
       auto removeAndUpdateZ = [&](int position) {
         dropFromFactorization(position);
-        if (reduced_) {
-          zr_.head(nr_).noalias() += d_(q_) * Jr_.col(q_ - qEq_).head(nr_);
-        } else {
-          z_.noalias() += d_(q_) * J_.col(q_);
-        }
+        z.noalias() += d_(q_) * J_.col(q_).head(dim);
         zCurrent = true;
       };
       // Only the inequalities' multipliers take part in the ratio test: solve with R's lower
@@ -573,8 +701,8 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
           leaving = k;
         }
       }
-      const double outside = d_.tail(free).norm();
-      const bool primalStep = free > 0 && outside > dependencyTolerance_ * d_.norm() && outside > 0.0;
+      const double outside = free > 0 ? d_.segment(q_, free).norm() : 0.0;
+      const bool primalStep = free > 0 && outside > dependencyTolerance_ * d_.head(dim).norm() && outside > 0.0;
       if (!primalStep) {
         // The new normal lies in the span of the active ones: only the multipliers move, and
         // if none can be released no point satisfies all constraints.
@@ -584,15 +712,11 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
         removeAndUpdateZ(leaving);
         continue;
       }
-      const double curvature =
-          reduced_ ? d_.tail(free).squaredNorm() : normalDot(p, id, sign, z_);  // = |d2|^2 > 0
+      // The slack's rate along z: n'z in x-space, which is |d2|^2 (> 0) in exact arithmetic.
+      const double curvature = eliminated_ ? outside * outside : normalDot(p, id, sign, z_);
       const double full = -slack / curvature;
       const double step = std::min(full, partial);
-      if (reduced_) {
-        w_.head(nr_).noalias() += step * zr_.head(nr_);
-      } else {
-        x_ += step * z_;
-      }
+      v.noalias() += step * z;
       slack += step * curvature;
       if (qi > 0) u_.segment(qEq_, qi) -= step * r_.segment(qEq_, qi);
       newMultiplier += step;
@@ -610,6 +734,10 @@ void GoldfarbIdnani::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::
   y.setZero();
   z.setZero();
   zBox.setZero();
+  if (eliminated_) {
+    const int ne = std::min<int>(static_cast<int>(y.size()), cachedNe_);
+    for (int k = 0; k < ne; ++k) y(k) = -yElim_(k);
+  }
   for (int k = 0; k < q_; ++k) {
     const int id = activeId_(k);
     const double value = -activeSign_(k) * u_(k);

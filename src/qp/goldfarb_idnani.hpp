@@ -12,6 +12,7 @@
 // constraint ids 0..neCap-1 are the rows of A, neCap..neCap+mCap-1 the rows of C (sign +1 for
 // the lower side, -1 for the upper side), and neCap+mCap+j the bound of x_j.
 #include "dense_problem.hpp"
+#include "equality_basis.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Householder>
@@ -34,17 +35,15 @@ class GoldfarbIdnani {
  public:
   void allocate(int n, int neCap, int mCap);
 
-  /// Factorises H + reg I and forms J0 = L^-T. Returns false when that matrix is not positive
-  /// definite; sets smallestPivotRatio to min(L_ii^2) / max(H_ii + reg). Skips the work when H
-  /// and reg equal those of the previous call.
-  bool factorize(const Eigen::MatrixXd& H, double reg, double& smallestPivotRatio);
-  /// True when H equals the matrix of the last factorize() call; sets reg to that call's
-  /// regularisation (0 for a definite H).
-  bool holdsFactorOf(const Eigen::MatrixXd& H, double& reg) const {
-    if (!cacheValid_ || !cachedOk_ || !(H == cachedH_)) return false;
-    reg = cachedReg_;
-    return true;
-  }
+  /// Prepares the factorisation for p's H, A (and reg): when the equalities are many (see
+  /// eliminates()), A is eliminated first (EqualityBasis) and only the reduced Hessian
+  /// Z'(H + reg I)Z is factorised; otherwise H + reg I is. Forms J0 = L^-T of that factor.
+  /// Returns false when the factorised matrix is not positive definite; sets
+  /// smallestPivotRatio to min(L_ii^2) / max(diagonal). Skips the work when nothing changed.
+  bool factorize(const DenseProblem& p, double reg, double dependencyTolerance, double& smallestPivotRatio);
+  /// True when the factorisation is that of p's matrices; sets reg to its regularisation (0 for
+  /// a definite H).
+  bool holdsFactorOf(const DenseProblem& p, double& reg) const;
 
   /// Minimises 1/2 x'(H + reg I)x + g'x over the constraints of p. Starts from the equalities
   /// alone (warm == nullptr) or from the equalities plus the inequalities marked in warm
@@ -67,28 +66,33 @@ class GoldfarbIdnani {
  private:
   enum class AddResult { Added, Dependent };
 
-  // Constraint geometry.
+  /// Many equalities are cheaper to eliminate up front (a QR of A', independent of H) than to
+  /// add one by one to the factorisation of H: each addition costs O(n^2), and afterwards every
+  /// step works in the n - n_eq dimensional null space.
+  static bool eliminates(const DenseProblem& p) { return p.ne > 0 && 3 * p.ne >= p.n; }
+
+  // Constraint geometry (normals and right-hand sides in x-space).
   bool isEquality(int id) const { return id < neCap_; }
   bool isRow(int id) const { return id >= neCap_ && id < neCap_ + mCap_; }
   double normalDot(const DenseProblem& p, int id, int sign, const Eigen::VectorXd& v) const;
   double rhs(const DenseProblem& p, int id, int sign) const;
-  double scale(const DenseProblem& p, int id) const;
-  void computeD(const DenseProblem& p, int id, int sign);  // d_ = J' n
+  void computeD(const DenseProblem& p, int id, int sign);  // d_ = J' n (n in working space)
+  void formInverseFactor(const Eigen::MatrixXd& L);       // J0_ = L^-T on the top-left dim_ block
 
-  // Factorisation updates.
+  // Factorisation updates (on the working space of dimension dim_).
   AddResult addToFactorization(int id, int sign, double multiplier);
   void dropFromFactorization(int position);
   void rotateColumnsOfJ(int j, double c, double s);
 
-  // Null-space elimination of the equalities (see reduce()): after the equalities are added,
-  // J's first qEq columns (Y) and the rest (Z, with A Z = 0) stay fixed; the later rotations
-  // act on the small orthogonal Jr (nr x nr, nr = n - qEq), the current J being [Y, Z Jr]. The
-  // iterate is x = x0 + Z w, and C x = c0 + (C Z) w with C Z formed once per factorisation,
-  // so a scan costs m nr instead of m n.
-  void reduce(const DenseProblem& p, bool warm);
-  void syncX();
-  void computeCZ(const DenseProblem& p, bool warm);
-  void equalityMultipliers();
+  // Elimination of the equalities (eliminates()): x = xp + Z w with Z from basis_; the method
+  // works on w (dim_ = n - rank(A)), with J' (Z'(H + reg I) Z) J = I. A constraint's normal in
+  // w-space is Z' n: a row of C Z when that product is formed (worth it for many scans, see
+  // startEliminated), else computed when the constraint is added.
+  bool placeEqualities(const DenseProblem& p);  // xp for the current b; false if inconsistent
+  void startEliminated(const DenseProblem& p, bool warm);
+  void formCZ(const DenseProblem& p);
+  void syncX();  // x = xp + Z w
+  void equalityMultipliers(const DenseProblem& p);
   const Eigen::VectorXd* g_ = nullptr;  // linear term of the current solve
 
   // Primal-dual pair of the current active set (for warm starts).
@@ -98,42 +102,66 @@ class GoldfarbIdnani {
 
   CoreStatus mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations);
   CoreStatus mainLoopImpl(const DenseProblem& p, const CoreLimits& limits, int& iterations);
-  // Most violated inactive constraint (id, sign); returns false when none is violated.
-  bool mostViolated(const DenseProblem& p, int& id, int& sign);
+  // The next constraint to add: a violated inactive one (id, sign) and its slack (negative);
+  // returns false when none is violated.
+  //
+  // Partial pricing: a full scan picks the most violated constraint and also keeps the next
+  // kShortlist most violated ones; the following choices are made among those (each
+  // re-evaluated at the current point, one dot product apiece) until none of them is violated
+  // any more, and only then is everything scanned again. The dual method converges whichever
+  // violated constraint it adds, and only a full scan that finds none ends it.
+  static constexpr int kShortlist = 2;
+  bool chooseViolated(const DenseProblem& p, int& id, int& sign, double& slack);
+  bool fullScan(const DenseProblem& p, int& id, int& sign, double& slack);
+  bool fromShortlist(const DenseProblem& p, int& id, int& sign, double& slack);
+  // Score of constraint `index` (status_ layout) at value v of its row (or variable), as in the
+  // full scan; sets the violated side and the slack.
+  double score(const DenseProblem& p, int index, double v, int& sign, double& slack) const;
+  int shortlist_[kShortlist + 1] = {};
+  double shortScore_[kShortlist + 1] = {};
+  int shortCount_ = 0;
 
   int n_ = 0, neCap_ = 0, mCap_ = 0;
+  int dim_ = 0;               // working dimension: n, or n - rank(A) when eliminating
+  bool eliminated_ = false;   // the mode of the current factorisation
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::MatrixXd factorInput_;   // H + reg I
+  Eigen::MatrixXd factorInput_;   // H + reg I, or Z'(H + reg I)Z in its top-left corner
   Eigen::MatrixXd cachedH_;
   double cachedReg_ = -1;
   double cachedRatio_ = 0;
   bool cachedOk_ = false;
   bool cacheValid_ = false;
+  unsigned long cachedVersion_ = 0;  // p.version of an eliminated factorisation
+  int cachedNe_ = -1;
   double feasibilityTolerance_ = 1e-9;
   double dependencyTolerance_ = 1e-10;
   Eigen::MatrixXd J0_, J_, R_;
-  Eigen::VectorXd x_, d_, z_, r_, u_, work_, work2_, cx_;
+  Eigen::VectorXd x_, d_, z_, r_, u_, work_, work2_, cx_, rowCopy_, hv_, hw_;
   Eigen::VectorXi activeId_, activeSign_, status_;
   Eigen::VectorXi warmCopy_;  // status_ copied as a warm start for solve()
   Eigen::VectorXd mask_;   // 0 for an inactive row/bound, -inf for an active one (status_ layout)
   Eigen::VectorXd score_;  // violation scores of the last scan (status_ layout)
-  bool reduced_ = false;
-  int nr_ = 0;
-  Eigen::MatrixXd Jr_;  // n x n storage, top-left nr x nr in use
-  Eigen::MatrixXd CZ_;  // mCap x n storage, top-left m x nr in use
-  Eigen::VectorXd x0_, c0_, w_, zr_, tmp_, v_, hv_, hw_;
   Eigen::MatrixXd Linv_;
+
+  // Elimination state.
+  EqualityBasis basis_;
+  Eigen::MatrixXd HZ_, Hr_, Lr_;  // H Z, Z' H Z, and the factor of Z'(H + reg I)Z
+  Eigen::MatrixXd CZ_;            // mCap x n storage, top-left m x dim_ in use
+  bool czValid_ = false;          // CZ_ holds C Z for the current basis
+  unsigned long lastSolveVersion_ = 0;
+  bool solvedBefore_ = false;
+  Eigen::VectorXd xp_, hxp_, w_, gw_, c0_, znormal_, yElim_;
   bool c0Dirty_ = true;
-  // The factorisation right after the equalities, for problems with the same H, reg and A.
+
+  // GI-mode equalities: the factorisation right after them, for problems with the same H, reg
+  // and A.
   Eigen::MatrixXd Jeq_, Req_;
   Eigen::VectorXi eqId_;
   int eqCount_ = 0;
   unsigned long eqVersion_ = 0;
   bool eqCacheValid_ = false;
-  bool eqReused_ = false;
-  bool eqHasCZ_ = false;  // CZ_ holds C Z for that factorisation (and the same C)
   int q_ = 0;    // active constraints
-  int qEq_ = 0;  // of which equalities (always the first qEq_)
+  int qEq_ = 0;  // of which equalities (always the first qEq_; none when eliminating)
 };
 
 }  // namespace dbm::qp_detail

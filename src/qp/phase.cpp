@@ -67,10 +67,10 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   double pivotRatio = 0;
   // The same H as last time keeps its factor, and the verdict definite / semi-definite with it.
   double cachedReg = 0;
-  const bool cached = core.holdsFactorOf(problem.H, cachedReg);
+  const bool cached = core.holdsFactorOf(problem, cachedReg);
   const bool definite =
       cached ? cachedReg == 0.0
-             : (core.factorize(problem.H, 0.0, pivotRatio) && pivotRatio >= settings.definiteness_tolerance);
+             : (core.factorize(problem, 0.0, limits.dependencyTolerance, pivotRatio) && pivotRatio >= settings.definiteness_tolerance);
   if (definite) {
     if (hot && cached) return fromCore(core.resolveLinearTerm(problem, problem.g, limits, iterations));
     return fromCore(core.solve(problem, problem.g, useWarm ? &warm : nullptr, limits, iterations));
@@ -85,7 +85,7 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   // when they stall (mu << rho), rho is cut tenfold, down to this floor, and H + rho I refactorised.
   const double rhoFloor = rho * 1e-4;
   const bool keepsFactor = hot && cached && cachedReg == rho;
-  if (!core.factorize(problem.H, rho, pivotRatio))
+  if (!core.factorize(problem, rho, limits.dependencyTolerance, pivotRatio))
     detail::fail("H must be positive semi-definite: H + " + detail::show(rho) +
                  " I (the proximal weight) has no Cholesky factor, so H has an eigenvalue below -" + detail::show(rho));
   if (centre0 != nullptr) {
@@ -117,7 +117,7 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
     centre = core.x();
     if (k > 0 && stepNorm > 0.5 * previousStep && rho > rhoFloor) {
       rho = std::max(rho * 0.1, rhoFloor);
-      if (!core.factorize(problem.H, rho, pivotRatio))
+      if (!core.factorize(problem, rho, limits.dependencyTolerance, pivotRatio))
         detail::fail("H must be positive semi-definite: H + " + detail::show(rho) + " I has no Cholesky factor");
       refactorised = true;
       previousStep = std::numeric_limits<double>::infinity();
