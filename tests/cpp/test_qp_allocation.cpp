@@ -53,28 +53,41 @@ TEST_CASE("QPSolver::solve allocates no heap memory", "[qp][alloc]") {
                         {"semi-definite", 20, false, dbm::QPStatus::Optimal},
                         {"linear program", 0, false, dbm::QPStatus::Optimal},
                         {"infeasible (least violation)", 40, true, dbm::QPStatus::Infeasible}};
-  for (const Case& c : cases) {
-    DYNAMIC_SECTION(c.name) {
-      const QPData p = controllerSizedProblem(rng, 40, 10, 120, c.rank, c.infeasible);
-      QPData q = p;
-      q.g.array() += 1e-3;
-      dbm::QPSolver solver(40, 10, 120);
-      std::size_t allocations = 0;
-      dbm::QPStatus cold, warm, hot;
-      {
-        dbm::test::AllocationScope scope;
-        cold = solver.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub).status;
-        // Warm on the same matrices (hot: the factorisation is kept), then on changed ones.
-        hot = solver.solve(q.H, q.g, q.A, q.b, q.C, q.lower, q.upper, q.lb, q.ub, dbm::QPStart::Warm).status;
-        warm = solver.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, dbm::QPStart::Warm).status;
-        allocations = scope.count();
+  // 10 equalities are added to the factorisation of H; 20 (>= n / 3) are eliminated by a QR of
+  // A' first, also when the problem uses fewer rows than the solver holds (16 of 20).
+  struct Shape {
+    int neCap, ne;
+  };
+  for (const Shape shape : {Shape{10, 10}, Shape{20, 20}, Shape{20, 16}})
+    for (const Case& c : cases) {
+      DYNAMIC_SECTION(c.name << ", " << shape.ne << " of " << shape.neCap << " equalities") {
+        const QPData p = controllerSizedProblem(rng, 40, shape.ne, 120, c.rank, c.infeasible);
+        QPData q = p;
+        q.g.array() += 1e-3;
+        QPData r = q;  // new matrices
+        r.C.array() += 1e-3;
+        r.A.array() += 1e-3;
+        r.H.diagonal().array() += 1e-3;
+        dbm::QPSolver solver(40, shape.neCap, 120);
+        std::size_t allocations = 0;
+        dbm::QPStatus cold, hot, warm, coldAgain;
+        {
+          dbm::test::AllocationScope scope;
+          cold = solver.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub).status;
+          // Warm on the same matrices (hot: the factorisation is kept), then on changed ones,
+          // then cold on the same ones (cached factorisation).
+          hot = solver.solve(q.H, q.g, q.A, q.b, q.C, q.lower, q.upper, q.lb, q.ub, dbm::QPStart::Warm).status;
+          warm = solver.solve(r.H, r.g, r.A, r.b, r.C, r.lower, r.upper, r.lb, r.ub, dbm::QPStart::Warm).status;
+          coldAgain = solver.solve(r.H, r.g, r.A, r.b, r.C, r.lower, r.upper, r.lb, r.ub).status;
+          allocations = scope.count();
+        }
+        REQUIRE(cold == c.expected);
+        REQUIRE(hot == c.expected);
+        REQUIRE(warm == c.expected);
+        REQUIRE(coldAgain == c.expected);
+        CHECK(allocations == 0);
       }
-      REQUIRE(cold == c.expected);
-      REQUIRE(hot == c.expected);
-      REQUIRE(warm == c.expected);
-      CHECK(allocations == 0);
     }
-  }
 }
 
 TEST_CASE("the allocation counter sees the solver's and Eigen's allocations", "[qp][alloc]") {

@@ -3,6 +3,8 @@
 
 #include <dbm/qp/solver.hpp>
 
+#include <Eigen/LU>
+
 #include "test_qp_problem.hpp"
 
 #include <random>
@@ -163,44 +165,136 @@ TEST_CASE("warm starts give the cold-start answer in fewer iterations", "[qp]") 
   CHECK(warmIterations * 3 < coldIterations);
 }
 
-TEST_CASE("eliminating many equalities gives the full-space answer, and repeats reuse it", "[qp]") {
-  // With most variables fixed by equalities a cold solve works in their null space (C Z formed
-  // once); a warm start from an empty active set iterates in the full space. Solving the same
-  // matrices again reuses the factorisation of the equalities and C Z. All must agree, with
-  // multipliers that satisfy the KKT conditions (the equalities' are recovered at the end).
+// The same problem with its equalities written as rows of C with lower = upper, which the
+// solver treats as inequalities (no elimination, no equality factorisation): an independent path.
+QPData equalitiesAsRows(const QPData& p) {
+  QPData q = p;
+  const int ne = static_cast<int>(p.A.rows()), m = static_cast<int>(p.C.rows());
+  q.A.resize(0, p.n());
+  q.b.resize(0);
+  q.C.resize(ne + m, p.n());
+  q.C << p.A, p.C;
+  q.lower.resize(ne + m);
+  q.lower << p.b, p.lower;
+  q.upper.resize(ne + m);
+  q.upper << p.b, p.upper;
+  return q;
+}
+
+TEST_CASE("eliminated equalities give the answer of equalities written as two-sided rows", "[qp]") {
+  // With n_eq >= n / 3 the solver eliminates A x = b by a QR of A' and works in its null space
+  // (C Z formed for a cold solve, Z' c computed per added row for a warm one). The reference
+  // holds the same equalities as rows of C with lower = upper. Objectives, points and the KKT
+  // conditions (with the equalities' multipliers recovered from the QR) must agree, cold, warm
+  // and on repeated matrices.
   std::mt19937 rng(17);
   std::normal_distribution<double> normal;
   for (int trial = 0; trial < 30; ++trial) {
-    const int n = 30, ne = 12 + trial % 14, m = 90;
+    const int n = 30, ne = 10 + trial % 18, m = 90;
     const int rank = trial % 3 == 0 ? 20 : n;  // some semi-definite (proximal iterations)
     QPData p = randomProblem(rng, n, ne, m, rank);
-    dbm::QPSolver reduced(n, ne, m), full(n, ne, m);
-    const dbm::QPResult a = run(reduced, p);
-    full.setActiveSet(Eigen::VectorXi::Zero(m + n));
-    const dbm::QPResult b = run(full, p, dbm::QPStart::Warm);
+    const QPData q = equalitiesAsRows(p);
+    dbm::QPSolver eliminating(n, ne, m), rows(n, 0, ne + m);
+    const dbm::QPResult a = run(eliminating, p);
+    const dbm::QPResult& ref = run(rows, q);
     REQUIRE(a.status == QPStatus::Optimal);
-    REQUIRE(b.status == QPStatus::Optimal);
-    CHECK(a.objective == Approx(b.objective).epsilon(1e-8).margin(1e-8));
-    if (rank == n) CHECK((a.x - b.x).lpNorm<Eigen::Infinity>() <= 1e-7);
-    for (const dbm::QPResult* r : {&a, &b}) {
-      const Eigen::VectorXd stationarity =
-          p.H * r->x + p.g + p.A.transpose() * r->y + p.C.transpose() * r->z + r->z_box;
-      CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-6 * (1 + r->y.lpNorm<Eigen::Infinity>()));
+    REQUIRE(ref.status == QPStatus::Optimal);
+    CHECK(a.objective == Approx(ref.objective).epsilon(1e-8).margin(1e-8));
+    if (rank == n) CHECK((a.x - ref.x).lpNorm<Eigen::Infinity>() <= 1e-7);
+    CHECK((p.A * a.x - p.b).lpNorm<Eigen::Infinity>() <= 1e-9 * (1 + p.b.lpNorm<Eigen::Infinity>()));
+    const Eigen::VectorXd stationarity = p.H * a.x + p.g + p.A.transpose() * a.y + p.C.transpose() * a.z + a.z_box;
+    CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-6 * (1 + a.y.lpNorm<Eigen::Infinity>()));
+    if (rank == n) {
+      // The equality rows' multipliers of the reference are the equalities' multipliers.
+      CHECK((a.y - ref.z.head(ne)).lpNorm<Eigen::Infinity>() <= 1e-6 * (1 + a.y.lpNorm<Eigen::Infinity>()));
     }
-    // Same H, A, C with new g and bounds, cold again (the cached factorisation) and warm.
+    // Same H, A, C with new g, b and bounds: cold again (the cached factorisation) and warm.
     for (int i = 0; i < n; ++i) p.g(i) += 1e-2 * normal(rng);
     for (int i = 0; i < m; ++i) p.lower(i) -= 1e-2 * std::abs(normal(rng));
-    const dbm::QPResult again = run(reduced, p);
-    dbm::QPSolver fresh(n, ne, m);
-    const dbm::QPResult& ref = run(fresh, p);
+    const Eigen::VectorXd shift = 1e-2 * dbm::test::randomNormal(rng, n, 1);
+    p.b += p.A * shift;
+    p.lb += shift;
+    p.ub += shift;
+    dbm::QPSolver fresh(n, 0, ne + m);
+    const dbm::QPResult& ref2 = run(fresh, equalitiesAsRows(p));
+    const dbm::QPResult again = run(eliminating, p);
     REQUIRE(again.status == QPStatus::Optimal);
-    CHECK(again.objective == Approx(ref.objective).epsilon(1e-8).margin(1e-8));
-    if (rank == n) {
-      CHECK((again.x - ref.x).lpNorm<Eigen::Infinity>() <= 1e-7);
-      CHECK((again.y - ref.y).lpNorm<Eigen::Infinity>() <= 1e-6 * (1 + ref.y.lpNorm<Eigen::Infinity>()));
+    CHECK(again.objective == Approx(ref2.objective).epsilon(1e-8).margin(1e-8));
+    const dbm::QPResult warm = run(eliminating, p, dbm::QPStart::Warm);
+    REQUIRE(warm.status == QPStatus::Optimal);
+    CHECK(warm.objective == Approx(ref2.objective).epsilon(1e-8).margin(1e-8));
+    // New matrices, warm (the active set re-added in the new null space).
+    p.C += 1e-3 * dbm::test::randomNormal(rng, m, n);
+    p.A += 1e-3 * dbm::test::randomNormal(rng, ne, n);
+    dbm::QPSolver fresh3(n, 0, ne + m);
+    const dbm::QPResult& ref3 = run(fresh3, equalitiesAsRows(p));
+    const dbm::QPResult warmNew = run(eliminating, p, dbm::QPStart::Warm);
+    REQUIRE(ref3.status == warmNew.status);
+    if (ref3.status == QPStatus::Optimal) CHECK(warmNew.objective == Approx(ref3.objective).epsilon(1e-8).margin(1e-8));
+  }
+}
+
+TEST_CASE("eliminated equalities: dependent, inconsistent and fully determining", "[qp]") {
+  std::mt19937 rng(5);
+  const int n = 12, m = 20;
+  QPData p = randomProblem(rng, n, 6, m, n);
+  SECTION("a dependent but consistent row changes nothing") {
+    QPData d = p;
+    d.A.conservativeResize(7, n);
+    d.b.conservativeResize(7);
+    d.A.row(6) = 2.0 * d.A.row(0) - d.A.row(3);
+    d.b(6) = 2.0 * d.b(0) - d.b(3);
+    dbm::QPSolver s(n, 6, m), t(n, 7, m);
+    const dbm::QPResult a = run(s, p);
+    const dbm::QPResult& b = run(t, d);
+    REQUIRE(a.status == QPStatus::Optimal);
+    REQUIRE(b.status == QPStatus::Optimal);
+    CHECK(b.objective == Approx(a.objective).epsilon(1e-10));
+    const Eigen::VectorXd stationarity = d.H * b.x + d.g + d.A.transpose() * b.y + d.C.transpose() * b.z + b.z_box;
+    CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-8);
+    SECTION("and an inconsistent one makes the problem infeasible") {
+      d.b(6) += 1e-3;
+      dbm::QPSettings settings;
+      settings.least_violation = false;
+      dbm::QPSolver u(n, 7, m, settings);
+      CHECK(run(u, d).status == QPStatus::Infeasible);
     }
-    const dbm::QPResult warm = run(reduced, p, dbm::QPStart::Warm);
-    CHECK(warm.objective == Approx(ref.objective).epsilon(1e-8).margin(1e-8));
+  }
+  SECTION("n independent equalities fix x") {
+    QPData f = randomProblem(rng, n, n, m, n);
+    f.lower.setConstant(-kInf);
+    f.upper.setConstant(kInf);
+    f.lb.setConstant(-kInf);
+    f.ub.setConstant(kInf);
+    dbm::QPSolver s(n, n, m);
+    const dbm::QPResult& r = run(s, f);
+    REQUIRE(r.status == QPStatus::Optimal);
+    const Eigen::VectorXd expected = f.A.partialPivLu().solve(f.b);
+    CHECK((r.x - expected).lpNorm<Eigen::Infinity>() <= 1e-9 * (1 + expected.lpNorm<Eigen::Infinity>()));
+    // Stationarity with y alone: A' y = -(H x + g).
+    const Eigen::VectorXd stationarity = f.H * r.x + f.g + f.A.transpose() * r.y;
+    CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-7 * (1 + r.y.lpNorm<Eigen::Infinity>()));
+    // A violated bound then cannot be met.
+    f.ub = expected.array() + 1.0;
+    f.ub(0) = expected(0) - 0.1;
+    dbm::QPSettings settings;
+    settings.least_violation = false;
+    dbm::QPSolver t(n, n, m, settings);
+    CHECK(run(t, f).status == QPStatus::Infeasible);
+  }
+  SECTION("H indefinite off the null space of A is still a convex problem there") {
+    // x = (x1, x2) with x2 = 0 fixed: minimise x1^2 - x2^2 - x1, optimum x1 = 1/2.
+    QPData c(2);
+    c.H << 2, 0, 0, -2;
+    c.g << -1, 0;
+    c.A.resize(1, 2);
+    c.A << 0, 1;
+    c.b = Eigen::VectorXd::Zero(1);
+    dbm::QPSolver s(2, 1, 0);
+    const dbm::QPResult& r = run(s, c);
+    REQUIRE(r.status == QPStatus::Optimal);
+    CHECK(r.x(0) == Approx(0.5).epsilon(1e-12));
+    CHECK(r.x(1) == Approx(0.0).margin(1e-14));
   }
 }
 
