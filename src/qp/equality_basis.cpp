@@ -1,5 +1,7 @@
 #include "equality_basis.hpp"
 
+#include "blocked_product.hpp"
+
 #include <Eigen/Householder>
 #include <algorithm>
 #include <cmath>
@@ -33,15 +35,93 @@ void EqualityBasis::allocate(int n, int neCap) {
   norm2_.setZero(neCap);
   exact2_.setZero(neCap);
   perm_.setZero(neCap);
-  work_.setZero(std::max(n, neCap) + 1);
   v_.setZero(n);
+  t_.setZero(n);
+  lu_.setZero(n, neCap);
+  reduced_.setZero(n, std::max(neCap, 1));
+  varPerm_.setZero(n);
   Z_.setZero(n, n);
+  ZtZ_.setZero(n, n);
+  orthonormal_ = true;
 }
 
 void EqualityBasis::compute(const Eigen::MatrixXd& At, int ne, double dependencyTolerance) {
-  const int n = n_;
   ne_ = ne;
   rank_ = 0;
+  if (reduceVariables(At, dependencyTolerance)) return;
+  factorQR(At, dependencyTolerance);
+}
+
+bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependencyTolerance) {
+  const int n = n_, ne = ne_;
+  if (ne > 0) lu_.leftCols(ne) = At.leftCols(ne);
+  for (int i = 0; i < n; ++i) varPerm_(i) = i;
+  for (int k = 0; k < ne; ++k) {
+    perm_(k) = k;
+    norm0_(k) = lu_.col(k).norm();
+  }
+  // Row k is eliminated against the rows before it; its largest remaining entry is its pivot.
+  // A row with nothing left moves behind the rows still to come (it is dependent).
+  int k = 0, last = ne;
+  while (k < last && k < n) {
+    Eigen::Index offset = 0;
+    const double big = lu_.col(k).segment(k, n - k).cwiseAbs().maxCoeff(&offset);
+    if (!(big > dependencyTolerance * norm0_(k))) {
+      --last;
+      if (k != last) {
+        lu_.col(k).swap(lu_.col(last));
+        std::swap(perm_(k), perm_(last));
+        std::swap(norm0_(k), norm0_(last));
+      }
+      continue;
+    }
+    const int pivot = k + static_cast<int>(offset);
+    if (pivot != k) {
+      lu_.row(k).head(ne).swap(lu_.row(pivot).head(ne));
+      std::swap(varPerm_(k), varPerm_(pivot));
+    }
+    const int len = n - k - 1;
+    for (int i = k + 1; i < last; ++i) {
+      const double l = lu_(k, i) / lu_(k, k);
+      lu_(k, i) = l;  // L(i, k)
+      if (l != 0.0 && len > 0) lu_.col(i).tail(len).noalias() -= l * lu_.col(k).tail(len);
+    }
+    ++k;
+  }
+  rank_ = k;
+  const int r = rank_, nr = n - r;
+  // X = (U1^-1 U2)' solves X U1' = U2' (U1' lower triangular in lu_'s top-left corner), by
+  // columns from the last: each finished column is removed from the ones before it.
+  auto X = reduced_.topLeftCorner(nr, r);
+  if (nr > 0 && r > 0) {
+    X = lu_.block(r, 0, nr, r);
+    for (int j = r - 1; j >= 0; --j) {
+      X.col(j) /= lu_(j, j);
+      if (j > 0) X.leftCols(j).noalias() -= X.col(j) * lu_.row(j).head(j);
+    }
+    if (!(X.cwiseAbs().maxCoeff() <= kMaxReducedEntry)) return false;
+  }
+  // Z = P [-U1^-1 U2; I], row i of the permuted form being variable varPerm_(i).
+  for (int i = 0; i < r; ++i) Z_.row(varPerm_(i)).head(nr) = -X.col(i).transpose();
+  for (int i = r; i < n; ++i) {
+    Z_.row(varPerm_(i)).head(nr).setZero();
+    Z_(varPerm_(i), i - r) = 1.0;
+  }
+  auto ZtZ = ZtZ_.topLeftCorner(nr, nr);
+  if (r > 0) {
+    productInBlocks(X, X.transpose(), ZtZ);
+  } else {
+    ZtZ.setZero();
+  }
+  ZtZ.diagonal().array() += 1.0;
+  orthonormal_ = false;
+  return true;
+}
+
+void EqualityBasis::factorQR(const Eigen::MatrixXd& At, double dependencyTolerance) {
+  const int n = n_, ne = ne_;
+  rank_ = 0;
+  orthonormal_ = true;
   if (ne > 0) qr_.leftCols(ne) = At.leftCols(ne);
   for (int k = 0; k < ne; ++k) {
     perm_(k) = k;
@@ -83,12 +163,17 @@ void EqualityBasis::compute(const Eigen::MatrixXd& At, int ne, double dependency
     }
     ++rank_;
   }
+  formNullSpace();
+}
+
+void EqualityBasis::formNullSpace() {
   // Z = Q [0; I]: the reflectors applied, last first, to the trailing columns of the identity.
-  const int nr = n - rank_;
+  // (The compact WY form, Q = I - V T V', does the same with two matrix products but more
+  // flops whenever rank > n - rank, and measured no faster at the controller's sizes.)
+  const int n = n_, nr = n - rank_;
   Z_.leftCols(nr).setZero();
   Z_.bottomLeftCorner(nr, nr).setIdentity();
-  for (int k = rank_ - 1; k >= 0; --k)
-    reflectColumns(Z_.block(k, 0, n - k, nr), qr_.col(k).tail(n - k - 1), tau_(k));
+  for (int k = rank_ - 1; k >= 0; --k) reflectColumns(Z_.block(k, 0, n - k, nr), qr_.col(k).tail(n - k - 1), tau_(k));
 }
 
 void EqualityBasis::applyQ(Eigen::VectorXd& v) {
@@ -102,25 +187,51 @@ void EqualityBasis::applyQt(Eigen::VectorXd& v) {
 }
 
 void EqualityBasis::particular(const Eigen::VectorXd& b, Eigen::VectorXd& xp) {
-  // The independent rows read R11' (Q1' x) = b_P: forward substitution, then x = Q [y; 0].
   xp.setZero();
-  for (int i = 0; i < rank_; ++i) {
-    double s = b(perm_(i));
-    for (int k = 0; k < i; ++k) s -= qr_(k, i) * xp(k);
-    xp(i) = s / qr_(i, i);
+  const int r = rank_;
+  if (!orthonormal_) {
+    // L U1 y = b (rows in the order taken), then x = P [y; 0].
+    for (int i = 0; i < r; ++i) t_(i) = b(perm_(i)) - lu_.col(i).head(i).dot(t_.head(i));
+    for (int i = r - 1; i >= 0; --i) {
+      const int below = r - i - 1;
+      t_(i) = (t_(i) - lu_.col(i).segment(i + 1, below).dot(t_.segment(i + 1, below))) / lu_(i, i);
+      xp(varPerm_(i)) = t_(i);
+    }
+    return;
+  }
+  // The independent rows read R11' (Q1' x) = b_P: forward substitution, then x = Q [y; 0].
+  for (int i = 0; i < r; ++i) {
+    double sum = b(perm_(i));
+    for (int k = 0; k < i; ++k) sum -= qr_(k, i) * xp(k);
+    xp(i) = sum / qr_(i, i);
   }
   applyQ(xp);
 }
 
 void EqualityBasis::solveTransposed(const Eigen::VectorXd& s, Eigen::VectorXd& u) {
+  u.head(ne_).setZero();
+  const int r = rank_;
+  if (!orthonormal_) {
+    // On the pivot columns A' u = s reads U1' L' u = s_B: forward with U1', back with L'.
+    for (int i = 0; i < r; ++i) t_(i) = s(varPerm_(i));
+    for (int j = 0; j < r; ++j) {
+      t_(j) /= lu_(j, j);
+      const int below = r - j - 1;
+      if (below > 0) t_.segment(j + 1, below).noalias() -= t_(j) * lu_.col(j).segment(j + 1, below);
+    }
+    for (int j = r - 1; j >= 0; --j) {
+      if (j > 0) t_.head(j).noalias() -= t_(j) * lu_.col(j).head(j);
+      u(perm_(j)) = t_(j);
+    }
+    return;
+  }
   // A' P = Q1 R11 on the independent rows: R11 u_P = Q1' s by back substitution.
   v_ = s;
   applyQt(v_);
-  u.head(ne_).setZero();
-  for (int i = rank_ - 1; i >= 0; --i) {
-    double t = v_(i);
-    for (int k = i + 1; k < rank_; ++k) t -= qr_(i, k) * v_(k);
-    v_(i) = t / qr_(i, i);
+  for (int i = r - 1; i >= 0; --i) {
+    double sum = v_(i);
+    for (int k = i + 1; k < r; ++k) sum -= qr_(i, k) * v_(k);
+    v_(i) = sum / qr_(i, i);
     u(perm_(i)) = v_(i);
   }
 }

@@ -1,19 +1,28 @@
 #pragma once
-// The equalities A x = b, eliminated independently of H: a Householder QR of A' with column
-// pivoting, A' P = Q [R11 R12; 0 0], gives an orthonormal basis Z of the null space of A (the
-// last n - rank columns of Q) and the least-norm solution xp, so that every solution is
-// x = xp + Z w. The dual active-set method then runs on w alone (see goldfarb_idnani.hpp).
+// The equalities A x = b, eliminated independently of H: a basis Z of the null space of A
+// (A Z = 0) and a particular solution xp, so that every solution is x = xp + Z w. The dual
+// active-set method then runs on w alone (see goldfarb_idnani.hpp).
 //
-// Pivoting takes, at each step, the row of A that is furthest from the span of the rows
-// already taken, relative to its own norm; the rows left over when that distance falls to the
-// dependency tolerance are dependent (they must agree with xp, which the caller checks).
-// All storage is sized by allocate(); compute() and the solves allocate nothing.
+// Two factorisations, the cheaper first:
+//  * variable reduction (Gaussian elimination of the rows of A, each pivoting on its largest
+//    remaining entry): A P = L [U1 U2], Z = P [-U1^-1 U2; I]. About a third of the flops of a
+//    QR, but Z is not orthonormal, and it is only taken when its entries stay below
+//    kMaxReducedEntry (so that Z'Z, which scales the reduced Hessian, is well conditioned);
+//  * otherwise a Householder QR of A' with column pivoting, A' P = Q [R11 R12; 0 0], and Z the
+//    last n - rank columns of Q (orthonormal).
+// Both take the rows of A in an order that skips the dependent ones: a row whose remaining part
+// (after removing the rows taken before it) is at most the dependency tolerance times its norm
+// is dependent, and must agree with xp (the caller checks). All storage is sized by allocate();
+// compute() and the solves allocate nothing.
 #include <Eigen/Core>
 
 namespace dbm::qp_detail {
 
 class EqualityBasis {
  public:
+  /// Largest |entry| of U1^-1 U2 accepted from variable reduction.
+  static constexpr double kMaxReducedEntry = 30.0;
+
   void allocate(int n, int neCap);
 
   /// Factorises the first ne columns of At (n x neCap, column k = row k of A).
@@ -21,24 +30,39 @@ class EqualityBasis {
 
   int rank() const { return rank_; }
   int nullity() const { return n_ - rank_; }
-  /// n x n storage; the first nullity() columns are Z (Z' Z = I, A Z = 0).
+  /// n x n storage; the first nullity() columns are Z (A Z = 0).
   const Eigen::MatrixXd& Z() const { return Z_; }
+  /// Whether Z'Z = I (the QR); otherwise ZtZ() holds Z'Z.
+  bool orthonormal() const { return orthonormal_; }
+  /// n x n storage; the top-left nullity() block is Z'Z when !orthonormal().
+  const Eigen::MatrixXd& ZtZ() const { return ZtZ_; }
 
-  /// The least-norm x with a_k' x = b_k for the independent rows k (size n).
+  /// An x with a_k' x = b_k for the independent rows k (size n).
   void particular(const Eigen::VectorXd& b, Eigen::VectorXd& xp);
-  /// The u with A' u = s on the independent rows, in the least-squares sense (dependent rows
-  /// get 0). u has size >= ne; s (size n) is not modified.
+  /// The u with A' u = s on the independent rows (exactly on the pivot columns for variable
+  /// reduction, in the least-squares sense for the QR); dependent rows get 0. u has size >= ne;
+  /// s (size n) is not modified.
   void solveTransposed(const Eigen::VectorXd& s, Eigen::VectorXd& u);
 
  private:
+  bool reduceVariables(const Eigen::MatrixXd& At, double dependencyTolerance);  // false: ill-conditioned
+  void factorQR(const Eigen::MatrixXd& At, double dependencyTolerance);
+  void formNullSpace();
   void applyQ(Eigen::VectorXd& v);   // v <- Q v
   void applyQt(Eigen::VectorXd& v);  // v <- Q' v
 
   int n_ = 0, ne_ = 0, rank_ = 0;
-  Eigen::MatrixXd qr_;  // n x neCap: R on and above the diagonal, Householder vectors below
-  Eigen::VectorXd tau_, norm0_, norm2_, exact2_, work_, v_;
-  Eigen::VectorXi perm_;  // column k of qr_ is row perm_(k) of A
-  Eigen::MatrixXd Z_;
+  bool orthonormal_ = true;
+  // Variable reduction: lu_ (n x neCap) holds, in column k (row k of A, in the order taken),
+  // U(k, j) in rows j >= k and the multipliers L(k, j) in rows j < k; variables are permuted
+  // (position i holds variable varPerm_(i)).
+  Eigen::MatrixXd lu_, reduced_;  // reduced_: (U1^-1 U2)' in its top-left (n - rank) x rank
+  Eigen::VectorXi varPerm_;
+  // QR: R on and above the diagonal of qr_, Householder vectors below.
+  Eigen::MatrixXd qr_;
+  Eigen::VectorXd tau_, norm0_, norm2_, exact2_, v_, t_;
+  Eigen::VectorXi perm_;  // column k of lu_ / qr_ is row perm_(k) of A
+  Eigen::MatrixXd Z_, ZtZ_;
 };
 
 }  // namespace dbm::qp_detail

@@ -1,5 +1,7 @@
 #include "goldfarb_idnani.hpp"
 
+#include "blocked_product.hpp"
+
 #include <dbm/qp/result.hpp>
 
 #include <algorithm>
@@ -14,33 +16,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // would only leave after an enormous dual step, and dividing by them amplifies rounding.
 constexpr double kRatioThreshold = 1e-14;
 
-// out = lhs * rhs in blocks of at most 64 in every dimension, so that the product's packing
-// buffers stay within Eigen's stack allocation limit (no heap).
-template <typename Lhs, typename Rhs, typename Out>
-void productInBlocks(const Lhs& lhs, const Rhs& rhs, Out&& out) {
-  constexpr int kBlock = 64;
-  const int rowsAll = static_cast<int>(lhs.rows()), colsAll = static_cast<int>(rhs.cols()),
-            depthAll = static_cast<int>(lhs.cols());
-  if (depthAll == 0) {
-    out.setZero();
-    return;
-  }
-  for (int r0 = 0; r0 < rowsAll; r0 += kBlock) {
-    const int rows = std::min(kBlock, rowsAll - r0);
-    for (int c0 = 0; c0 < colsAll; c0 += kBlock) {
-      const int cols = std::min(kBlock, colsAll - c0);
-      auto o = out.block(r0, c0, rows, cols);
-      for (int k0 = 0; k0 < depthAll; k0 += kBlock) {
-        const int depth = std::min(kBlock, depthAll - k0);
-        if (k0 == 0) {
-          o.noalias() = lhs.block(r0, k0, rows, depth) * rhs.block(k0, c0, depth, cols);
-        } else {
-          o.noalias() += lhs.block(r0, k0, rows, depth) * rhs.block(k0, c0, depth, cols);
-        }
-      }
-    }
-  }
-}
 }  // namespace
 
 void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
@@ -128,8 +103,15 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
       czValid_ = false;
     }
     const int nr = dim_;
+    // Z'(H + reg I)Z = Z'HZ + reg Z'Z.
     factorInput_.topLeftCorner(nr, nr) = Hr_.topLeftCorner(nr, nr);
-    factorInput_.topLeftCorner(nr, nr).diagonal().array() += reg;
+    if (reg != 0.0) {
+      if (basis_.orthonormal()) {
+        factorInput_.topLeftCorner(nr, nr).diagonal().array() += reg;
+      } else {
+        factorInput_.topLeftCorner(nr, nr) += reg * basis_.ZtZ().topLeftCorner(nr, nr);
+      }
+    }
     Lr_.topLeftCorner(nr, nr) = factorInput_.topLeftCorner(nr, nr);
     Eigen::Ref<Eigen::MatrixXd> block(Lr_.topLeftCorner(nr, nr));
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> inPlace(block);  // factorises Lr_ in place, no heap

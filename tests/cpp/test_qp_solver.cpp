@@ -282,6 +282,31 @@ TEST_CASE("eliminated equalities: dependent, inconsistent and fully determining"
     dbm::QPSolver t(n, n, m, settings);
     CHECK(run(t, f).status == QPStatus::Infeasible);
   }
+  SECTION("a badly conditioned variable reduction falls back to the QR of A'") {
+    // U1 unit upper triangular with -1 above the diagonal, so U1^-1 1 = (2^6, ..., 2, 1): too
+    // large an entry for the reduced basis (EqualityBasis::kMaxReducedEntry), hence the QR.
+    const int r = 7;
+    QPData u = randomProblem(rng, r + 1, r, m, r + 1);
+    u.A.setZero();
+    for (int k = 0; k < r; ++k) {
+      u.A(k, k) = 1.0;
+      for (int j = k + 1; j < r; ++j) u.A(k, j) = -1.0;
+      u.A(k, r) = 1.0;
+    }
+    const Eigen::VectorXd x0 = (u.lb + u.ub) / 2;
+    u.b = u.A * x0;
+    dbm::QPSolver s(r + 1, r, m), ref(r + 1, 0, r + m);
+    const dbm::QPResult a = run(s, u);
+    const dbm::QPResult& b = run(ref, equalitiesAsRows(u));
+    REQUIRE(a.status == QPStatus::Optimal);
+    REQUIRE(b.status == QPStatus::Optimal);
+    CHECK(a.objective == Approx(b.objective).epsilon(1e-9));
+    CHECK((a.x - b.x).lpNorm<Eigen::Infinity>() <= 1e-8);
+    const Eigen::VectorXd stationarity = u.H * a.x + u.g + u.A.transpose() * a.y + u.C.transpose() * a.z + a.z_box;
+    CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-8 * (1 + a.y.lpNorm<Eigen::Infinity>()));
+    const dbm::QPResult& warm = run(s, u, dbm::QPStart::Warm);
+    CHECK(warm.objective == Approx(b.objective).epsilon(1e-9));
+  }
   SECTION("H indefinite off the null space of A is still a convex problem there") {
     // x = (x1, x2) with x2 = 0 fixed: minimise x1^2 - x2^2 - x1, optimum x1 = 1/2.
     QPData c(2);
