@@ -80,11 +80,12 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
       lu_.row(k).head(ne).swap(lu_.row(pivot).head(ne));
       std::swap(varPerm_(k), varPerm_(pivot));
     }
-    const int len = n - k - 1;
-    for (int i = k + 1; i < last; ++i) {
-      const double l = lu_(k, i) / lu_(k, k);
-      lu_(k, i) = l;  // L(i, k)
-      if (l != 0.0 && len > 0) lu_.col(i).tail(len).noalias() -= l * lu_.col(k).tail(len);
+    // The multipliers L(i, k) replace row k's entries of the later rows, then one rank-1 update.
+    const int len = n - k - 1, later = last - k - 1;
+    if (later > 0) {
+      lu_.row(k).segment(k + 1, later) /= lu_(k, k);
+      if (len > 0)
+        lu_.block(k + 1, k + 1, len, later).noalias() -= lu_.col(k).tail(len) * lu_.row(k).segment(k + 1, later);
     }
     ++k;
   }
@@ -107,15 +108,37 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
     Z_.row(varPerm_(i)).head(nr).setZero();
     Z_(varPerm_(i), i - r) = 1.0;
   }
-  auto ZtZ = ZtZ_.topLeftCorner(nr, nr);
-  if (r > 0) {
-    productInBlocks(X, X.transpose(), ZtZ);
-  } else {
-    ZtZ.setZero();
-  }
-  ZtZ.diagonal().array() += 1.0;
   orthonormal_ = false;
+  ztzValid_ = false;
   return true;
+}
+
+const Eigen::MatrixXd& EqualityBasis::ZtZ() {
+  // Z'Z = I + W'W with W = U1^-1 U2 = X'; only proximal iterations need it.
+  const int r = rank_, nr = n_ - r;
+  if (!orthonormal_ && !ztzValid_) {
+    auto ZtZ = ZtZ_.topLeftCorner(nr, nr);
+    const auto X = reduced_.topLeftCorner(nr, r);
+    productInBlocks(X, X.transpose(), ZtZ);
+    ZtZ.diagonal().array() += 1.0;
+    ztzValid_ = true;
+  }
+  return ZtZ_;
+}
+
+void EqualityBasis::multiplyByZ(const Eigen::MatrixXd& M, int rows, Eigen::MatrixXd& scratch,
+                                Eigen::MatrixXd& out) const {
+  const int r = rank_, nr = n_ - r;
+  auto result = out.topLeftCorner(rows, nr);
+  if (orthonormal_) {
+    productInBlocks(M.topRows(rows), Z_.leftCols(nr), result);
+    return;
+  }
+  // M Z = M P [-W; I] = (M P)_N - (M P)_B W: the columns of M gathered in pivot order, then one
+  // product with r (not n) terms per entry.
+  for (int i = 0; i < r; ++i) scratch.col(i).head(rows) = M.col(varPerm_(i)).head(rows);
+  for (int i = r; i < n_; ++i) result.col(i - r) = M.col(varPerm_(i)).head(rows);
+  if (r > 0) subtractProductInBlocks(scratch.topLeftCorner(rows, r), reduced_.topLeftCorner(nr, r).transpose(), result);
 }
 
 void EqualityBasis::factorQR(const Eigen::MatrixXd& At, double dependencyTolerance) {

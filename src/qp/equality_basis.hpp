@@ -34,8 +34,12 @@ class EqualityBasis {
   const Eigen::MatrixXd& Z() const { return Z_; }
   /// Whether Z'Z = I (the QR); otherwise ZtZ() holds Z'Z.
   bool orthonormal() const { return orthonormal_; }
-  /// n x n storage; the top-left nullity() block is Z'Z when !orthonormal().
-  const Eigen::MatrixXd& ZtZ() const { return ZtZ_; }
+  /// n x n storage; the top-left nullity() block is Z'Z when !orthonormal() (formed on the
+  /// first call after compute()).
+  const Eigen::MatrixXd& ZtZ();
+  /// out's top-left rows x nullity() block = M.topRows(rows) Z, using Z's structure;
+  /// scratch has at least rows x rank() storage.
+  void multiplyByZ(const Eigen::MatrixXd& M, int rows, Eigen::MatrixXd& scratch, Eigen::MatrixXd& out) const;
 
   /// An x with a_k' x = b_k for the independent rows k (size n).
   void particular(const Eigen::VectorXd& b, Eigen::VectorXd& xp);
@@ -53,6 +57,7 @@ class EqualityBasis {
 
   int n_ = 0, ne_ = 0, rank_ = 0;
   bool orthonormal_ = true;
+  bool ztzValid_ = false;
   // Variable reduction: lu_ (n x neCap) holds, in column k (row k of A, in the order taken),
   // U(k, j) in rows j >= k and the multipliers L(k, j) in rows j < k; variables are permuted
   // (position i holds variable varPerm_(i)).

@@ -45,6 +45,7 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   Linv_.setZero(n, n);
   basis_.allocate(n, neCap);
   HZ_.setZero(n, n);
+  scratch_.setZero(std::max(n, mCap), n);
   Hr_.setZero(n, n);
   Lr_.setZero(n, n);
   CZ_.setZero(mCap, n);
@@ -96,7 +97,7 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
       basis_.compute(p.At, p.ne, dependencyTolerance);
       dim_ = basis_.nullity();
       const auto Z = basis_.Z().leftCols(dim_);
-      productInBlocks(p.H, Z, HZ_.leftCols(dim_));
+      basis_.multiplyByZ(p.H, n_, scratch_, HZ_);
       productInBlocks(Z.transpose(), HZ_.leftCols(dim_), Hr_.topLeftCorner(dim_, dim_));
       cachedVersion_ = p.version;
       cachedNe_ = p.ne;
@@ -388,7 +389,7 @@ void GoldfarbIdnani::startEliminated(const DenseProblem& p, bool warm) {
 }
 
 void GoldfarbIdnani::formCZ(const DenseProblem& p) {
-  productInBlocks(p.C.topRows(p.m), basis_.Z().leftCols(dim_), CZ_.topLeftCorner(p.m, dim_));
+  basis_.multiplyByZ(p.C, p.m, scratch_, CZ_);
   czValid_ = true;
 }
 

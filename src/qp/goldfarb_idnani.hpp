@@ -147,6 +147,7 @@ class GoldfarbIdnani {
   EqualityBasis basis_;
   Eigen::MatrixXd HZ_, Hr_, Lr_;  // H Z, Z' H Z, and the factor of Z'(H + reg I)Z
   Eigen::MatrixXd CZ_;            // mCap x n storage, top-left m x dim_ in use
+  Eigen::MatrixXd scratch_;       // max(n, mCap) x n, for EqualityBasis::multiplyByZ
   bool czValid_ = false;          // CZ_ holds C Z for the current basis
   unsigned long lastSolveVersion_ = 0;
   bool solvedBefore_ = false;
