@@ -37,6 +37,7 @@ void EqualityBasis::allocate(int n, int neCap) {
   perm_.setZero(neCap);
   v_.setZero(n);
   t_.setZero(n);
+  gathered_.setZero(n);
   lu_.setZero(n, neCap);
   reduced_.setZero(n, std::max(neCap, 1));
   varPerm_.setZero(n);
@@ -197,6 +198,46 @@ void EqualityBasis::formNullSpace() {
   Z_.leftCols(nr).setZero();
   Z_.bottomLeftCorner(nr, nr).setIdentity();
   for (int k = rank_ - 1; k >= 0; --k) reflectColumns(Z_.block(k, 0, n - k, nr), qr_.col(k).tail(n - k - 1), tau_(k));
+}
+
+void EqualityBasis::multiplyZt(const Eigen::MatrixXd& M, int cols, Eigen::MatrixXd& scratch,
+                               Eigen::MatrixXd& out) const {
+  const int r = rank_, nr = n_ - r;
+  auto result = out.topLeftCorner(nr, cols);
+  if (orthonormal_) {
+    productInBlocks(Z_.leftCols(nr).transpose(), M.leftCols(cols), result);
+    return;
+  }
+  // Z' M = [-W' I] P' M = M_N - X M_B, with M's rows gathered in pivot order.
+  for (int j = 0; j < cols; ++j) {
+    for (int i = 0; i < r; ++i) scratch(i, j) = M(varPerm_(i), j);
+    for (int i = r; i < n_; ++i) result(i - r, j) = M(varPerm_(i), j);
+  }
+  if (r > 0) subtractProductInBlocks(reduced_.topLeftCorner(nr, r), scratch.topLeftCorner(r, cols), result);
+}
+
+void EqualityBasis::applyZt(const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+  const int r = rank_, nr = n_ - r;
+  if (orthonormal_) {
+    out.head(nr).noalias() = Z_.leftCols(nr).transpose() * v;
+    return;
+  }
+  for (int i = 0; i < r; ++i) gathered_(i) = v(varPerm_(i));
+  for (int i = r; i < n_; ++i) out(i - r) = v(varPerm_(i));
+  if (r > 0 && nr > 0) out.head(nr).noalias() -= reduced_.topLeftCorner(nr, r) * gathered_.head(r);
+}
+
+void EqualityBasis::addZ(const Eigen::VectorXd& w, Eigen::VectorXd& x) {
+  const int r = rank_, nr = n_ - r;
+  if (nr == 0) return;
+  if (orthonormal_) {
+    x.noalias() += Z_.leftCols(nr) * w.head(nr);
+    return;
+  }
+  // Z w = P [-X' w; w].
+  if (r > 0) gathered_.head(r).noalias() = reduced_.topLeftCorner(nr, r).transpose() * w.head(nr);
+  for (int i = 0; i < r; ++i) x(varPerm_(i)) -= gathered_(i);
+  for (int i = r; i < n_; ++i) x(varPerm_(i)) += w(i - r);
 }
 
 void EqualityBasis::applyQ(Eigen::VectorXd& v) {

@@ -40,6 +40,13 @@ class EqualityBasis {
   /// out's top-left rows x nullity() block = M.topRows(rows) Z, using Z's structure;
   /// scratch has at least rows x rank() storage.
   void multiplyByZ(const Eigen::MatrixXd& M, int rows, Eigen::MatrixXd& scratch, Eigen::MatrixXd& out) const;
+  /// out's top-left nullity() x cols block = Z' M.leftCols(cols) (M has n rows); scratch has at
+  /// least rank() x cols storage.
+  void multiplyZt(const Eigen::MatrixXd& M, int cols, Eigen::MatrixXd& scratch, Eigen::MatrixXd& out) const;
+  /// out.head(nullity()) = Z' v (v of size n).
+  void applyZt(const Eigen::VectorXd& v, Eigen::VectorXd& out);
+  /// x += Z w (w of size >= nullity()).
+  void addZ(const Eigen::VectorXd& w, Eigen::VectorXd& x);
 
   /// An x with a_k' x = b_k for the independent rows k (size n).
   void particular(const Eigen::VectorXd& b, Eigen::VectorXd& xp);
@@ -65,7 +72,7 @@ class EqualityBasis {
   Eigen::VectorXi varPerm_;
   // QR: R on and above the diagonal of qr_, Householder vectors below.
   Eigen::MatrixXd qr_;
-  Eigen::VectorXd tau_, norm0_, norm2_, exact2_, v_, t_;
+  Eigen::VectorXd tau_, norm0_, norm2_, exact2_, v_, t_, gathered_;
   Eigen::VectorXi perm_;  // column k of lu_ / qr_ is row perm_(k) of A
   Eigen::MatrixXd Z_, ZtZ_;
 };

@@ -58,10 +58,6 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   c0_.setZero(mCap);
   znormal_.setZero(n);
   yElim_.setZero(neCap);
-  Jeq_.setZero(n, n);
-  Req_.setZero(n, n);
-  eqId_.setZero(n);
-  eqCacheValid_ = false;
   activeId_.setZero(n);
   activeSign_.setZero(n);
   status_.setZero(mCap + n);
@@ -90,15 +86,13 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
   cacheValid_ = true;
   cachedReg_ = reg;
   cachedRatio_ = 0;
-  eqCacheValid_ = false;
   if (eliminate) {
     if (!sameMatrices) {
       // Z, H Z and Z' H Z depend on H and A only: a new proximal weight reuses them.
       basis_.compute(p.At, p.ne, dependencyTolerance);
       dim_ = basis_.nullity();
-      const auto Z = basis_.Z().leftCols(dim_);
       basis_.multiplyByZ(p.H, n_, scratch_, HZ_);
-      productInBlocks(Z.transpose(), HZ_.leftCols(dim_), Hr_.topLeftCorner(dim_, dim_));
+      basis_.multiplyZt(HZ_, dim_, scratch_, Hr_);
       cachedVersion_ = p.version;
       cachedNe_ = p.ne;
       czValid_ = false;
@@ -156,13 +150,11 @@ void GoldfarbIdnani::formInverseFactor(const Eigen::MatrixXd& L) {
 }
 
 double GoldfarbIdnani::normalDot(const DenseProblem& p, int id, int sign, const Eigen::VectorXd& v) const {
-  if (isEquality(id)) return p.At.col(id).dot(v);
   if (isRow(id)) return sign * p.C.row(id - neCap_).dot(v);
   return sign * v(id - neCap_ - mCap_);
 }
 
 double GoldfarbIdnani::rhs(const DenseProblem& p, int id, int sign) const {
-  if (isEquality(id)) return p.b(id);
   if (isRow(id)) return sign > 0 ? p.lower(id - neCap_) : -p.upper(id - neCap_);
   const int j = id - neCap_ - mCap_;
   return sign > 0 ? p.lb(j) : -p.ub(j);
@@ -172,21 +164,18 @@ void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
   const int dim = dim_;
   if (eliminated_) {
     // The normal in w-space, Z' n: a row of C Z, or computed now; for a bound, a row of Z.
-    const auto Z = basis_.Z().leftCols(dim);
     if (isRow(id)) {
       const int i = id - neCap_;
       if (czValid_) {
         znormal_.head(dim) = CZ_.row(i).head(dim).transpose();
       } else {
         rowCopy_ = p.C.row(i).transpose();  // contiguous copy of the row
-        znormal_.head(dim).noalias() = Z.transpose() * rowCopy_;
+        basis_.applyZt(rowCopy_, znormal_);
       }
     } else {
-      znormal_.head(dim) = Z.row(id - neCap_ - mCap_).transpose();
+      znormal_.head(dim) = basis_.Z().row(id - neCap_ - mCap_).head(dim).transpose();
     }
     d_.head(dim).noalias() = J_.topLeftCorner(dim, dim).transpose() * znormal_.head(dim);
-  } else if (isEquality(id)) {
-    d_.noalias() = J_.transpose() * p.At.col(id);
   } else if (isRow(id)) {
     rowCopy_ = p.C.row(id - neCap_).transpose();  // contiguous copy of the row
     d_.noalias() = J_.transpose() * rowCopy_;
@@ -236,20 +225,16 @@ GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, d
   activeId_(q_) = id;
   activeSign_(q_) = sign;
   u_(q_) = multiplier;
-  if (!isEquality(id)) {
-    status_(id - neCap_) = sign > 0 ? kAtLower : kAtUpper;
-    mask_(id - neCap_) = -kInf;
-  }
+  status_(id - neCap_) = sign > 0 ? kAtLower : kAtUpper;
+  mask_(id - neCap_) = -kInf;
   ++q_;
   return AddResult::Added;
 }
 
 void GoldfarbIdnani::dropFromFactorization(int position) {
   const int id = activeId_(position);
-  if (!isEquality(id)) {
-    status_(id - neCap_) = kInactive;
-    mask_(id - neCap_) = 0.0;
-  }
+  status_(id - neCap_) = kInactive;
+  mask_(id - neCap_) = 0.0;
   for (int k = position; k < q_ - 1; ++k) {
     R_.col(k).head(k + 2) = R_.col(k + 1).head(k + 2);
     activeId_(k) = activeId_(k + 1);
@@ -296,7 +281,7 @@ void GoldfarbIdnani::recomputeIterate(const DenseProblem& p, const Eigen::Vector
   const auto J = J_.topLeftCorner(dim, dim);
   if (eliminated_) {
     hw_ = hxp_ + g;
-    gw_.head(dim).noalias() = basis_.Z().leftCols(dim).transpose() * hw_;
+    basis_.applyZt(hw_, gw_);
     work2_.head(dim).noalias() = J.transpose() * gw_.head(dim);
   } else {
     work2_.noalias() = J_.transpose() * g;
@@ -318,8 +303,8 @@ bool GoldfarbIdnani::dropNegativeMultipliers(const DenseProblem& p, const Eigen:
   for (;;) {
     int worst = -1;
     double worstValue = 0, largest = 1.0;
-    for (int k = qEq_; k < q_; ++k) largest = std::max(largest, std::abs(u_(k)));
-    for (int k = qEq_; k < q_; ++k)
+    for (int k = 0; k < q_; ++k) largest = std::max(largest, std::abs(u_(k)));
+    for (int k = 0; k < q_; ++k)
       if (u_(k) < worstValue) {
         worstValue = u_(k);
         worst = k;
@@ -329,38 +314,6 @@ bool GoldfarbIdnani::dropNegativeMultipliers(const DenseProblem& p, const Eigen:
     ++iterations;
     recomputeIterate(p, g);
   }
-}
-
-bool GoldfarbIdnani::addEqualities(const DenseProblem& p, const Eigen::VectorXd& g) {
-  // The factorisation of the equalities depends on H, reg and A only: reuse the last one when
-  // none of them changed (p.version and the factor are the same).
-  if (eqCacheValid_ && eqVersion_ == p.version) {
-    J_ = Jeq_;
-    q_ = qEq_ = eqCount_;
-    if (q_ > 0) R_.topLeftCorner(q_, q_) = Req_.topLeftCorner(q_, q_);
-    activeId_.head(q_) = eqId_.head(q_);
-    activeSign_.head(q_).setOnes();
-    u_.head(q_).setZero();
-  } else {
-    J_ = J0_;
-    for (int k = 0; k < p.ne; ++k) {
-      computeD(p, k, +1);
-      addToFactorization(k, +1, 0.0);  // a dependent equality is checked for consistency below
-    }
-    qEq_ = q_;
-    Jeq_ = J_;
-    eqCount_ = q_;
-    if (q_ > 0) Req_.topLeftCorner(q_, q_) = R_.topLeftCorner(q_, q_);
-    eqId_.head(q_) = activeId_.head(q_);
-    eqVersion_ = p.version;
-    eqCacheValid_ = true;
-  }
-  recomputeIterate(p, g);
-  for (int k = 0; k < p.ne; ++k) {
-    const double residual = std::abs(p.At.col(k).dot(x_) - p.b(k)) / p.eqNorm(k);
-    if (residual > feasibilityTolerance_ * (1.0 + std::abs(p.b(k)) / p.eqNorm(k))) return false;
-  }
-  return true;
 }
 
 bool GoldfarbIdnani::placeEqualities(const DenseProblem& p) {
@@ -398,18 +351,18 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   feasibilityTolerance_ = limits.feasibilityTolerance;
   dependencyTolerance_ = limits.dependencyTolerance;
   g_ = &g;
-  R_.setZero();
-  q_ = qEq_ = 0;
+  R_.topLeftCorner(dim_, dim_).setZero();  // only the working block is ever read
+  q_ = 0;
   shortCount_ = 0;
   status_.setZero();
   mask_.setZero();
   if (eliminated_) {
     if (!placeEqualities(p)) return CoreStatus::Infeasible;
     startEliminated(p, warm != nullptr);
-    recomputeIterate(p, g);
-  } else if (!addEqualities(p, g)) {
-    return CoreStatus::Infeasible;
+  } else {
+    J_ = J0_;
   }
+  recomputeIterate(p, g);
   solvedBefore_ = true;
   lastSolveVersion_ = p.version;
   if (warm != nullptr) {
@@ -444,22 +397,13 @@ CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen:
   dependencyTolerance_ = limits.dependencyTolerance;
   g_ = &g;
   shortCount_ = 0;
-  for (int k = qEq_; k < q_; ++k)
+  for (int k = 0; k < q_; ++k)
     if (!std::isfinite(rhs(p, activeId_(k), activeSign_(k)))) {
       warmCopy_ = status_;
       return solve(p, g, &warmCopy_, limits, iterations);
     }
-  if (eliminated_) {
-    if (!placeEqualities(p)) return CoreStatus::Infeasible;
-    recomputeIterate(p, g);
-  } else {
-    recomputeIterate(p, g);
-    // Equalities skipped as dependent must still hold with the new b.
-    for (int k = 0; k < p.ne; ++k) {
-      const double residual = std::abs(p.At.col(k).dot(x_) - p.b(k)) / p.eqNorm(k);
-      if (residual > feasibilityTolerance_ * (1.0 + std::abs(p.b(k)) / p.eqNorm(k))) return CoreStatus::Infeasible;
-    }
-  }
+  if (eliminated_ && !placeEqualities(p)) return CoreStatus::Infeasible;  // b may have changed
+  recomputeIterate(p, g);
   dropNegativeMultipliers(p, g, iterations);
   return mainLoop(p, limits, iterations);
 }
@@ -467,7 +411,7 @@ CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen:
 void GoldfarbIdnani::syncX() {
   if (!eliminated_) return;
   x_ = xp_;
-  if (dim_ > 0) x_.noalias() += basis_.Z().leftCols(dim_) * w_.head(dim_);
+  basis_.addZ(w_, x_);
 }
 
 double GoldfarbIdnani::score(const DenseProblem& p, int index, double v, int& sign, double& slack) const {
@@ -598,35 +542,21 @@ CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& lim
 }
 
 void GoldfarbIdnani::equalityMultipliers(const DenseProblem& p) {
-  if (g_ == nullptr) return;
-  if (eliminated_) {
-    // A' u_eq = (H + reg I) x + g - N_ineq u_ineq (the convention H x + g = N u), solved with
-    // the QR of A'.
-    if (p.ne == 0) return;
-    work_.noalias() = p.H * x_;
-    work_ += cachedReg_ * x_ + *g_;
-    for (int k = 0; k < q_; ++k) {
-      const int id = activeId_(k);
-      const double value = activeSign_(k) * u_(k);
-      if (isRow(id)) {
-        work_ -= value * p.C.row(id - neCap_).transpose();
-      } else {
-        work_(id - neCap_ - mCap_) -= value;
-      }
+  // A' y = (H + reg I) x + g - N u (the convention H x + g = A' y + N u, N the active
+  // inequalities' normals), solved on the factorisation of A.
+  if (g_ == nullptr || !eliminated_) return;
+  work_.noalias() = p.H * x_;
+  work_ += cachedReg_ * x_ + *g_;
+  for (int k = 0; k < q_; ++k) {
+    const int id = activeId_(k);
+    const double value = activeSign_(k) * u_(k);
+    if (isRow(id)) {
+      work_ -= value * p.C.row(id - neCap_).transpose();
+    } else {
+      work_(id - neCap_ - mCap_) -= value;
     }
-    basis_.solveTransposed(work_, yElim_);
-    return;
   }
-  // At a solution of the active set, (H + reg I) x + g = N u, so J1' ((H + reg I) x + g) = R u;
-  // its first qEq rows give R_eq u_eq = Y' ((H + reg I) x + g) - R_eq,ineq u_ineq.
-  if (qEq_ == 0) return;
-  const int qe = qEq_, qi = q_ - qEq_;
-  work_.noalias() = factorInput_ * x_;
-  work_ += *g_;
-  work2_.head(qe).noalias() = J_.leftCols(qe).transpose() * work_;
-  if (qi > 0) work2_.head(qe).noalias() -= R_.block(0, qe, qe, qi) * u_.segment(qe, qi);
-  R_.topLeftCorner(qe, qe).triangularView<Eigen::Upper>().solveInPlace(work2_.head(qe));
-  u_.head(qe) = work2_.head(qe);
+  basis_.solveTransposed(work_, yElim_);
 }
 
 CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
@@ -658,25 +588,21 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
         z.noalias() += d_(q_) * J_.col(q_).head(dim);
         zCurrent = true;
       };
-      // Only the inequalities' multipliers take part in the ratio test: solve with R's lower
-      // right block (the equalities' multipliers are recovered once at the end, see
-      // equalityMultipliers()).
-      const int qi = q_ - qEq_;
+      // r = R^-1 d1, by back substitution by columns (contiguous axpys; Eigen's blocked
+      // solver has too much overhead at these sizes).
+      const int qi = q_;
       if (qi > 0) {
-        // Back substitution by columns (contiguous axpys; Eigen's blocked solver has too much
-        // overhead at these sizes).
-        r_.segment(qEq_, qi) = d_.segment(qEq_, qi);
-        for (int i = qi - 1; i >= 0; --i) {
-          const int c = qEq_ + i;
+        r_.head(qi) = d_.head(qi);
+        for (int c = qi - 1; c >= 0; --c) {
           r_(c) /= R_(c, c);
-          if (i > 0) r_.segment(qEq_, i).noalias() -= r_(c) * R_.col(c).segment(qEq_, i);
+          if (c > 0) r_.head(c).noalias() -= r_(c) * R_.col(c).head(c);
         }
       }
       // Dual (partial) step: the first active inequality whose multiplier would reach zero;
       // ties keep the lowest position.
       double partial = kInf;
       int leaving = -1;
-      for (int k = qEq_; k < q_; ++k) {
+      for (int k = 0; k < q_; ++k) {
         if (r_(k) <= kRatioThreshold) continue;
         const double ratio = u_(k) / r_(k);
         if (ratio < partial) {
@@ -690,7 +616,7 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
         // The new normal lies in the span of the active ones: only the multipliers move, and
         // if none can be released no point satisfies all constraints.
         if (leaving < 0) return CoreStatus::Infeasible;
-        if (qi > 0) u_.segment(qEq_, qi) -= partial * r_.segment(qEq_, qi);
+        if (qi > 0) u_.head(qi) -= partial * r_.head(qi);
         newMultiplier += partial;
         removeAndUpdateZ(leaving);
         continue;
@@ -701,7 +627,7 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
       const double step = std::min(full, partial);
       v.noalias() += step * z;
       slack += step * curvature;
-      if (qi > 0) u_.segment(qEq_, qi) -= step * r_.segment(qEq_, qi);
+      if (qi > 0) u_.head(qi) -= step * r_.head(qi);
       newMultiplier += step;
       if (full <= partial) {
         addToFactorization(id, sign, newMultiplier);
@@ -724,9 +650,7 @@ void GoldfarbIdnani::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::
   for (int k = 0; k < q_; ++k) {
     const int id = activeId_(k);
     const double value = -activeSign_(k) * u_(k);
-    if (isEquality(id)) {
-      if (id < y.size()) y(id) = value;
-    } else if (isRow(id)) {
+    if (isRow(id)) {
       if (id - neCap_ < z.size()) z(id - neCap_) = value;
     } else {
       zBox(id - neCap_ - mCap_) = value;

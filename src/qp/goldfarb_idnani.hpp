@@ -8,9 +8,15 @@
 // reflection of J's trailing columns; removing one restores R's triangular shape with Givens
 // rotations; neither refactorises.
 //
-// Every constraint is held in the form  sign * row' x >= rhs  (an equality with "="):
-// constraint ids 0..neCap-1 are the rows of A, neCap..neCap+mCap-1 the rows of C (sign +1 for
-// the lower side, -1 for the upper side), and neCap+mCap+j the bound of x_j.
+// The equalities never enter the active set: they are eliminated first (EqualityBasis),
+// x = xp + Z w, and the method runs on w with H replaced by Z'HZ (Goldfarb & Idnani's
+// algorithm is unchanged on the reduced problem; its constraints' normals become Z' n). This
+// costs one factorisation of A independent of H, instead of O(n^2) per equality added to the
+// factorisation of H, and every later step works in the smaller space.
+//
+// Every inequality is held in the form  sign * row' x >= rhs: constraint ids
+// neCap..neCap+mCap-1 are the rows of C (sign +1 for the lower side, -1 for the upper side),
+// and neCap+mCap+j the bound of x_j.
 #include "dense_problem.hpp"
 #include "equality_basis.hpp"
 
@@ -35,9 +41,9 @@ class GoldfarbIdnani {
  public:
   void allocate(int n, int neCap, int mCap);
 
-  /// Prepares the factorisation for p's H, A (and reg): when the equalities are many (see
-  /// eliminates()), A is eliminated first (EqualityBasis) and only the reduced Hessian
-  /// Z'(H + reg I)Z is factorised; otherwise H + reg I is. Forms J0 = L^-T of that factor.
+  /// Prepares the factorisation for p's H, A (and reg): with equalities, A is eliminated first
+  /// (EqualityBasis) and only the reduced Hessian Z'(H + reg I)Z is factorised; without, H +
+  /// reg I is. Forms J0 = L^-T of that factor.
   /// Returns false when the factorised matrix is not positive definite; sets
   /// smallestPivotRatio to min(L_ii^2) / max(diagonal). Skips the work when nothing changed.
   bool factorize(const DenseProblem& p, double reg, double dependencyTolerance, double& smallestPivotRatio);
@@ -66,13 +72,9 @@ class GoldfarbIdnani {
  private:
   enum class AddResult { Added, Dependent };
 
-  /// Many equalities are cheaper to eliminate up front (a QR of A', independent of H) than to
-  /// add one by one to the factorisation of H: each addition costs O(n^2), and afterwards every
-  /// step works in the n - n_eq dimensional null space.
-  static bool eliminates(const DenseProblem& p) { return p.ne > 0 && 3 * p.ne >= p.n; }
+  static bool eliminates(const DenseProblem& p) { return p.ne > 0; }
 
   // Constraint geometry (normals and right-hand sides in x-space).
-  bool isEquality(int id) const { return id < neCap_; }
   bool isRow(int id) const { return id >= neCap_ && id < neCap_ + mCap_; }
   double normalDot(const DenseProblem& p, int id, int sign, const Eigen::VectorXd& v) const;
   double rhs(const DenseProblem& p, int id, int sign) const;
@@ -84,9 +86,9 @@ class GoldfarbIdnani {
   void dropFromFactorization(int position);
   void rotateColumnsOfJ(int j, double c, double s);
 
-  // Elimination of the equalities (eliminates()): x = xp + Z w with Z from basis_; the method
-  // works on w (dim_ = n - rank(A)), with J' (Z'(H + reg I) Z) J = I. A constraint's normal in
-  // w-space is Z' n: a row of C Z when that product is formed (worth it for many scans, see
+  // Elimination of the equalities: x = xp + Z w with Z from basis_; the method works on w
+  // (dim_ = n - rank(A)), with J' (Z'(H + reg I) Z) J = I. A constraint's normal in w-space is
+  // Z' n: a row of C Z when that product is formed (worth it for many scans, see
   // startEliminated), else computed when the constraint is added.
   bool placeEqualities(const DenseProblem& p);  // xp for the current b; false if inconsistent
   void startEliminated(const DenseProblem& p, bool warm);
@@ -98,7 +100,6 @@ class GoldfarbIdnani {
   // Primal-dual pair of the current active set (for warm starts).
   void recomputeIterate(const DenseProblem& p, const Eigen::VectorXd& g);
   bool dropNegativeMultipliers(const DenseProblem& p, const Eigen::VectorXd& g, int& iterations);
-  bool addEqualities(const DenseProblem& p, const Eigen::VectorXd& g);
 
   CoreStatus mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations);
   CoreStatus mainLoopImpl(const DenseProblem& p, const CoreLimits& limits, int& iterations);
@@ -154,15 +155,7 @@ class GoldfarbIdnani {
   Eigen::VectorXd xp_, hxp_, w_, gw_, c0_, znormal_, yElim_;
   bool c0Dirty_ = true;
 
-  // GI-mode equalities: the factorisation right after them, for problems with the same H, reg
-  // and A.
-  Eigen::MatrixXd Jeq_, Req_;
-  Eigen::VectorXi eqId_;
-  int eqCount_ = 0;
-  unsigned long eqVersion_ = 0;
-  bool eqCacheValid_ = false;
-  int q_ = 0;    // active constraints
-  int qEq_ = 0;  // of which equalities (always the first qEq_; none when eliminating)
+  int q_ = 0;  // active constraints (inequalities and bounds; equalities are eliminated)
 };
 
 }  // namespace dbm::qp_detail
