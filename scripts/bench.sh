@@ -11,12 +11,15 @@ mkdir -p "$out"
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DDBM_BUILD_TESTS=OFF >/dev/null
 cmake --build build/release -j"${JOBS:-2}"
 bench() { "build/release/benchmarks/$1" --benchmark_repetitions=9 --benchmark_report_aggregates_only=true \
-  --benchmark_filter="${2:-.}" 2>/dev/null | grep -E "_median|^Benchmark|^-" ; }
+  --benchmark_filter="${2:-.}" 2>/dev/null | grep -E "_median|^Benchmark|^-|^qpOASES" ; }
 
 echo "## DBM construction (C++) and composite assembly"; bench bench_dbm "Qhull|Composite" | tee "$out/bench_dbm.txt"
 echo "## DBM: dynbal vs pycddlib";                        $py benchmarks/compare_dbm_cdd.py --repeats 11 | tee "$out/compare_dbm_cdd.md"
 echo "## Dynamics: dbm vs Pinocchio";                     $py benchmarks/compare_dynamics_pinocchio.py --bench build/release/benchmarks/bench_dynamics | tee "$out/compare_dynamics.md"
 echo "## QP solver (C++)";                                bench bench_qp | tee "$out/bench_qp.txt"
+if [ -x build/release/benchmarks/bench_qpoases ]; then  # built only when qpOASES (cmeel-qpoases) is found
+  echo "## QP solver vs qpOASES (C++)";                   bench bench_qpoases | tee "$out/bench_qpoases.txt"
+fi
 echo "## QP solver vs daqp, quadprog, proxsuite";         $py benchmarks/compare_qp.py --repeat 100 | tee "$out/compare_qp.md"
 echo "## Motion feasibility (C++)";                       bench bench_feasibility | tee "$out/bench_feasibility.txt"
 echo "## Motion feasibility vs double description";       $py benchmarks/compare_feasibility.py --repeats 9 | tee "$out/compare_feasibility.md"
