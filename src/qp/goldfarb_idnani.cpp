@@ -588,14 +588,20 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
         z.noalias() += d_(q_) * J_.col(q_).head(dim);
         zCurrent = true;
       };
-      // r = R^-1 d1, by back substitution by columns (contiguous axpys; Eigen's blocked
-      // solver has too much overhead at these sizes).
+      // r = R^-1 d1, by back substitution by columns: plain loops over contiguous columns
+      // (vectorised by the compiler; Eigen's blocked solver, or an Eigen expression per
+      // column, costs more than the arithmetic at these sizes).
       const int qi = q_;
       if (qi > 0) {
-        r_.head(qi) = d_.head(qi);
+        double* __restrict r = r_.data();
+        const double* R = R_.data();
+        const Eigen::Index ld = R_.outerStride();
+        for (int i = 0; i < qi; ++i) r[i] = d_(i);
         for (int c = qi - 1; c >= 0; --c) {
-          r_(c) /= R_(c, c);
-          if (c > 0) r_.head(c).noalias() -= r_(c) * R_.col(c).head(c);
+          const double* __restrict col = R + c * ld;
+          const double rc = r[c] / col[c];
+          r[c] = rc;
+          for (int i = 0; i < c; ++i) r[i] -= rc * col[i];
         }
       }
       // Dual (partial) step: the first active inequality whose multiplier would reach zero;

@@ -10,11 +10,15 @@ struct QPSettings {
   double feasibility_tolerance = 1e-9;
   /// A new constraint is linearly dependent on the active ones when the part of its row (in the
   /// metric of H) outside their span is below this, relative to the whole row. Dependent
-  /// constraints that are violated make the problem infeasible (after the dual step).
+  /// constraints that are violated make the problem infeasible (after the dual step). The same
+  /// relative threshold marks a row of A as dependent on the rows before it (its remaining
+  /// largest entry, or its distance to their span, relative to its norm); dependent equalities
+  /// must agree with the others to feasibility_tolerance, or the problem is infeasible.
   double dependency_tolerance = 1e-10;
-  /// H is used as is (pure Goldfarb-Idnani) when its Cholesky factor's smallest pivot squared is
-  /// at least this times its largest diagonal entry; otherwise it is treated as only positive
-  /// semi-definite and solved by proximal-point iterations (see proximal_weight).
+  /// H (Z'HZ when there are equalities) is used as is (pure Goldfarb-Idnani) when its Cholesky
+  /// factor's smallest pivot squared is at least this times its largest diagonal entry;
+  /// otherwise it is treated as only positive semi-definite and solved by proximal-point
+  /// iterations (see proximal_weight).
   double definiteness_tolerance = 1e-12;
   /// Proximal-point weight rho, relative to max(max|H_ij|, max|g_i|) (1 when both are 0): PSD
   /// problems (LPs included) are solved as a sequence of strictly convex QPs

@@ -15,23 +15,32 @@ class Workspace;
 
 /// How solve() chooses its starting active set.
 enum class QPStart {
-  Cold,  ///< from the unconstrained minimiser (equalities only)
+  Cold,  ///< from the minimiser subject to the equalities only
   Warm   ///< from the active set of the previous solve (or the one given to setActiveSet)
 };
 
 /// minimise 1/2 x'Hx + g'x  subject to  A x = b,  lower <= C x <= upper,  lb <= x <= ub.
 ///
-/// H is symmetric positive semi-definite (H = 0 gives a linear program). Infinite entries of
-/// lower, upper, lb, ub mean "no bound". The workspace is sized once, for n variables and at
-/// most n_eq equalities and n_ineq general inequalities; a problem may use fewer rows (A and C
-/// with fewer rows, or empty ones for "none"). Empty lb/ub mean no variable bounds.
+/// H is symmetric positive semi-definite (H = 0 gives a linear program); strictly, it must be
+/// so on the null space of A, which is all the solver factorises when there are equalities (an
+/// H indefinite elsewhere is then accepted, and the answer is still the global minimiser over
+/// the feasible set). Infinite entries of lower, upper, lb, ub mean "no bound". The workspace
+/// is sized once, for n variables and at most n_eq equalities and n_ineq general inequalities;
+/// a problem may use fewer rows (A and C with fewer rows, or empty ones for "none"). Empty
+/// lb/ub mean no variable bounds.
 ///
-/// Method: the dual active-set method of Goldfarb and Idnani (1983) on the factor J = L^-T Q of
-/// H = L L', updated (a Householder reflection when a constraint enters, Givens rotations when
-/// one leaves) rather than refactorised. When the equalities fix a good part of the variables,
-/// a cold solve iterates in their null space (C Z formed once, so each scan of the rows costs
-/// n_ineq (n - n_eq)); the factorisation of the equalities and C Z are kept while H, A and C
-/// stay bit-for-bit the same between solves.
+/// Method: the equalities are eliminated first, independently of H: Gaussian elimination of
+/// the rows of A gives a basis Z of its null space and a particular solution xp (a Householder
+/// QR of A' when that basis would be badly conditioned), so x = xp + Z w. Then the dual
+/// active-set method of Goldfarb and Idnani (1983) runs on w, on the factor J = L^-T Q of
+/// Z'HZ = L L', updated (a Householder reflection when a constraint enters, Givens rotations
+/// when one leaves) rather than refactorised. A cold solve forms C Z once, so each scan of the
+/// rows costs n_ineq (n - n_eq); a warm one computes Z' c only for the rows it adds. The scan
+/// adds the most violated constraint and keeps the next two; the following additions are
+/// chosen among those while they are still violated (partial pricing), and only a full scan
+/// that finds nothing violated ends the solve. The factorisations and C Z are kept while H,
+/// A and C stay bit-for-bit the same between solves. The equalities' multipliers are recovered
+/// at the end from the factorisation of A.
 /// The iterate is dual feasible throughout and the dual objective never decreases, so a
 /// constraint that cannot enter (no primal step, no active multiplier to release) proves
 /// infeasibility. Ties in the ratio test go to the lowest active position (a Bland-type rule)
