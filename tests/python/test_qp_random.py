@@ -272,3 +272,53 @@ def test_least_violation_point_matches_elastic_reference():
         best = 0.5 * x[n:] @ x[n:]
         assert 0.5 * viol @ viol <= best + 1e-6 * max(1, best), (trial, 0.5 * viol @ viol, best)
         assert np.allclose(p.A @ res.x, p.b, atol=1e-7)
+
+
+@pytest.mark.parametrize("hess", ["pd", "psd", "lp"])
+def test_equality_heavy_problems_agree_with_reference_solvers(hess):
+    """Many equalities (n/2 to n), rows scaled over six decades, some dependent: the variable
+    reduction (and its QR fallback) against daqp and quadprog, with the multipliers checked on
+    the KKT conditions."""
+    rng = np.random.default_rng(2000 + ["pd", "psd", "lp"].index(hess))
+    compared = 0
+    for trial in range(300):
+        p = make_problem(rng, (hess, "feasible"))
+        n = p.n
+        ne = int(rng.integers(max(1, n // 2), n + 1))
+        x0 = (p.lb + p.ub) / 2 if p.lb is not None else rng.normal(size=n)
+        A = rng.normal(size=(ne, n)) * 10.0 ** rng.uniform(-3, 3, size=(ne, 1))
+        if ne >= 3 and trial % 3 == 0:
+            A[-1] = 3.0 * A[0] - 0.5 * A[1]  # dependent and consistent
+        if trial % 5 == 0:
+            # A chain of pivots whose reduced basis grows like 2^k (forces the QR of A').
+            k = min(ne, n - 1)
+            A[:k] = 0.0
+            for i in range(k):
+                A[i, i] = 1.0
+                A[i, i + 1:k] = -1.0
+                A[i, k] = 1.0
+        p.A, p.b = A, A @ x0
+        # The inequalities must contain x0 too.
+        cx = p.C @ x0
+        p.lower = np.where(np.isfinite(p.lower), np.minimum(p.lower, cx - 0.1), p.lower)
+        p.upper = np.where(np.isfinite(p.upper), np.maximum(p.upper, cx + 0.1), p.upper)
+        if p.lb is not None:
+            p.lb, p.ub = np.minimum(p.lb, x0 - 0.1), np.maximum(p.ub, x0 + 0.1)
+        res = solve_dynbal(p)
+        if hess == "lp" and res.status == "unbounded":
+            continue
+        assert res.status == "optimal", (hess, trial, res.status)
+        assert res.violation <= 1e-7 * max(1.0, np.abs(p.b).max()), (hess, trial, res.violation)
+        st, f = solve_daqp(p)
+        if st == "optimal":
+            assert close(f, res.objective, 1e-6), ("daqp", hess, trial, f, res.objective)
+            compared += 1
+        if p.definite and not (ne >= 3 and trial % 3 == 0):  # quadprog rejects dependent rows
+            st, f = solve_quadprog(p)
+            assert st == "optimal" and close(f, res.objective), ("quadprog", hess, trial, st, f, res.objective)
+        if hess == "pd":
+            zbox = res.z_box if p.lb is not None else 0.0
+            kkt = p.H @ res.x + p.g + p.A.T @ res.y + p.C.T @ res.z + zbox
+            scale = 1.0 + np.abs(res.y).max() * np.abs(A).max()
+            assert np.abs(kkt).max() <= 1e-6 * scale, (trial, np.abs(kkt).max())
+    assert compared >= 150
