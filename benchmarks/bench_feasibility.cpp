@@ -1,12 +1,17 @@
 // MotionChecker::check on two stances: flat double support (2 feet) and the slope-and-ledge stance
 // of section 5.2 (2 feet + 2 hands), warm (consecutive ticks with a drifting CoM acceleration,
-// the per-tick use) and cold (every call from the equalities alone). Also the CoM-offset QP.
+// the per-tick use), jumping (warm, but every tick a new random demand, so the previous active
+// set rarely stays optimal and the LP is re-solved from it) and cold (every call from no active
+// set). Also can-break and the CoM-offset QP.
 #include <benchmark/benchmark.h>
 
 #include <dbm/feasibility.hpp>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <random>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -45,16 +50,32 @@ dbm::MotionDemand demandFor(bool hands) {
   return d;
 }
 
-void runCheck(benchmark::State& state, bool hands, bool warm) {
+enum class Start { Warm, Jumps, Cold };
+
+void runCheck(benchmark::State& state, bool hands, Start start) {
   dbm::MotionChecker checker(hands ? feetAndHands() : twoFeet());
   dbm::MotionDemand d = demandFor(hands);
   checker.check(d);
+  // 64 demands drawn once: accelerations within +-2 m/s^2 (vertical +-1), moments within +-5 N m.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> jumps(64);
+  for (auto& j : jumps) {
+    j.first = Eigen::Vector3d(2 * unit(rng), 2 * unit(rng), unit(rng));
+    j.second = 5 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+  }
   int tick = 0;
   int feasible = 0;
   for (auto _ : state) {
-    // A small periodic drift of the demanded acceleration, as between control ticks.
-    d.comAcceleration.x() = 0.2 * std::sin(0.01 * tick++);
-    if (!warm) checker.resetWarmStart();
+    if (start == Start::Jumps) {
+      const auto& j = jumps[static_cast<std::size_t>(tick++ % 64)];
+      d.comAcceleration = j.first;
+      d.angularMomentumRate = j.second;
+    } else {
+      // A small periodic drift of the demanded acceleration, as between control ticks.
+      d.comAcceleration.x() = 0.2 * std::sin(0.01 * tick++);
+    }
+    if (start == Start::Cold) checker.resetWarmStart();
     const dbm::MotionCheck& c = checker.check(d);
     feasible += c.feasible;
     benchmark::DoNotOptimize(c.margin);
@@ -62,10 +83,12 @@ void runCheck(benchmark::State& state, bool hands, bool warm) {
   state.counters["feasible_share"] = static_cast<double>(feasible) / std::max(1, tick);
 }
 
-void BM_CheckTwoFeetWarm(benchmark::State& s) { runCheck(s, false, true); }
-void BM_CheckTwoFeetCold(benchmark::State& s) { runCheck(s, false, false); }
-void BM_CheckFeetAndHandsWarm(benchmark::State& s) { runCheck(s, true, true); }
-void BM_CheckFeetAndHandsCold(benchmark::State& s) { runCheck(s, true, false); }
+void BM_CheckTwoFeetWarm(benchmark::State& s) { runCheck(s, false, Start::Warm); }
+void BM_CheckTwoFeetJumps(benchmark::State& s) { runCheck(s, false, Start::Jumps); }
+void BM_CheckTwoFeetCold(benchmark::State& s) { runCheck(s, false, Start::Cold); }
+void BM_CheckFeetAndHandsWarm(benchmark::State& s) { runCheck(s, true, Start::Warm); }
+void BM_CheckFeetAndHandsJumps(benchmark::State& s) { runCheck(s, true, Start::Jumps); }
+void BM_CheckFeetAndHandsCold(benchmark::State& s) { runCheck(s, true, Start::Cold); }
 
 void BM_CanBreakFeetAndHands(benchmark::State& state) {
   dbm::MotionChecker checker(feetAndHands());
@@ -91,8 +114,10 @@ void configure(benchmark::internal::Benchmark* b) {
 }  // namespace
 
 BENCHMARK(BM_CheckTwoFeetWarm)->Apply(configure);
+BENCHMARK(BM_CheckTwoFeetJumps)->Apply(configure);
 BENCHMARK(BM_CheckTwoFeetCold)->Apply(configure);
 BENCHMARK(BM_CheckFeetAndHandsWarm)->Apply(configure);
+BENCHMARK(BM_CheckFeetAndHandsJumps)->Apply(configure);
 BENCHMARK(BM_CheckFeetAndHandsCold)->Apply(configure);
 BENCHMARK(BM_CanBreakFeetAndHands)->Apply(configure);
 BENCHMARK(BM_ComOffsetTwoFeet)->Apply(configure);

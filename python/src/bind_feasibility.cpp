@@ -6,9 +6,68 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
 #include <optional>
 
 namespace py = pybind11;
+
+namespace dynbal_bindings {
+namespace {
+// A 3-vector argument of the feasibility calls (called per control tick, so the conversion
+// matters): a float64 numpy array of shape (3,), or a list or tuple of three floats or ints, is
+// read directly; anything else goes through pybind11's Eigen caster (same rules and errors).
+struct Vec3Arg {
+  Eigen::Vector3d v;
+};
+}  // namespace
+}  // namespace dynbal_bindings
+
+namespace pybind11::detail {
+template <>
+struct type_caster<dynbal_bindings::Vec3Arg> {
+  using Eigen3 = type_caster<Eigen::Vector3d>;
+  PYBIND11_TYPE_CASTER(dynbal_bindings::Vec3Arg, Eigen3::name);
+
+  bool load(handle src, bool convert) {
+    if (loadDirect(src)) return true;
+    Eigen3 eigen;
+    if (!eigen.load(src, convert)) return false;
+    value.v = static_cast<Eigen::Vector3d&>(eigen);
+    return true;
+  }
+  static handle cast(const dynbal_bindings::Vec3Arg& src, return_value_policy policy, handle parent) {
+    return Eigen3::cast(src.v, policy, parent);
+  }
+
+ private:
+  bool loadDirect(handle src) {
+    if (isinstance<array_t<double>>(src)) {  // native float64 (any strides)
+      const auto a = reinterpret_borrow<array>(src);
+      if (a.ndim() != 1 || a.shape(0) != 3) return false;
+      const char* data = static_cast<const char*>(a.data());
+      for (int i = 0; i < 3; ++i) std::memcpy(&value.v[i], data + i * a.strides(0), sizeof(double));
+      return true;
+    }
+    if (!PyList_CheckExact(src.ptr()) && !PyTuple_CheckExact(src.ptr())) return false;
+    if (PySequence_Fast_GET_SIZE(src.ptr()) != 3) return false;
+    PyObject** items = PySequence_Fast_ITEMS(src.ptr());
+    for (int i = 0; i < 3; ++i) {
+      if (PyFloat_CheckExact(items[i])) {
+        value.v[i] = PyFloat_AS_DOUBLE(items[i]);
+      } else if (PyLong_CheckExact(items[i])) {
+        value.v[i] = PyLong_AsDouble(items[i]);
+        if (value.v[i] == -1.0 && PyErr_Occurred()) {  // too large for a double: let numpy decide
+          PyErr_Clear();
+          return false;
+        }
+      } else {
+        return false;
+      }
+    }
+    return true;
+  }
+};
+}  // namespace pybind11::detail
 
 namespace dynbal_bindings {
 
@@ -16,13 +75,14 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-dbm::MotionDemand demandFrom(double mass, const Vec3& com, const Vec3& acc, const Vec3& ldot, const Vec3& gravity) {
+dbm::MotionDemand demandFrom(double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
+                             const Vec3Arg& gravity) {
   dbm::MotionDemand d;
   d.mass = mass;
-  d.com = com;
-  d.comAcceleration = acc;
-  d.angularMomentumRate = ldot;
-  d.gravity = gravity;
+  d.com = com.v;
+  d.comAcceleration = acc.v;
+  d.angularMomentumRate = ldot.v;
+  d.gravity = gravity.v;
   return d;
 }
 
@@ -34,8 +94,9 @@ Vec3 boxFrom(const py::object& bound) {
 }
 
 #define DYNBAL_DEMAND_ARGS                                                                           \
-  py::kw_only(), py::arg("mass"), py::arg("com"), py::arg("com_acc") = Vec3::Zero(),               \
-      py::arg("angmom_rate") = Vec3::Zero()
+  py::kw_only(), py::arg("mass"), py::arg("com"), py::arg("com_acc") = Vec3Arg{Vec3::Zero()},      \
+      py::arg("angmom_rate") = Vec3Arg{Vec3::Zero()}
+#define DYNBAL_GRAVITY_ARG py::arg("gravity") = Vec3Arg{Vec3(0, 0, -9.81)}
 }  // namespace
 
 void bindFeasibility(py::module_& m) {
@@ -66,50 +127,48 @@ void bindFeasibility(py::module_& m) {
       .def(py::init<const dbm::Stance&, double>(), py::arg("stance"), py::arg("tolerance") = 1e-9)
       .def(
           "check",
-          [](dbm::MotionChecker& c, double mass, const Vec3& com, const Vec3& acc, const Vec3& ldot, const Vec3& g) {
-            return c.check(demandFrom(mass, com, acc, ldot, g));
-          },
-          DYNBAL_DEMAND_ARGS, py::arg("gravity") = Vec3(0, 0, -9.81))
+          [](dbm::MotionChecker& c, double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
+             const Vec3Arg& g) { return c.check(demandFrom(mass, com, acc, ldot, g)); },
+          DYNBAL_DEMAND_ARGS, DYNBAL_GRAVITY_ARG)
       .def(
           "can_break",
-          [](dbm::MotionChecker& c, const std::string& name, double mass, const Vec3& com, const Vec3& acc,
-             const Vec3& ldot, const Vec3& g) { return c.canBreak(name, demandFrom(mass, com, acc, ldot, g)); },
-          py::arg("name"), DYNBAL_DEMAND_ARGS, py::arg("gravity") = Vec3(0, 0, -9.81))
+          [](dbm::MotionChecker& c, const std::string& name, double mass, const Vec3Arg& com, const Vec3Arg& acc,
+             const Vec3Arg& ldot, const Vec3Arg& g) { return c.canBreak(name, demandFrom(mass, com, acc, ldot, g)); },
+          py::arg("name"), DYNBAL_DEMAND_ARGS, DYNBAL_GRAVITY_ARG)
       .def(
           "check_without",
-          [](dbm::MotionChecker& c, const std::string& name, double mass, const Vec3& com, const Vec3& acc,
-             const Vec3& ldot, const Vec3& g) {
+          [](dbm::MotionChecker& c, const std::string& name, double mass, const Vec3Arg& com, const Vec3Arg& acc,
+             const Vec3Arg& ldot, const Vec3Arg& g) {
             return c.checkWithout(c.stance().indexOf(name), demandFrom(mass, com, acc, ldot, g));
           },
-          py::arg("name"), DYNBAL_DEMAND_ARGS, py::arg("gravity") = Vec3(0, 0, -9.81))
+          py::arg("name"), DYNBAL_DEMAND_ARGS, DYNBAL_GRAVITY_ARG)
       .def(
           "com_offset",
-          [](dbm::MotionChecker& c, double mass, const Vec3& com, const Vec3& acc, const Vec3& ldot,
-             const py::object& bound, const Vec3& g) {
+          [](dbm::MotionChecker& c, double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
+             const py::object& bound, const Vec3Arg& g) {
             return c.comOffset(demandFrom(mass, com, acc, ldot, g), boxFrom(bound));
           },
-          DYNBAL_DEMAND_ARGS, py::arg("bound") = py::none(), py::arg("gravity") = Vec3(0, 0, -9.81));
+          DYNBAL_DEMAND_ARGS, py::arg("bound") = py::none(), DYNBAL_GRAVITY_ARG);
 
   m.def(
       "check_motion",
-      [](const dbm::Stance& s, double mass, const Vec3& com, const Vec3& acc, const Vec3& ldot, const Vec3& g) {
-        return dbm::checkMotion(s, demandFrom(mass, com, acc, ldot, g));
-      },
-      py::arg("stance"), DYNBAL_DEMAND_ARGS, py::arg("gravity") = Vec3(0, 0, -9.81),
+      [](const dbm::Stance& s, double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
+         const Vec3Arg& g) { return dbm::checkMotion(s, demandFrom(mass, com, acc, ldot, g)); },
+      py::arg("stance"), DYNBAL_DEMAND_ARGS, DYNBAL_GRAVITY_ARG,
       "Is the CoM motion feasible on the stance (LP 19)? Returns feasible, margin and one F_ext.");
   m.def(
       "can_break",
-      [](const dbm::Stance& s, const std::string& name, double mass, const Vec3& com, const Vec3& acc,
-         const Vec3& ldot, const Vec3& g) { return dbm::canBreak(s, name, demandFrom(mass, com, acc, ldot, g)); },
-      py::arg("stance"), py::arg("name"), DYNBAL_DEMAND_ARGS, py::arg("gravity") = Vec3(0, 0, -9.81),
+      [](const dbm::Stance& s, const std::string& name, double mass, const Vec3Arg& com, const Vec3Arg& acc,
+         const Vec3Arg& ldot, const Vec3Arg& g) { return dbm::canBreak(s, name, demandFrom(mass, com, acc, ldot, g)); },
+      py::arg("stance"), py::arg("name"), DYNBAL_DEMAND_ARGS, DYNBAL_GRAVITY_ARG,
       "Does the motion stay feasible without the named contact?");
   m.def(
       "com_offset",
-      [](const dbm::Stance& s, double mass, const Vec3& com, const Vec3& acc, const Vec3& ldot,
-         const py::object& bound, const Vec3& g) {
+      [](const dbm::Stance& s, double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
+         const py::object& bound, const Vec3Arg& g) {
         return dbm::comOffset(s, demandFrom(mass, com, acc, ldot, g), boxFrom(bound));
       },
-      py::arg("stance"), DYNBAL_DEMAND_ARGS, py::arg("bound") = py::none(), py::arg("gravity") = Vec3(0, 0, -9.81),
+      py::arg("stance"), DYNBAL_DEMAND_ARGS, py::arg("bound") = py::none(), DYNBAL_GRAVITY_ARG,
       "The smallest CoM shift making the motion feasible (eq. 21); bound: None, a number or 3 numbers\n"
       "(|delta_i| <= bound_i).");
 }

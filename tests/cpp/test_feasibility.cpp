@@ -1,14 +1,20 @@
 // Motion feasibility (paper section 3): documented stances, broken contacts, CoM offsets,
-// bad input and allocation-free calls. LP 19 against HiGHS on random stances is in
+// bad input, allocation-free calls, and the checker's reduced margin LP against the LP as
+// stated on random stances. LP 19 against HiGHS on random stances is in
 // tests/python/test_feasibility.py.
 #include <catch2/catch.hpp>
 
 #include <dbm/feasibility.hpp>
 
 #include "alloc_counter.hpp"
+#include "random_contacts.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
+#include <string>
 
 namespace {
 
@@ -187,4 +193,148 @@ TEST_CASE("MotionChecker calls allocate no heap memory", "[feasibility][alloc]")
   CHECK(breakRight);
   CHECK(offset);
   CHECK(allocations == 0);
+}
+
+namespace {
+
+// The margin LP as stated, over (F, t) with the equalities G_C F = w, Ebar F = 0, solved cold
+// by a fresh QPSolver: the reference for the checker's reduced form. broken >= 0 forces that
+// contact's wrench to 0 and drops its rows.
+dbm::MotionCheck fullMarginLp(const dbm::Stance& stance, const dbm::MotionDemand& d, int broken = -1) {
+  const dbm::CompositeMatrix cm = stance.compositeMatrix();
+  const int w = stance.wrenchSize(), nE = static_cast<int>(cm.E.rows()), nZ = static_cast<int>(cm.Z.rows());
+  const double inf = std::numeric_limits<double>::infinity();
+  const Eigen::Matrix<double, 6, 1> wrench = d.requiredWrench();
+  const double cap = std::max(1.0, wrench.head<3>().norm());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 + nE, w + 1), C(nZ, w + 1);
+  A.topLeftCorner(6, w) = stance.contactMatrix(d.com);
+  if (nE > 0) A.block(6, 0, nE, w) = cm.E;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(6 + nE);
+  b.head<6>() = wrench;
+  C << cm.Z, -Eigen::VectorXd::Ones(nZ);
+  Eigen::VectorXd lower = Eigen::VectorXd::Zero(nZ), upper = Eigen::VectorXd::Constant(nZ, inf);
+  Eigen::VectorXd lb = Eigen::VectorXd::Constant(w + 1, -inf), ub = Eigen::VectorXd::Constant(w + 1, inf);
+  ub(w) = cap;
+  if (broken >= 0) {
+    int row = 0;
+    for (int k = 0; k < broken; ++k) {
+      const dbm::PlacedContact& c = stance.contact(k);
+      row += c.size == 3 ? c.contact.cone().faces() : static_cast<int>(c.dbm.Z.rows());
+    }
+    const dbm::PlacedContact& c = stance.contact(broken);
+    const int rows = c.size == 3 ? c.contact.cone().faces() : static_cast<int>(c.dbm.Z.rows());
+    lower.segment(row, rows).setConstant(-inf);
+    lb.segment(c.offset, c.size).setZero();
+    ub.segment(c.offset, c.size).setZero();
+  }
+  dbm::QPSettings settings;
+  settings.least_violation = false;
+  dbm::QPSolver solver(w + 1, 6 + nE, nZ, settings);
+  const dbm::QPResult& r = solver.solve(Eigen::MatrixXd::Zero(w + 1, w + 1), -Eigen::VectorXd::Unit(w + 1, w), A, b,
+                                        C, lower, upper, lb, ub);
+  dbm::MotionCheck out;
+  out.status = r.status;
+  out.wrenches = r.x.head(w);
+  out.margin = r.status == dbm::QPStatus::Optimal ? r.x(w) : -inf;
+  out.feasible = out.margin >= -1e-9 * cap;
+  return out;
+}
+
+dbm::Stance randomStance(std::mt19937& rng) {
+  std::uniform_int_distribution<int> count(1, 4), kind(0, 2);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), tilt(0.0, kPi / 3), height(0.0, 0.8), spot(-0.1, 0.1);
+  dbm::Stance s;
+  const int n = count(rng);
+  for (int i = 0; i < n; ++i) {
+    dbm::Contact c = dbm::test::randomSurface(rng);
+    const int k = kind(rng);
+    if (k == 1) {
+      c = dbm::Contact::line({spot(rng), spot(rng)}, {spot(rng) + 0.12, spot(rng)}, dbm::test::randomCone(rng),
+                             dbm::test::randomReference(rng));
+    } else if (k == 2) {
+      c = dbm::Contact::point(dbm::test::randomCone(rng), {spot(rng), spot(rng)}, dbm::test::randomReference(rng));
+    }
+    // Normals within 60 degrees of vertical, contacts spread around the origin.
+    const Eigen::Vector3d axis = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(tilt(rng), axis).toRotationMatrix();
+    s.add("c" + std::to_string(i), c, R, Eigen::Vector3d(0.4 * unit(rng), 0.4 * unit(rng), height(rng)));
+  }
+  return s;
+}
+
+void requireSameCheck(const dbm::MotionCheck& got, const dbm::MotionCheck& ref, const dbm::Stance& stance,
+                      const dbm::MotionDemand& d, int broken) {
+  const double scale = std::max(1.0, d.requiredWrench().head<3>().norm());
+  REQUIRE(ref.status != dbm::QPStatus::MaxIterations);
+  if (ref.status == dbm::QPStatus::Infeasible) {
+    CHECK(got.status == dbm::QPStatus::Infeasible);
+    CHECK(got.margin == -std::numeric_limits<double>::infinity());
+    CHECK_FALSE(got.feasible);
+    return;
+  }
+  REQUIRE(got.status == dbm::QPStatus::Optimal);
+  CHECK(std::abs(got.margin - ref.margin) <= 1e-6 * scale);
+  if (std::abs(ref.margin) > 1e-6 * scale) CHECK(got.feasible == ref.feasible);
+  // The wrenches achieve the margin and the demand, with the broken contact's at zero.
+  const dbm::CompositeMatrix cm = stance.compositeMatrix();
+  const Eigen::VectorXd& F = got.wrenches;
+  CHECK((stance.contactMatrix(d.com) * F - d.requiredWrench()).lpNorm<Eigen::Infinity>() <= 1e-6 * scale);
+  if (cm.E.rows() > 0) CHECK((cm.E * F).lpNorm<Eigen::Infinity>() <= 1e-6 * scale);
+  int row = 0;
+  for (int k = 0; k < stance.contactCount(); ++k) {
+    const dbm::PlacedContact& c = stance.contact(k);
+    const int rows = c.size == 3 ? c.contact.cone().faces() : static_cast<int>(c.dbm.Z.rows());
+    if (k == broken) {
+      CHECK(F.segment(c.offset, c.size).isZero());
+    } else {
+      CHECK((cm.Z.middleRows(row, rows) * F).minCoeff() >= got.margin - 1e-6 * scale);
+    }
+    row += rows;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("reduced margin LP: same margin as the full LP on random stances and demand sequences",
+          "[feasibility]") {
+  // One checker per stance through a sequence of demands: repeats and small drifts (the
+  // previous active set stays optimal), jumps and CoM moves (it does not), broken contacts and
+  // cold restarts; every answer against the LP over (F, t) solved from scratch.
+  std::mt19937 rng(20260214);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), mass(20.0, 100.0);
+  int feasible = 0, infeasible = 0, unreachable = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const dbm::Stance stance = randomStance(rng);
+    dbm::MotionChecker checker(stance);
+    dbm::MotionDemand d;
+    d.mass = mass(rng);
+    d.com = Eigen::Vector3d(0.2 * unit(rng), 0.2 * unit(rng), 0.85 + 0.35 * unit(rng));
+    for (int step = 0; step < 40; ++step) {
+      const int what = step % 8;
+      if (what == 0 || what == 5) {  // a jump
+        d.comAcceleration = 2.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        d.angularMomentumRate = 5.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      } else if (what == 3) {  // the CoM moves
+        d.com += 0.05 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      } else if (what != 2) {  // a drift (what == 2: the same demand again)
+        d.comAcceleration += 0.01 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        d.angularMomentumRate += 0.02 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      }
+      if (step == 20) checker.resetWarmStart();
+      INFO("trial " << trial << ", step " << step);
+      const dbm::MotionCheck ref = fullMarginLp(stance, d);
+      requireSameCheck(checker.check(d), ref, stance, d, -1);
+      (ref.status == dbm::QPStatus::Infeasible ? unreachable : ref.feasible ? feasible : infeasible)++;
+      if (stance.contactCount() > 1 && what == 6) {
+        std::uniform_int_distribution<int> pick(0, stance.contactCount() - 1);
+        const int broken = pick(rng);
+        requireSameCheck(checker.checkWithout(broken, d), fullMarginLp(stance, d, broken), stance, d, broken);
+        requireSameCheck(checker.checkWithout(broken, d), fullMarginLp(stance, d, broken), stance, d, broken);
+      }
+    }
+  }
+  // The draws cover all three outcomes.
+  CHECK(feasible > 50);
+  CHECK(infeasible > 50);
+  CHECK(unreachable > 50);
 }

@@ -234,6 +234,66 @@ def test_motion_checker_object_reuses_its_workspace():
     assert first.feasible
 
 
+
+def test_checker_follows_a_changing_demand(rng):
+    """One MotionChecker per stance through repeated, drifting and jumping demands (the warm
+    paths: the previous active set kept, or the solver restarted from it), and with each
+    contact broken: every margin against HiGHS."""
+    for trial in range(25):
+        st = random_stance(rng)
+        checker = dynbal.MotionChecker(st)
+        mass = float(rng.uniform(20, 100))
+        com = np.array([rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(0.5, 1.2)])
+        acc, ldot = rng.normal(size=3), rng.normal(size=3)
+        for step in range(12):
+            if step % 4 == 0:
+                acc, ldot = rng.normal(size=3) * 2.0, rng.normal(size=3) * 5.0
+            elif step % 4 != 2:
+                acc = acc + 0.01 * rng.normal(size=3)
+                com = com + 0.005 * rng.normal(size=3)
+            scale = max(1.0, np.linalg.norm(mass * (acc - G0)))
+            chk = checker.check(mass=mass, com=com, com_acc=acc, angmom_rate=ldot)
+            ref, _ = highs_margin(st, mass, com, acc, ldot)
+            if ref is None:
+                assert not chk.feasible and chk.margin == -math.inf, (trial, step)
+            else:
+                assert abs(chk.margin - ref) <= 1e-6 * scale, (trial, step, chk.margin, ref)
+                assert np.allclose(st.contact_matrix(com) @ chk.wrenches, demand(mass, acc, ldot), atol=1e-6 * scale)
+            if len(st) > 1 and step % 3 == 1:
+                name = st.names[int(rng.integers(0, len(st)))]
+                broken = checker.check_without(name, mass=mass, com=com, com_acc=acc, angmom_rate=ldot)
+                ref, _ = highs_margin(st.without(name), mass, com, acc, ldot)
+                if ref is None:
+                    assert broken.margin == -math.inf, (trial, step, name)
+                else:
+                    assert abs(broken.margin - ref) <= 1e-6 * scale, (trial, step, name, broken.margin, ref)
+
+
+def test_vector_arguments_accept_any_3_sequence():
+    """com, com_acc, angmom_rate and gravity: float64 arrays are read directly, lists and tuples
+    of numbers too, anything else numpy converts; all give the same answer."""
+    st = flat_feet()
+    checker = dynbal.MotionChecker(st)
+    ref = checker.check(mass=70.0, com=np.array([0.01, 0.02, 0.9]), com_acc=np.array([0.5, 0.0, 0.0]))
+    strided = np.array([0.01, -1.0, 0.02, -1.0, 0.9, -1.0])[::2]
+    for com in ([0.01, 0.02, 0.9], (0.01, 0.02, 0.9), strided, strided[::-1][::-1],
+                np.array([[0.01], [0.02], [0.9]]), np.array([0.01, 0.02, 0.9], dtype=">f8")):
+        for acc in ([0.5, 0, 0], (0.5, 0.0, 0), np.array([0.5, 0, 0], dtype=np.float32), np.array([1, 0, 0]) * 0.5):
+            got = checker.check(mass=70.0, com=com, com_acc=acc, angmom_rate=[0, 0, 0], gravity=(0, 0, -9.81))
+            assert got.feasible == ref.feasible
+            assert abs(got.margin - ref.margin) <= 1e-9 * 700, (com, acc)
+    assert dynbal.check_motion(st, mass=70.0, com=[0.01, 0.02, 0.9], com_acc=[0.5, 0, 0]).margin == \
+        pytest.approx(ref.margin, abs=1e-6)
+    for bad in ([0.0, 0.9], [0, 0, 0.9, 0], np.zeros(4), "abc", None, [0, "x", 1]):
+        with pytest.raises(TypeError):
+            checker.check(mass=70.0, com=bad)
+    with pytest.raises(ValueError, match="com must be finite"):
+        checker.check(mass=70.0, com=(0, math.inf, 0.9))
+    with pytest.raises(TypeError):
+        checker.check(70.0, [0, 0, 0.9])  # keyword-only
+    with pytest.raises(TypeError):
+        checker.check(mass=70.0, com=[0, 0, 0.9], acc=[0, 0, 0])  # unknown keyword
+
 @pytest.mark.parametrize("kwargs, message", [
     (dict(mass=0.0), "mass must be finite and > 0"),
     (dict(mass=-1.0), "mass must be finite and > 0"),
