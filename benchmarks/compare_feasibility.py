@@ -6,8 +6,15 @@ gravito-inertial wrench cone of the stance for the current CoM with pycddlib: th
 the contacts' wrench cones expressed at the CoM is the cone spanned by all their generators
 (dynbal.wrench_generators, moved to the world frame and to moments about the CoM); cdd turns
 those generators into inequalities, and the demanded wrench [m (a - g); dL/dt] is tested against
-them. dynbal solves its margin LP on a preallocated MotionChecker (warm, as per tick) and through
-the one-shot dynbal.check_motion. Verdicts must agree.
+them. dynbal solves its margin LP on a preallocated MotionChecker and through the one-shot
+dynbal.check_motion. Verdicts must agree.
+
+The checker is timed on two demand sequences around each row's acceleration: per tick (the CoM
+acceleration drifts by up to 0.01 m/s^2 and the CoM by up to 1 mm from one call to the next, as
+between control ticks; the checker keeps its last active set), and random (every call an
+unrelated demand: acceleration +-1 m/s^2 per axis, CoM +-3 cm, angular momentum rate +-2 N m).
+The double-description route does not depend on the demand's history; the ratio is taken per
+tick, the use the checker is made for, and the random column shows the worst case.
 
 Times are medians of per-call times through Python (dynbal's include the pybind11 call, about
 1-3 us; benchmarks/bench_feasibility.cpp has the C++-only numbers).
@@ -107,10 +114,11 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=15)
     args = ap.parse_args(argv)
     mass, g = 70.0, np.array([0, 0, -9.81])
-    print("| stance | accel (m/s^2) | verdict | cone rows (cdd) | dynbal checker µs | check_motion µs "
-          "| cdd DD µs | DD / checker |")
-    print("|---|---:|:-:|---:|---:|---:|---:|---:|")
-    worst = math.inf
+    print("| stance | accel (m/s^2) | verdict | cone rows (cdd) | checker per tick µs | checker random µs "
+          "| check_motion µs | cdd DD µs | DD / checker per tick | DD / checker random |")
+    print("|---|---:|:-:|---:|---:|---:|---:|---:|---:|---:|")
+    rng = np.random.default_rng(3)
+    worst = worst_random = math.inf
     for label, build in (("2 feet (flat)", two_feet), ("2 feet (30/45 deg slopes)", sloped_feet),
                          ("2 feet + 2 hands", feet_and_hands)):
         st, placed, com = build()
@@ -122,14 +130,35 @@ def main(argv=None):
             theirs, rows = dd_feasible(placed, com, wrench)
             if ours != theirs:
                 print(f"warning: verdicts differ ({label}, a={ax}): dynbal {ours}, cdd {theirs}", file=sys.stderr)
-            t_checker = median_seconds(lambda: checker.check(mass=mass, com=com, com_acc=acc), args.repeats)
+            # Per tick: a random walk of small steps; random: unrelated demands. Cycled in order.
+            steps = 256
+            drift_acc = acc + np.cumsum(rng.uniform(-0.01, 0.01, size=(steps, 3)), axis=0)
+            drift_com = com + np.cumsum(rng.uniform(-1e-3, 1e-3, size=(steps, 3)), axis=0)
+            rand_acc = acc + rng.uniform(-1.0, 1.0, size=(steps, 3))
+            rand_com = com + rng.uniform(-0.03, 0.03, size=(steps, 3))
+            rand_ang = rng.uniform(-2.0, 2.0, size=(steps, 3))
+            zero = np.zeros(3)
+            tick = [0]
+
+            def per_tick():
+                k = tick[0] = (tick[0] + 1) % steps
+                return checker.check(mass=mass, com=drift_com[k], com_acc=drift_acc[k], angmom_rate=zero)
+
+            def random_demand():
+                k = tick[0] = (tick[0] + 1) % steps
+                return checker.check(mass=mass, com=rand_com[k], com_acc=rand_acc[k], angmom_rate=rand_ang[k])
+
+            t_checker = median_seconds(per_tick, args.repeats)
+            t_random = median_seconds(random_demand, args.repeats)
             t_once = median_seconds(lambda: dynbal.check_motion(st, mass=mass, com=com, com_acc=acc,
                                                                 angmom_rate=[0, 0, 0]), args.repeats)
             t_dd = median_seconds(lambda: dd_feasible(placed, com, wrench), max(3, args.repeats // 3))
             worst = min(worst, t_dd / t_checker)
+            worst_random = min(worst_random, t_dd / t_random)
             print(f"| {label} | {ax:g} | {'feasible' if ours else 'infeasible'} | {rows} | {1e6 * t_checker:.1f} "
-                  f"| {1e6 * t_once:.1f} | {1e6 * t_dd:.0f} | {t_dd / t_checker:.0f}x |", flush=True)
-    print(f"\nsmallest DD / checker ratio: {worst:.0f}x")
+                  f"| {1e6 * t_random:.1f} | {1e6 * t_once:.1f} | {1e6 * t_dd:.0f} | {t_dd / t_checker:.0f}x "
+                  f"| {t_dd / t_random:.0f}x |", flush=True)
+    print(f"\nsmallest DD / checker ratio: {worst:.0f}x per tick, {worst_random:.0f}x on random demands")
     return 0
 
 

@@ -245,8 +245,12 @@ const MotionCheck& MotionChecker::runMargin(const MotionDemand& demand, int brok
     v.lower = -v.lower;
     v.ub(v.k) = scale;  // t <= t_cap
     if (!(v.warm && v.resolveOnActiveSet(scale))) {
+      // The previous active set no longer fits this demand: a cold solve of the LP measured
+      // faster than a warm one from that set (fewer proximal restarts: 5.3 against 7.4 us for
+      // 2 feet, 15 against 24 us for 2 feet + 2 hands, on random demands; bench_feasibility's
+      // Jumps cases).
       const QPResult& r = v.solver.solve(v.H, v.g, v.noEqualities, v.none, v.C, v.lower, v.none, v.none, v.ub,
-                                         v.warm ? QPStart::Warm : QPStart::Cold);
+                                         QPStart::Cold);
       v.warm = true;
       v.keepActiveSet(r);
       check_.status = r.status;
