@@ -8,8 +8,12 @@ cd "$(dirname "$0")/.."
 py=.venv/bin/python
 out=build/bench
 mkdir -p "$out"
-cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DDBM_BUILD_TESTS=OFF >/dev/null
+# The Python comparisons import dynbal from this same build (not .venv's installed copy, which
+# may be older), so that C++ and Python numbers come from one build of the working tree.
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DDBM_BUILD_TESTS=OFF -DDBM_BUILD_PYTHON=ON \
+  -DPython_EXECUTABLE="$PWD/.venv/bin/python" -Dpybind11_DIR="$(.venv/bin/python -m pybind11 --cmakedir)" >/dev/null
 cmake --build build/release -j"${JOBS:-2}"
+export PYTHONPATH="$PWD/build/release/python"
 bench() { "build/release/benchmarks/$1" --benchmark_repetitions=9 --benchmark_report_aggregates_only=true \
   --benchmark_filter="${2:-.}" 2>/dev/null | grep -E "_median|^Benchmark|^-|^qpOASES" ; }
 

@@ -105,6 +105,7 @@ class MotionChecker {
     Eigen::MatrixXd H, C;          // H = 0; C = [Zbar N, -1]
     Eigen::MatrixXd noEqualities;  // 0 x 0
     Eigen::VectorXd g, lower, ub, b, res;
+    Eigen::Matrix<double, 6, 1> lastB = Eigen::Matrix<double, 6, 1>::Zero();  // b of the last LP solved
     Eigen::VectorXd none;          // empty: no upper side on C, no lower bounds on y
     bool warm = false;
     // The optimum y of the last solve and its active constraints (rows of C; m stands for the

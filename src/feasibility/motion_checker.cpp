@@ -245,12 +245,14 @@ const MotionCheck& MotionChecker::runMargin(const MotionDemand& demand, int brok
     v.lower = -v.lower;
     v.ub(v.k) = scale;  // t <= t_cap
     if (!(v.warm && v.resolveOnActiveSet(scale))) {
-      // The previous active set no longer fits this demand: a cold solve of the LP measured
-      // faster than a warm one from that set (fewer proximal restarts: 5.3 against 7.4 us for
-      // 2 feet, 15 against 24 us for 2 feet + 2 hands, on random demands; bench_feasibility's
-      // Jumps cases).
+      // The previous active set no longer fits this demand. After a small change of the demand
+      // (as between control ticks) a warm solve from that set is the faster; after a jump a
+      // cold one is (fewer proximal restarts: 5.3 against 7.4 us for 2 feet and 15 against
+      // 24 us for 2 feet + 2 hands on random demands, bench_feasibility's Jumps cases).
+      const bool small = (v.b - v.lastB).lpNorm<Eigen::Infinity>() <= 0.05 * std::max(1.0, v.b.lpNorm<Eigen::Infinity>());
       const QPResult& r = v.solver.solve(v.H, v.g, v.noEqualities, v.none, v.C, v.lower, v.none, v.none, v.ub,
-                                         QPStart::Cold);
+                                         v.warm && small ? QPStart::Warm : QPStart::Cold);
+      v.lastB = v.b;
       v.warm = true;
       v.keepActiveSet(r);
       check_.status = r.status;
