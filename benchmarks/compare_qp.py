@@ -1,9 +1,18 @@
 """dynbal.QPSolver against daqp, quadprog and proxsuite on the same QPs, in the same run.
 
 Problems have the whole-body controller's size (33-60 variables, 6-40 equalities, 40-300
-two-sided inequalities, box bounds) and are built like benchmarks/bench_qp.cpp's: strictly
-convex, feasible around a random point with about a third of the rows active. Each solver gets
-the same data; each problem is solved `--repeat` times and the per-solve median is reported.
+two-sided inequalities, box bounds) and are built like benchmarks/qp_problems.hpp's: strictly
+convex, feasible around a random point with about a third of the rows active.
+
+The like-for-like comparison is a sequence of ticks in which H, A, C, g and the bounds all change
+slightly from one problem to the next (as between control ticks, and as bench_qp.cpp's
+BM_QPColdNewMatrices / BM_QPWarmNewMatrices). At every tick each solver solves that tick's
+problem in turn, dynbal cold and warm (two solvers), daqp, quadprog and (every 8th tick)
+proxsuite, so that all see the same machine load; each column is the median over the ticks.
+The peers redo everything on every call. Two more dynbal rows: "cold" re-solves one fixed
+problem (it keeps its factorisations of the unchanged matrices), and "warm" re-solves a sequence
+in which only g and the bounds drift by 1e-3 per tick (a hot start: the factorisation of the
+previous active set is kept).
 
 Two timings per solver:
   * wall: the Python call (includes argument conversion; for dynbal that is a numpy -> Eigen
@@ -11,16 +20,6 @@ Two timings per solver:
   * core: the solver's own C/C++ time where it reports one (dynbal: QPResult.solve_time,
     daqp: info["solve_time"] + setup, proxsuite: info.setup_time + solve_time). quadprog reports
     none, so its wall time is used (its Cython wrapper is thin, but it also copies its inputs).
-The fair comparison is dynbal core vs the peers' core (cold against cold). "dynbal warm"
-re-solves a sequence of slightly changed problems (g and the bounds nudged by 1e-3 per tick,
-H, A, C fixed, as in benchmarks/bench_qp.cpp's BM_QPWarm) from the previous active set; with
-the matrices fixed the solver keeps its factorisation (a hot start). "dynbal cold" solves the
-same problem again and again, so it also keeps the Cholesky factor of H, the factorisation of
-the equalities and C Z between calls (a cold start still begins from an empty active set). The
-peers redo everything on every call, so the rows "dynbal cold, new mat." and "dynbal warm, new
-mat." are the like-for-like ones: a sequence in which H, A, C, g and the bounds all change
-slightly from one problem to the next (as between control ticks, and as bench_qp.cpp's
-BM_QPColdNewMatrices / BM_QPWarmNewMatrices), solved cold or warm.
 
 Usage: PYTHONPATH=<build>/python python benchmarks/compare_qp.py [--repeat 200]
 """
@@ -68,17 +67,6 @@ def nudge_matrices(p, rng):
     return q
 
 
-def timed(fn, repeat):
-    wall, core = [], []
-    out = None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out, c = fn()
-        wall.append(time.perf_counter() - t0)
-        core.append(c if c is not None else wall[-1])
-    return statistics.median(wall), statistics.median(core), out
-
-
 def run_dynbal(p, solver, warm=False):
     r = solver.solve(p["H"], p["g"], A=p["A"], b=p["b"], C=p["C"], lower=p["lower"], upper=p["upper"],
                      lb=p["lb"], ub=p["ub"], warm_start=warm)
@@ -122,9 +110,21 @@ def run_proxsuite(p, proxsuite):
     return 0.5 * x @ p["H"] @ x + p["g"] @ x, (qp.results.info.setup_time + qp.results.info.solve_time) * 1e-6
 
 
+def median_pair(samples):
+    wall = statistics.median(w for w, _ in samples)
+    core = statistics.median(c if c is not None else w for w, c in samples)
+    return wall, core
+
+
+def sample(fn):
+    t0 = time.perf_counter()
+    out, core = fn()
+    return time.perf_counter() - t0, core, out
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--repeat", type=int, default=200)
+    ap.add_argument("--repeat", type=int, default=200, help="ticks timed per size")
     args = ap.parse_args()
     import daqp
     import proxsuite
@@ -133,43 +133,49 @@ def main():
     print(f"{'size (n, n_eq, n_ineq)':24} {'solver':22} {'wall us':>9} {'core us':>9} {'core ratio':>10}  objective")
     for n, ne, m in SIZES:
         p = make_problem(n, ne, m, seed=n + ne + m)
-        solver = dynbal.QPSolver(n, ne, m)
         rows = {}
-        rows["dynbal cold"] = timed(lambda: run_dynbal(p, solver), args.repeat)
+        solver = dynbal.QPSolver(n, ne, m)
+        run_dynbal(p, solver)
+        samples = [sample(lambda: run_dynbal(p, solver)) for _ in range(args.repeat)]
+        rows["dynbal cold"] = (*median_pair([(w, c) for w, c, _ in samples]), samples[-1][2])
         rng = np.random.default_rng(0)
         seq = [p]
         for _ in range(63):
             seq.append(nudge(seq[-1], rng))
-        k = [0]
-
-        def warm_tick():
-            k[0] = (k[0] + 1) % len(seq)
-            return run_dynbal(seq[k[0]], solver, warm=True)
-
         run_dynbal(seq[0], solver)
-        w = timed(warm_tick, args.repeat)
-        rows["dynbal warm"] = (w[0], w[1], None)
+        samples = [sample(lambda k=k: run_dynbal(seq[k % 64], solver, warm=True)) for k in range(1, args.repeat + 1)]
+        rows["dynbal warm"] = (*median_pair([(w, c) for w, c, _ in samples]), None)
+
+        # The changing sequence, every solver at every tick.
         rng = np.random.default_rng(1)
         seq_m = [p]
         for _ in range(63):
             seq_m.append(nudge_matrices(seq_m[-1], rng))
-        km = [0]
-
-        def tick_new(warm):
-            km[0] = (km[0] + 1) % len(seq_m)
-            return run_dynbal(seq_m[km[0]], solver, warm=warm)
-
-        run_dynbal(seq_m[0], solver)
-        c = timed(lambda: tick_new(False), args.repeat)
-        rows["dynbal cold, new mat."] = (c[0], c[1], None)
-        run_dynbal(seq_m[0], solver)
-        km[0] = 0
-        w = timed(lambda: tick_new(True), args.repeat)
-        rows["dynbal warm, new mat."] = (w[0], w[1], None)
-        rows["daqp"] = timed(lambda: run_daqp(p, daqp), args.repeat)
-        G, h = quadprog_data(p)
-        rows["quadprog"] = timed(lambda: run_quadprog(p, quadprog, G, h), args.repeat)
-        rows["proxsuite"] = timed(lambda: run_proxsuite(p, proxsuite), max(20, args.repeat // 10))
+        cold_solver, warm_solver = dynbal.QPSolver(n, ne, m), dynbal.QPSolver(n, ne, m)
+        run_dynbal(seq_m[0], cold_solver)
+        run_dynbal(seq_m[0], warm_solver)
+        names = ["dynbal cold, new mat.", "dynbal warm, new mat.", "daqp", "quadprog", "proxsuite"]
+        ticks = {name: [] for name in names}
+        objective = {}
+        for k in range(1, args.repeat + 1):
+            q = seq_m[k % 64]
+            G, h = quadprog_data(q)
+            calls = [(names[0], lambda: run_dynbal(q, cold_solver)),
+                     (names[1], lambda: run_dynbal(q, warm_solver, warm=True)),
+                     (names[2], lambda: run_daqp(q, daqp)),
+                     (names[3], lambda: run_quadprog(q, quadprog, G, h))]
+            if k % 8 == 0:
+                calls.append((names[4], lambda: run_proxsuite(q, proxsuite)))
+            for name, fn in calls:
+                wall, core, obj = sample(fn)
+                ticks[name].append((wall, core))
+                objective.setdefault(name, []).append(obj)
+            # Every solver reaches the same optimum on this tick.
+            ref = objective[names[0]][-1]
+            for name in names[1:4]:
+                assert abs(objective[name][-1] - ref) <= 1e-6 * max(1.0, abs(ref)), (name, k, objective[name][-1], ref)
+        for name in names:
+            rows[name] = (*median_pair(ticks[name]), objective[name][0])  # tick 1's objective
         ref = rows["dynbal cold"][1]
         for name, (wall, core, obj) in rows.items():
             objs = "" if obj is None else f"{obj:.9g}"

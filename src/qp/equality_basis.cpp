@@ -61,12 +61,21 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
     perm_(k) = k;
     norm0_(k) = lu_.col(k).norm();
   }
-  // Row k is eliminated against the rows before it; its largest remaining entry is its pivot.
-  // A row with nothing left moves behind the rows still to come (it is dependent).
+  // Row k is eliminated against the rows taken before it (left-looking: its multipliers by one
+  // triangular solve, then one matrix-vector product, which runs faster than the same flops as
+  // rank-1 updates); its largest remaining entry is its pivot. A row with nothing left is
+  // dependent: it moves behind the rows still to come and is not touched again.
   int k = 0, last = ne;
   while (k < last && k < n) {
+    auto col = lu_.col(k);
+    if (k > 0) {
+      // L(k, 0:k) from U1' L(k, 0:k)' = a_k(0:k) (U1' is lu_'s lower top-left corner), then the
+      // remaining part a_k(k:n) - U(0:k, k:n)' L(k, 0:k)'.
+      lu_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(col.head(k));
+      col.tail(n - k).noalias() -= lu_.block(k, 0, n - k, k) * col.head(k);
+    }
     Eigen::Index offset = 0;
-    const double big = lu_.col(k).segment(k, n - k).cwiseAbs().maxCoeff(&offset);
+    const double big = col.tail(n - k).cwiseAbs().maxCoeff(&offset);
     if (!(big > dependencyTolerance * norm0_(k))) {
       --last;
       if (k != last) {
@@ -80,13 +89,6 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
     if (pivot != k) {
       lu_.row(k).head(ne).swap(lu_.row(pivot).head(ne));
       std::swap(varPerm_(k), varPerm_(pivot));
-    }
-    // The multipliers L(i, k) replace row k's entries of the later rows, then one rank-1 update.
-    const int len = n - k - 1, later = last - k - 1;
-    if (later > 0) {
-      lu_.row(k).segment(k + 1, later) /= lu_(k, k);
-      if (len > 0)
-        lu_.block(k + 1, k + 1, len, later).noalias() -= lu_.col(k).tail(len) * lu_.row(k).segment(k + 1, later);
     }
     ++k;
   }
