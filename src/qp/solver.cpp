@@ -57,6 +57,18 @@ void requireOptionalSize(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Inde
   if (v.size() != 0 && v.size() != size)
     fail(std::string(name) + " must have " + show(size) + " entries (or none), got " + show(v.size()));
 }
+// The shapes of the inequalities' data (C with at most nIneq rows of n columns, lower/upper
+// empty or one entry per row of C, lb/ub empty or n entries), shared by solve and setInitialPoint.
+void requireInequalityShapes(int n, int nIneq, const Eigen::Ref<const Eigen::MatrixXd>& C,
+                             const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper,
+                             const Eigen::Ref<const Eigen::VectorXd>& lb, const Eigen::Ref<const Eigen::VectorXd>& ub) {
+  if (C.rows() > nIneq) fail("C has " + show(C.rows()) + " rows, more than n_ineq = " + show(nIneq));
+  if (C.rows() > 0) detail::requireShape(C, -1, n, "C");
+  requireOptionalSize(lower, C.rows(), "lower");
+  requireOptionalSize(upper, C.rows(), "upper");
+  requireOptionalSize(lb, n, "lb");
+  requireOptionalSize(ub, n, "ub");
+}
 }  // namespace
 
 QPSolver::QPSolver(int n, int n_eq, int n_ineq, const QPSettings& settings)
@@ -115,12 +127,7 @@ void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const
                                const Eigen::Ref<const Eigen::VectorXd>& lb, const Eigen::Ref<const Eigen::VectorXd>& ub) {
   detail::requireShape(x, n_, 1, "x");
   detail::requireFinite(x, "x");
-  if (C.rows() > nIneq_) fail("C has " + show(C.rows()) + " rows, more than n_ineq = " + show(nIneq_));
-  if (C.rows() > 0) detail::requireShape(C, -1, n_, "C");
-  requireOptionalSize(lower, C.rows(), "lower");
-  requireOptionalSize(upper, C.rows(), "upper");
-  requireOptionalSize(lb, n_, "lb");
-  requireOptionalSize(ub, n_, "ub");
+  requireInequalityShapes(n_, nIneq_, C, lower, upper, lb, ub);
   Eigen::VectorXi& w = work_->main.warm;
   w.setZero();
   const double tol = settings_.feasibility_tolerance;
@@ -157,12 +164,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   if (A.rows() > nEq_) fail("A has " + show(A.rows()) + " rows, more than n_eq = " + show(nEq_));
   if (A.rows() > 0) detail::requireShape(A, -1, n_, "A");
   if (b.size() != A.rows()) fail("b must have as many entries as A has rows (" + show(A.rows()) + "), got " + show(b.size()));
-  if (C.rows() > nIneq_) fail("C has " + show(C.rows()) + " rows, more than n_ineq = " + show(nIneq_));
-  if (C.rows() > 0) detail::requireShape(C, -1, n_, "C");
-  requireOptionalSize(lower, C.rows(), "lower");
-  requireOptionalSize(upper, C.rows(), "upper");
-  requireOptionalSize(lb, n_, "lb");
-  requireOptionalSize(ub, n_, "ub");
+  requireInequalityShapes(n_, nIneq_, C, lower, upper, lb, ub);
   qp_detail::Workspace& w = *work_;
   qp_detail::DenseProblem& p = w.main.problem;
   const int ne = static_cast<int>(A.rows()), m = static_cast<int>(C.rows());
