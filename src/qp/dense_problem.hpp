@@ -28,6 +28,7 @@ struct DenseProblem {
   // tol * (|row| + |bound|), i.e. tol * (1 + |bound| / |row|) per unit row norm.
   Eigen::VectorXd inverseRowNorm, lowerThreshold, upperThreshold;  // size mCap
   Eigen::VectorXd lbThreshold, ubThreshold;                        // size n
+  Eigen::VectorXd hw;                                               // size 2n, scratch of copyH
 
   void allocate(int variables, int equalityCapacity, int inequalityCapacity) {
     n = variables;
@@ -52,22 +53,92 @@ struct DenseProblem {
     upperThreshold.setZero(mCap);
     lbThreshold.setZero(n);
     ubThreshold.setZero(n);
+    hw.setZero(2 * n);
+    hValid = aValid = cValid = false;
   }
 
-  /// Recomputes the row norms and the scan thresholds for the rows in use; call
-  /// after every change of the data.
-  /// rowsChanged = false skips the parts that depend on A and C only.
-  void prepare(double tolerance, bool rowsChanged = true) {
-    if (rowsChanged) {
-      computeRowNorms();
-    }
-    for (int i = 0; i < m; ++i) {
-      if (rowsChanged) inverseRowNorm(i) = 1.0 / rowNorm(i);
-      lowerThreshold(i) = tolerance * (rowNorm(i) + std::abs(lower(i)));  // inf for a missing side
-      upperThreshold(i) = tolerance * (rowNorm(i) + std::abs(upper(i)));
+  /// Recomputes the scan thresholds for the rows in use, and first the row norms unless they
+  /// are current (the copy functions below compute them); call after every change of the data.
+  void prepare(double tolerance, bool recomputeNorms = true) {
+    if (recomputeNorms) computeRowNorms();
+    if (m > 0) {
+      const auto norm = rowNorm.head(m).array();
+      inverseRowNorm.head(m) = norm.inverse().matrix();
+      lowerThreshold.head(m) = (tolerance * (norm + lower.head(m).array().abs())).matrix();  // inf for a missing side
+      upperThreshold.head(m) = (tolerance * (norm + upper.head(m).array().abs())).matrix();
     }
     lbThreshold = tolerance * (1.0 + lb.array().abs());
     ubThreshold = tolerance * (1.0 + ub.array().abs());
+  }
+
+  // One pass per matrix: copy it in, and gather what its checks and the scans need. Each returns
+  // false when an entry is not finite (or so large that its square overflows: the caller then
+  // checks entry by entry), and leaves the copy marked invalid until it has been checked.
+  bool hValid = false, aValid = false, cValid = false;  ///< the copies hold checked input
+  double hScale = 1.0;      ///< max(1, max |H_ij|) of the copy
+  double hAsymmetry = 0.0;  ///< max |H_ij - H_ji| of the copy
+
+  bool copyH(const Eigen::Ref<const Eigen::MatrixXd>& given) {
+    hValid = false;
+    // Per row: the largest |entry| and the sum of (v - v), which is 0 unless an entry is inf or
+    // NaN (both element-wise, so the loop vectorises); the symmetry over the copy afterwards.
+    hw.setZero();
+    double* __restrict big = hw.data();
+    double* __restrict bad = hw.data() + n;
+    for (int j = 0; j < n; ++j) {
+      const double* __restrict src = given.col(j).data();
+      double* __restrict dst = H.col(j).data();
+      for (int i = 0; i < n; ++i) {
+        const double v = src[i];
+        dst[i] = v;
+        big[i] = std::max(big[i], std::abs(v));
+        bad[i] += v - v;
+      }
+    }
+    if (!(hw.tail(n).array() == 0.0).all()) return false;
+    hScale = std::max(1.0, hw.head(n).maxCoeff());
+    double asym = 0.0;
+    for (int j = 0; j < n; ++j)
+      for (int i = j + 1; i < n; ++i) asym = std::max(asym, std::abs(H(i, j) - H(j, i)));
+    hAsymmetry = asym;
+    return true;
+  }
+
+  bool copyA(const Eigen::Ref<const Eigen::MatrixXd>& given) {
+    aValid = false;
+    if (ne == 0) return true;
+    A.topRows(ne) = given;
+    At.leftCols(ne) = given.transpose();
+    bool finite = true;
+    for (int k = 0; k < ne; ++k) {
+      const double v = At.col(k).norm();
+      finite = finite && std::isfinite(v);
+      eqNorm(k) = v > 0 ? v : 1.0;
+    }
+    return finite;
+  }
+
+  bool copyC(const Eigen::Ref<const Eigen::MatrixXd>& given) {
+    cValid = false;
+    if (m == 0) return true;
+    // The copy, then the squared row norms four columns at a time (one vectorised pass per
+    // four columns, so the accumulator is loaded and stored once for each).
+    C.topRows(m) = given;
+    auto n2 = rowNorm.head(m);
+    n2.setZero();
+    int j = 0;
+    for (; j + 4 <= n; j += 4)
+      n2 += (C.col(j).head(m).cwiseAbs2() + C.col(j + 1).head(m).cwiseAbs2()) +
+            (C.col(j + 2).head(m).cwiseAbs2() + C.col(j + 3).head(m).cwiseAbs2());
+    for (; j < n; ++j) n2 += C.col(j).head(m).cwiseAbs2();
+    const double* norm2 = rowNorm.data();
+    bool finite = true;
+    for (int i = 0; i < m; ++i) {
+      const double v = std::sqrt(norm2[i]);
+      finite = finite && std::isfinite(v);
+      rowNorm(i) = v > 0 ? v : 1.0;
+    }
+    return finite;
   }
 
   void computeRowNorms() {

@@ -69,9 +69,17 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
   while (k < last && k < n) {
     auto col = lu_.col(k);
     if (k > 0) {
-      // L(k, 0:k) from U1' L(k, 0:k)' = a_k(0:k) (U1' is lu_'s lower top-left corner), then the
-      // remaining part a_k(k:n) - U(0:k, k:n)' L(k, 0:k)'.
-      lu_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(col.head(k));
+      // L(k, 0:k) from U1' L(k, 0:k)' = a_k(0:k) (U1' is lu_'s lower top-left corner), by
+      // forward substitution over its contiguous columns (a plain loop: Eigen's blocked solver
+      // costs several times the arithmetic at these sizes), then the remaining part
+      // a_k(k:n) - U(0:k, k:n)' L(k, 0:k)'.
+      double* __restrict l = col.data();
+      for (int c = 0; c < k; ++c) {
+        const double* __restrict u = lu_.col(c).data();
+        const double lc = l[c] / u[c];
+        l[c] = lc;
+        for (int i = c + 1; i < k; ++i) l[i] -= lc * u[i];
+      }
       col.tail(n - k).noalias() -= lu_.block(k, 0, n - k, k) * col.head(k);
     }
     Eigen::Index offset = 0;
@@ -94,15 +102,12 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
   }
   rank_ = k;
   const int r = rank_, nr = n - r;
-  // X = (U1^-1 U2)' solves X U1' = U2' (U1' lower triangular in lu_'s top-left corner), by
-  // columns from the last: each finished column is removed from the ones before it.
+  // X = (U1^-1 U2)' solves X U1' = U2' (U1' lower triangular in lu_'s top-left corner); Eigen's
+  // blocked triangular solve (its workspace fits the stack at these sizes: no heap).
   auto X = reduced_.topLeftCorner(nr, r);
   if (nr > 0 && r > 0) {
     X = lu_.block(r, 0, nr, r);
-    for (int j = r - 1; j >= 0; --j) {
-      X.col(j) /= lu_(j, j);
-      if (j > 0) X.leftCols(j).noalias() -= X.col(j) * lu_.row(j).head(j);
-    }
+    lu_.topLeftCorner(r, r).triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(X);
     if (!(X.cwiseAbs().maxCoeff() <= kMaxReducedEntry)) return false;
   }
   // Z = P [-U1^-1 U2; I], row i of the permuted form being variable varPerm_(i).

@@ -351,6 +351,7 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   feasibilityTolerance_ = limits.feasibilityTolerance;
   dependencyTolerance_ = limits.dependencyTolerance;
   g_ = &g;
+  scanAtX_ = false;
   R_.topLeftCorner(dim_, dim_).setZero();  // only the working block is ever read
   q_ = 0;
   shortCount_ = 0;
@@ -396,6 +397,7 @@ CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen:
   feasibilityTolerance_ = limits.feasibilityTolerance;
   dependencyTolerance_ = limits.dependencyTolerance;
   g_ = &g;
+  scanAtX_ = false;
   shortCount_ = 0;
   for (int k = 0; k < q_; ++k)
     if (!std::isfinite(rhs(p, activeId_(k), activeSign_(k)))) {
@@ -535,7 +537,10 @@ bool GoldfarbIdnani::fullScan(const DenseProblem& p, int& id, int& sign, double&
 }
 
 CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
+  scanAtX_ = false;
   const CoreStatus s = mainLoopImpl(p, limits, iterations);
+  // Only a full scan that found nothing ends an optimal solve, and nothing moved after it.
+  scanAtX_ = s == CoreStatus::Optimal;
   syncX();
   equalityMultipliers(p);
   return s;

@@ -64,6 +64,9 @@ class GoldfarbIdnani {
                                int& iterations);
 
   const Eigen::VectorXd& x() const { return x_; }
+  /// C x at x() for the rows in use, when the last solve ended with a scan at x() that found
+  /// nothing violated (an optimal solve); else nullptr.
+  const Eigen::VectorXd* rowValuesAtX() const { return scanAtX_ ? &cx_ : nullptr; }
   /// Active inequalities and bounds in QPResult::active_set encoding (size mCap + n).
   const Eigen::VectorXi& activeStatus() const { return status_; }
   /// Multipliers in the convention H x + g + A'y + C'z + z_box = 0.
@@ -155,6 +158,7 @@ class GoldfarbIdnani {
   Eigen::VectorXd xp_, hxp_, w_, gw_, c0_, znormal_, yElim_;
   bool c0Dirty_ = true;
 
+  bool scanAtX_ = false;  // cx_ holds C x at x_ (the last full scan found nothing violated)
   int q_ = 0;  // active constraints (inequalities and bounds; equalities are eliminated)
 };
 

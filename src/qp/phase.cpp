@@ -63,7 +63,6 @@ bool Phase::isUnboundedRay(const Eigen::VectorXd& d, double hScale) const {
 
 QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool useWarm,
                     const Eigen::VectorXd* centre0, int& iterations, bool hot) {
-  const double hScale = std::max(1.0, problem.H.cwiseAbs().maxCoeff());
   double pivotRatio = 0;
   // The same H as last time keeps its factor, and the verdict definite / semi-definite with it.
   double cachedReg = 0;
@@ -76,6 +75,7 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
     return fromCore(core.solve(problem, problem.g, useWarm ? &warm : nullptr, limits, iterations));
   }
 
+  const double hScale = std::max(1.0, problem.H.cwiseAbs().maxCoeff());
   // The proximal weight follows the data's scale (largest |H_ij| or |g_i|), so that the first
   // proximal step |g| / rho is about 1 / proximal_weight whatever the units.
   double dataScale = std::max(problem.H.cwiseAbs().maxCoeff(), problem.g.lpNorm<Eigen::Infinity>());

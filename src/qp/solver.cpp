@@ -168,18 +168,15 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   qp_detail::Workspace& w = *work_;
   qp_detail::DenseProblem& p = w.main.problem;
   const int ne = static_cast<int>(A.rows()), m = static_cast<int>(C.rows());
-  // Matrices bit-for-bit equal to the previous solve's were checked then: skip their checks and
-  // their copies, and keep what the solver derived from them.
-  const bool sameH = sameBits(p.H, H, n_);
-  const bool sameA = p.ne == ne && (ne == 0 || sameBits(p.A, A, ne));
-  const bool sameC = p.m == m && (m == 0 || sameBits(p.C, C, m));
-  // A NaN or infinite entry makes the (vectorised) sum non-finite; the element-wise check then
-  // names it (it also runs, and passes, in the rare case of a sum that overflows).
-  if (!sameH && !sumIsFinite(H)) detail::requireFinite(H, "H");
+  // Matrices bit-for-bit equal to the previous solve's checked copies were checked then: skip
+  // their checks and their copies, and keep what the solver derived from them.
+  const bool sameH = p.hValid && sameBits(p.H, H, n_);
+  const bool sameA = p.aValid && p.ne == ne && (ne == 0 || sameBits(p.A, A, ne));
+  const bool sameC = p.cValid && p.m == m && (m == 0 || sameBits(p.C, C, m));
+  // The vectors first, so that a bad one leaves the stored problem untouched. A NaN or
+  // infinite entry makes the (vectorised) sum non-finite; the element-wise check then names it.
   if (!sumIsFinite(g)) detail::requireFinite(g, "g");
-  if (!sameA && !sumIsFinite(A)) detail::requireFinite(A, "A");
   if (!sumIsFinite(b)) detail::requireFinite(b, "b");
-  if (!sameC && !sumIsFinite(C)) detail::requireFinite(C, "C");
   if (lower.size() || upper.size()) {
     // Compare side by side with missing sides as infinities.
     requireNoNaN(lower, "lower");
@@ -201,13 +198,6 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
     for (Eigen::Index j = 0; j < ub.size(); ++j)
       if (ub(j) == -kInf) fail("ub[" + show(j) + "] must be above -inf");
   }
-  const double hScale = sameH ? 1.0 : std::max(1.0, H.cwiseAbs().maxCoeff());
-  if (!sameH && (H - H.transpose()).cwiseAbs().maxCoeff() > settings_.symmetry_tolerance * hScale)
-    for (int j = 0; j < n_; ++j)
-    for (int i = j + 1; i < n_; ++i)
-      if (std::abs(H(i, j) - H(j, i)) > settings_.symmetry_tolerance * hScale)
-        fail("H must be symmetric: H(" + show(i) + ", " + show(j) + ") = " + show(H(i, j)) + " but H(" + show(j) +
-             ", " + show(i) + ") = " + show(H(j, i)));
 
   // ---- copy into the workspace ----
   // A warm start on the same H, A and C as the previous solve is hot: the core keeps the
@@ -215,16 +205,33 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   const bool warm = start == QPStart::Warm && w.haveWarm;
   const bool sameMatrices = sameH && sameA && sameC;
   const bool hot = warm && w.coreHoldsProblem && sameMatrices;
-  p.ne = ne;
-  p.m = m;
   if (!sameMatrices) {
-    p.H = H;  // symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle
-    if (ne > 0) {
-      p.A.topRows(ne) = A;
-      p.At.leftCols(ne) = A.transpose();
-    }
-    if (m > 0) p.C.topRows(m) = C;
+    // The copies below are checked as they are made (one pass each); from here on nothing the
+    // core derived from the previous matrices may be reused, even if a check throws.
+    w.coreHoldsProblem = false;
     ++p.version;
+    if (!sameH) {
+      if (!p.copyH(H)) detail::requireFinite(H, "H");  // throws, naming the entry
+      if (p.hAsymmetry > settings_.symmetry_tolerance * p.hScale) {
+        p.hValid = false;
+        for (int j = 0; j < n_; ++j)
+          for (int i = j + 1; i < n_; ++i)
+            if (std::abs(H(i, j) - H(j, i)) > settings_.symmetry_tolerance * p.hScale)
+              fail("H must be symmetric: H(" + show(i) + ", " + show(j) + ") = " + show(H(i, j)) + " but H(" +
+                   show(j) + ", " + show(i) + ") = " + show(H(j, i)));
+      }
+      p.hValid = true;  // symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle
+    }
+    if (!sameA) {
+      p.ne = ne;
+      if (!p.copyA(A)) detail::requireFinite(A, "A");
+      p.aValid = true;
+    }
+    if (!sameC) {
+      p.m = m;
+      if (!p.copyC(C)) detail::requireFinite(C, "C");
+      p.cValid = true;
+    }
   }
   p.g = g;
   if (ne > 0) p.b.head(ne) = b;
@@ -234,7 +241,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   }
   if (lb.size()) p.lb = lb; else p.lb.setConstant(-kInf);
   if (ub.size()) p.ub = ub; else p.ub.setConstant(kInf);
-  p.prepare(settings_.feasibility_tolerance, !sameMatrices);
+  p.prepare(settings_.feasibility_tolerance, false);  // the copies computed the row norms
 
   qp_detail::CoreLimits limits;
   limits.feasibilityTolerance = settings_.feasibility_tolerance;
@@ -333,10 +340,16 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   double violation = 0;
   for (int k = 0; k < ne; ++k) violation = std::max(violation, std::abs(p.At.col(k).dot(r.x) - b(k)) / p.eqNorm(k));
   if (m > 0) {
-    w.cx.head(m).noalias() = p.C.topRows(m) * r.x;
+    // An optimal solve's last scan already evaluated C x at the answer.
+    const Eigen::VectorXd* scanned = status == QPStatus::Optimal ? answer->rowValuesAtX() : nullptr;
+    if (scanned == nullptr) {
+      w.cx.head(m).noalias() = p.C.topRows(m) * r.x;
+      scanned = &w.cx;
+    }
+    const Eigen::VectorXd& cx = *scanned;
     for (int i = 0; i < m; ++i) {
-      violation = std::max(violation, (p.lower(i) - w.cx(i)) / p.rowNorm(i));
-      violation = std::max(violation, (w.cx(i) - p.upper(i)) / p.rowNorm(i));
+      violation = std::max(violation, (p.lower(i) - cx(i)) / p.rowNorm(i));
+      violation = std::max(violation, (cx(i) - p.upper(i)) / p.rowNorm(i));
     }
   }
   for (int j = 0; j < n_; ++j) violation = std::max({violation, p.lb(j) - r.x(j), r.x(j) - p.ub(j)});

@@ -389,6 +389,49 @@ TEST_CASE("bad input throws std::invalid_argument naming the value", "[qp]") {
   q.lb = Eigen::VectorXd::Constant(2, 1.0);
   q.ub = Eigen::VectorXd::Constant(2, 0.0);
   expectThrow(q, "lb[0] = 1 exceeds ub[0] = 0");
+  q = p;
+  q.H(1, 0) = q.H(0, 1) = std::nan("");
+  expectThrow(q, "H must be finite");
+  q = p;
+  q.C(0, 1) = kInf;
+  expectThrow(q, "C must be finite");
+  q = p;
+  q.A = Eigen::MatrixXd::Ones(1, 2);
+  q.A(0, 0) = -kInf;
+  q.b = Eigen::VectorXd::Ones(1);
+  expectThrow(q, "A must be finite");
   REQUIRE_THROWS_AS(dbm::QPSolver(0, 0, 0), std::invalid_argument);
   REQUIRE_THROWS_WITH(dbm::QPSolver(3, -1, 0), Catch::Contains("n_eq must be >= 0"));
+}
+
+TEST_CASE("a rejected call leaves nothing behind: the next calls are checked and solved afresh", "[qp]") {
+  // The solver skips checks and keeps factorisations for matrices equal to the last accepted
+  // ones; a call that throws half-way (a bad matrix, or a bad vector after good new matrices)
+  // must not leave a copy that a later call mistakes for checked or factorised data.
+  std::mt19937 rng(7);
+  const QPData p = randomProblem(rng, 6, 2, 8, 6);
+  QPData other = randomProblem(rng, 6, 2, 8, 6);
+  dbm::QPSolver reference(6, 2, 8), s(6, 2, 8);
+  const double objP = run(reference, p).objective, objOther = run(reference, other).objective;
+  REQUIRE(run(s, p).status == QPStatus::Optimal);
+
+  QPData bad = other;  // new matrices, then a bad vector: rejected after the matrices were read
+  bad.lower(3) = bad.upper(3) + 1.0;
+  REQUIRE_THROWS_AS(run(s, bad, dbm::QPStart::Warm), std::invalid_argument);
+  const dbm::QPResult& r1 = run(s, other, dbm::QPStart::Warm);
+  REQUIRE(r1.status == QPStatus::Optimal);
+  REQUIRE(r1.objective == Approx(objOther).epsilon(1e-10));
+
+  bad = p;  // a bad H after a good one: rejected again on every call, never cached
+  bad.H(2, 3) += 1.0;
+  REQUIRE_THROWS_WITH(run(s, bad), Catch::Contains("H must be symmetric"));
+  REQUIRE_THROWS_WITH(run(s, bad, dbm::QPStart::Warm), Catch::Contains("H must be symmetric"));
+  bad = p;
+  bad.C(5, 0) = std::nan("");
+  REQUIRE_THROWS_WITH(run(s, bad, dbm::QPStart::Warm), Catch::Contains("C must be finite"));
+  REQUIRE_THROWS_WITH(run(s, bad, dbm::QPStart::Warm), Catch::Contains("C must be finite"));
+  const dbm::QPResult& r2 = run(s, p, dbm::QPStart::Warm);
+  REQUIRE(r2.status == QPStatus::Optimal);
+  REQUIRE(r2.objective == Approx(objP).epsilon(1e-10));
+  REQUIRE(r2.violation <= 1e-9);
 }
