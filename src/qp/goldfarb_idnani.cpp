@@ -363,11 +363,11 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   } else {
     J_ = J0_;
   }
-  recomputeIterate(p, g);
   solvedBefore_ = true;
   lastSolveVersion_ = p.version;
+  // Adding the warm set needs only the normals (not the iterate): one iterate afterwards.
+  bool added = false;
   if (warm != nullptr) {
-    bool added = false;
     for (int i = 0; i < p.m; ++i) {
       const int w = (*warm)(i);
       if (w == kInactive) continue;
@@ -384,11 +384,9 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
       computeD(p, neCap_ + mCap_ + j, sign);
       added |= addToFactorization(neCap_ + mCap_ + j, sign, 0.0) == AddResult::Added;
     }
-    if (added) {
-      recomputeIterate(p, g);
-      dropNegativeMultipliers(p, g, iterations);
-    }
   }
+  recomputeIterate(p, g);
+  if (added) dropNegativeMultipliers(p, g, iterations);
   return mainLoop(p, limits, iterations);
 }
 
