@@ -157,6 +157,7 @@ def main():
         names = ["dynbal cold, new mat.", "dynbal warm, new mat.", "daqp", "quadprog", "proxsuite"]
         ticks = {name: [] for name in names}
         objective = {}
+        proxsuite_gap = 0.0
         for k in range(1, args.repeat + 1):
             q = seq_m[k % 64]
             G, h = quadprog_data(q)
@@ -174,12 +175,17 @@ def main():
             ref = objective[names[0]][-1]
             for name in names[1:4]:
                 assert abs(objective[name][-1] - ref) <= 1e-6 * max(1.0, abs(ref)), (name, k, objective[name][-1], ref)
+            if k % 8 == 0:  # proxsuite (every 8th tick, it is slow) is reported, not asserted
+                gap = abs(objective[names[4]][-1] - ref) / max(1.0, abs(ref))
+                proxsuite_gap = max(proxsuite_gap, gap)
         for name in names:
-            rows[name] = (*median_pair(ticks[name]), objective[name][0])  # tick 1's objective
+            # tick 8's objective, the first tick every solver ran
+            rows[name] = (*median_pair(ticks[name]), objective[name][0 if name == names[4] else 7])
         ref = rows["dynbal cold"][1]
         for name, (wall, core, obj) in rows.items():
             objs = "" if obj is None else f"{obj:.9g}"
             print(f"{str((n, ne, m)):24} {name:22} {wall * 1e6:9.1f} {core * 1e6:9.1f} {core / ref:10.2f}  {objs}")
+        print(f"(objectives: tick 8's; proxsuite, eps_abs 1e-9, differs from dbm's by at most {proxsuite_gap:.1e} relative)")
         print()
 
 
