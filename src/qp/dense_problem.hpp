@@ -28,7 +28,7 @@ struct DenseProblem {
   // tol * (|row| + |bound|), i.e. tol * (1 + |bound| / |row|) per unit row norm.
   Eigen::VectorXd inverseRowNorm, lowerThreshold, upperThreshold;  // size mCap
   Eigen::VectorXd lbThreshold, ubThreshold;                        // size n
-  Eigen::VectorXd hw;                                               // size 2n, scratch of copyH
+  Eigen::VectorXd hScratch;                                         // size 2n, scratch of copyH
 
   void allocate(int variables, int equalityCapacity, int inequalityCapacity) {
     n = variables;
@@ -53,7 +53,7 @@ struct DenseProblem {
     upperThreshold.setZero(mCap);
     lbThreshold.setZero(n);
     ubThreshold.setZero(n);
-    hw.setZero(2 * n);
+    hScratch.setZero(2 * n);
     hValid = aValid = cValid = false;
   }
 
@@ -71,7 +71,8 @@ struct DenseProblem {
     ubThreshold = tolerance * (1.0 + ub.array().abs());
   }
 
-  // One pass per matrix: copy it in, and gather what its checks and the scans need. Each returns
+  // Copy a matrix in and gather what its checks and the scans need (the row norms are the same
+  // functions computeRowNorms uses). Each returns
   // false when an entry is not finite (or so large that its square overflows: the caller then
   // checks entry by entry), and leaves the copy marked invalid until it has been checked.
   bool hValid = false, aValid = false, cValid = false;  ///< the copies hold checked input
@@ -82,9 +83,9 @@ struct DenseProblem {
     hValid = false;
     // Per row: the largest |entry| and the sum of (v - v), which is 0 unless an entry is inf or
     // NaN (both element-wise, so the loop vectorises); the symmetry over the copy afterwards.
-    hw.setZero();
-    double* __restrict big = hw.data();
-    double* __restrict bad = hw.data() + n;
+    hScratch.setZero();
+    double* __restrict big = hScratch.data();
+    double* __restrict bad = hScratch.data() + n;
     for (int j = 0; j < n; ++j) {
       const double* __restrict src = given.col(j).data();
       double* __restrict dst = H.col(j).data();
@@ -95,8 +96,8 @@ struct DenseProblem {
         bad[i] += v - v;
       }
     }
-    if (!(hw.tail(n).array() == 0.0).all()) return false;
-    hScale = std::max(1.0, hw.head(n).maxCoeff());
+    if (!(hScratch.tail(n).array() == 0.0).all()) return false;
+    hScale = std::max(1.0, hScratch.head(n).maxCoeff());
     double asym = 0.0;
     for (int j = 0; j < n; ++j)
       for (int i = j + 1; i < n; ++i) asym = std::max(asym, std::abs(H(i, j) - H(j, i)));
@@ -109,6 +110,23 @@ struct DenseProblem {
     if (ne == 0) return true;
     A.topRows(ne) = given;
     At.leftCols(ne) = given.transpose();
+    return computeEqualityNorms();
+  }
+
+  bool copyC(const Eigen::Ref<const Eigen::MatrixXd>& given) {
+    cValid = false;
+    if (m == 0) return true;
+    C.topRows(m) = given;
+    return computeInequalityNorms();
+  }
+
+  void computeRowNorms() {
+    computeEqualityNorms();
+    computeInequalityNorms();
+  }
+
+  // The norms of the rows of A and of C in use (1 for a zero row); false when one is not finite.
+  bool computeEqualityNorms() {
     bool finite = true;
     for (int k = 0; k < ne; ++k) {
       const double v = At.col(k).norm();
@@ -118,12 +136,10 @@ struct DenseProblem {
     return finite;
   }
 
-  bool copyC(const Eigen::Ref<const Eigen::MatrixXd>& given) {
-    cValid = false;
+  bool computeInequalityNorms() {
     if (m == 0) return true;
-    // The copy, then the squared row norms four columns at a time (one vectorised pass per
-    // four columns, so the accumulator is loaded and stored once for each).
-    C.topRows(m) = given;
+    // Squared norms four columns at a time: contiguous and vectorised (C is column-major), with
+    // the accumulator loaded and stored once per four columns.
     auto n2 = rowNorm.head(m);
     n2.setZero();
     int j = 0;
@@ -131,29 +147,13 @@ struct DenseProblem {
       n2 += (C.col(j).head(m).cwiseAbs2() + C.col(j + 1).head(m).cwiseAbs2()) +
             (C.col(j + 2).head(m).cwiseAbs2() + C.col(j + 3).head(m).cwiseAbs2());
     for (; j < n; ++j) n2 += C.col(j).head(m).cwiseAbs2();
-    const double* norm2 = rowNorm.data();
     bool finite = true;
     for (int i = 0; i < m; ++i) {
-      const double v = std::sqrt(norm2[i]);
+      const double v = std::sqrt(rowNorm(i));
       finite = finite && std::isfinite(v);
       rowNorm(i) = v > 0 ? v : 1.0;
     }
     return finite;
-  }
-
-  void computeRowNorms() {
-    for (int k = 0; k < ne; ++k) {
-      const double v = At.col(k).norm();
-      eqNorm(k) = v > 0 ? v : 1.0;
-    }
-    if (m == 0) return;
-    // Column by column: contiguous and vectorised (C is column-major).
-    rowNorm.head(m).setZero();
-    for (int j = 0; j < n; ++j) rowNorm.head(m) += C.col(j).head(m).cwiseAbs2();
-    for (int i = 0; i < m; ++i) {
-      const double v = std::sqrt(rowNorm(i));
-      rowNorm(i) = v > 0 ? v : 1.0;
-    }
   }
 };
 

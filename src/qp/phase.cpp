@@ -75,10 +75,11 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
     return fromCore(core.solve(problem, problem.g, useWarm ? &warm : nullptr, limits, iterations));
   }
 
-  const double hScale = std::max(1.0, problem.H.cwiseAbs().maxCoeff());
+  const double hMax = problem.H.cwiseAbs().maxCoeff();
+  const double hScale = std::max(1.0, hMax);
   // The proximal weight follows the data's scale (largest |H_ij| or |g_i|), so that the first
   // proximal step |g| / rho is about 1 / proximal_weight whatever the units.
-  double dataScale = std::max(problem.H.cwiseAbs().maxCoeff(), problem.g.lpNorm<Eigen::Infinity>());
+  double dataScale = std::max(hMax, problem.g.lpNorm<Eigen::Infinity>());
   if (!(dataScale > 0)) dataScale = 1.0;
   double rho = settings.proximal_weight * dataScale;
   // Proximal steps shrink by rho / (rho + mu) per iteration along a direction of curvature mu;
