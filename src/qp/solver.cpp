@@ -252,6 +252,22 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
     limits.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(settings_.time_limit));
 
+  // A warm start that cannot keep the factorisation first checks whether its active set is
+  // still the optimal one (see warm_set_shortcut.hpp): bounded work, and no iterations.
+  if (warm && !hot && w.warmSetHeld &&
+      w.shortcut.tryWarmSet(p, w.main.warm, settings_.dependency_tolerance, settings_.definiteness_tolerance)) {
+    w.coreHoldsProblem = false;  // the core's factorisation is of an earlier problem, if any
+    QPResult& r = result_;
+    r.status = QPStatus::Optimal;
+    r.x = w.shortcut.x();
+    r.iterations = 0;
+    r.active_set = w.main.warm;
+    w.shortcut.multipliers(r.y, r.z, r.z_box);
+    w.warmSetHeld = true;
+    finishResult(H, g, b, &w.shortcut.rowValues(), t0);
+    return r;
+  }
+
   const Eigen::VectorXd* centre0 = nullptr;
   if (warm) centre0 = w.haveInitialPoint ? &w.initialPoint : (w.haveLastX ? &w.lastX : nullptr);
   int iterations = 0;
@@ -322,31 +338,43 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   QPResult& r = result_;
   r.status = status;
   r.x = answer->x();
+  r.iterations = iterations;
+  r.active_set = answer->activeStatus();
+  answer->multipliers(r.y, r.z, r.z_box);
+  // Whether the next warm start should try the shortcut: active sets that held over the last
+  // tick tend to hold over the next (a cold solve gives no evidence either way).
+  w.warmSetHeld = !warm || (status == QPStatus::Optimal && r.active_set == w.main.warm);
+  // An optimal solve's last scan already evaluated C x at the answer.
+  finishResult(H, g, b, status == QPStatus::Optimal ? answer->rowValuesAtX() : nullptr, t0);
+  return r;
+}
+
+void QPSolver::finishResult(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
+                            const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::VectorXd* rowValuesAtX,
+                            std::chrono::steady_clock::time_point start) {
+  qp_detail::Workspace& w = *work_;
+  const qp_detail::DenseProblem& p = w.main.problem;
+  QPResult& r = result_;
+  const int ne = p.ne, m = p.m;
   w.Hx.noalias() = H * r.x;
   r.objective = 0.5 * r.x.dot(w.Hx) + g.dot(r.x);
-  r.iterations = iterations;
-  const Eigen::VectorXi& st = answer->activeStatus();
-  r.active_set = st;
-  answer->multipliers(r.y, r.z, r.z_box);
-  if (status == QPStatus::Optimal || status == QPStatus::Infeasible) {
-    w.main.warm = st;
+  if (r.status == QPStatus::Optimal || r.status == QPStatus::Infeasible) {
+    w.main.warm = r.active_set;
     w.haveWarm = true;
     w.haveInitialPoint = false;
   }
-  if (status == QPStatus::Optimal) {
+  if (r.status == QPStatus::Optimal) {
     w.lastX = r.x;
     w.haveLastX = true;
   }
   double violation = 0;
   for (int k = 0; k < ne; ++k) violation = std::max(violation, std::abs(p.At.col(k).dot(r.x) - b(k)) / p.eqNorm(k));
   if (m > 0) {
-    // An optimal solve's last scan already evaluated C x at the answer.
-    const Eigen::VectorXd* scanned = status == QPStatus::Optimal ? answer->rowValuesAtX() : nullptr;
-    if (scanned == nullptr) {
+    if (rowValuesAtX == nullptr) {
       w.cx.head(m).noalias() = p.C.topRows(m) * r.x;
-      scanned = &w.cx;
+      rowValuesAtX = &w.cx;
     }
-    const Eigen::VectorXd& cx = *scanned;
+    const Eigen::VectorXd& cx = *rowValuesAtX;
     for (int i = 0; i < m; ++i) {
       violation = std::max(violation, (p.lower(i) - cx(i)) / p.rowNorm(i));
       violation = std::max(violation, (cx(i) - p.upper(i)) / p.rowNorm(i));
@@ -354,8 +382,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   }
   for (int j = 0; j < n_; ++j) violation = std::max({violation, p.lb(j) - r.x(j), r.x(j) - p.ub(j)});
   r.violation = violation;
-  r.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return r;
+  r.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace dbm

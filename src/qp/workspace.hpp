@@ -2,6 +2,7 @@
 // Everything QPSolver::solve touches, allocated once at construction.
 #include "dense_problem.hpp"
 #include "goldfarb_idnani.hpp"
+#include "warm_set_shortcut.hpp"
 
 #include <dbm/qp/result.hpp>
 #include <dbm/qp/settings.hpp>
@@ -36,6 +37,10 @@ class Workspace {
   /// Least violation, phase A: min 1/2|s|^2 over (x, s) with l - s <= Cx <= u + s, s >= 0.
   Phase elastic;
   bool hasElastic = false;
+  /// A warm start on changed matrices first verifies the warm set directly (when the last
+  /// solve ended on the active set it started from, see warmSetHeld).
+  WarmSetShortcut shortcut;
+  bool warmSetHeld = true;
   Eigen::VectorXd originalLower, originalUpper, Hx, cx;
   Eigen::VectorXd initialPoint;
   bool haveInitialPoint = false;

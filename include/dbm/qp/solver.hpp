@@ -5,6 +5,7 @@
 #include <dbm/qp/settings.hpp>
 
 #include <Eigen/Core>
+#include <chrono>
 #include <memory>
 
 namespace dbm {
@@ -41,6 +42,11 @@ enum class QPStart {
 /// that finds nothing violated ends the solve. The factorisations and C Z are kept while H,
 /// A and C stay bit-for-bit the same between solves. The equalities' multipliers are recovered
 /// at the end from the factorisation of A.
+/// A warm start on changed matrices first tries its active set as the answer (when the last
+/// solve ended on the set it started from): the rows of that set held as equalities give one
+/// candidate, which is returned (with 0 iterations) only if H is positive definite and the
+/// candidate is primal feasible with multipliers of the right signs, i.e. certified optimal;
+/// otherwise the dual method runs warm as above.
 /// The iterate is dual feasible throughout and the dual objective never decreases, so a
 /// constraint that cannot enter (no primal step, no active multiplier to release) proves
 /// infeasibility. Ties in the ratio test go to the lowest active position (a Bland-type rule)
@@ -86,6 +92,12 @@ class QPSolver {
   const QPResult& result() const { return result_; }
 
  private:
+  // The objective, the violation (from C x at x when given), the time and the warm-start state,
+  // once result_'s status, x, iterations, active set and multipliers are set.
+  void finishResult(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
+                    const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::VectorXd* rowValuesAtX,
+                    std::chrono::steady_clock::time_point start);
+
   int n_, nEq_, nIneq_;
   QPSettings settings_;
   std::unique_ptr<qp_detail::Workspace> work_;

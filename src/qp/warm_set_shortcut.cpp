@@ -1,0 +1,172 @@
+#include "warm_set_shortcut.hpp"
+
+#include <dbm/qp/result.hpp>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dbm::qp_detail {
+
+void WarmSetShortcut::allocate(int n, int neCap, int mCap) {
+  n_ = n;
+  neCap_ = neCap;
+  mCap_ = mCap;
+  basis_.allocate(n, n);
+  Wt_.setZero(n, n);
+  rhs_.setZero(n);
+  index_.setZero(n);
+  side_.setZero(n);
+  L_.setZero(n, n);
+  HZ_.setZero(n, n);
+  Hr_.setZero(n, n);
+  scratch_.setZero(n, n);
+  xp_.setZero(n);
+  x_.setZero(n);
+  s_.setZero(n);
+  u_.setZero(n);
+  rw_.setZero(n);
+  w_.setZero(n);
+  cx_.setZero(mCap);
+}
+
+bool WarmSetShortcut::tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& warm, double dependencyTolerance,
+                                 double definitenessTolerance) {
+  // The cheap refusals first: the rows, then H's definiteness, then the candidate itself.
+  if (!gatherRows(p, warm)) return false;
+  if (!hIsDefinite(p, definitenessTolerance)) return false;
+  basis_.compute(Wt_, held_, dependencyTolerance);
+  if (basis_.rank() < held_) return false;  // dependent rows: the dual method sorts them out
+  if (!minimiseOnRows(p)) return false;
+  return isPrimalFeasible(p, warm) && hasDualSigns(p, dependencyTolerance);
+}
+
+bool WarmSetShortcut::gatherRows(const DenseProblem& p, const Eigen::VectorXi& warm) {
+  ne_ = p.ne;
+  held_ = ne_;
+  if (ne_ > 0) {
+    Wt_.leftCols(ne_) = p.At.leftCols(ne_);
+    rhs_.head(ne_) = p.b.head(ne_);
+  }
+  for (int i = 0; i < mCap_ + n_; ++i) {
+    const int side = warm(i);
+    if (side == kInactive) continue;
+    if (held_ == n_) return false;  // more rows than variables: a degenerate vertex
+    double value;
+    if (i < mCap_) {
+      if (i >= p.m) return false;  // a row the problem no longer has
+      value = side == kAtLower ? p.lower(i) : p.upper(i);
+      Wt_.col(held_) = p.C.row(i).transpose();
+    } else {
+      const int j = i - mCap_;
+      value = side == kAtLower ? p.lb(j) : p.ub(j);
+      Wt_.col(held_).setZero();
+      Wt_(j, held_) = 1.0;
+    }
+    if (!std::isfinite(value)) return false;  // the active side has gone
+    index_(held_ - ne_) = i;
+    side_(held_ - ne_) = side;
+    rhs_(held_) = value;
+    ++held_;
+  }
+  return true;
+}
+
+bool WarmSetShortcut::hIsDefinite(const DenseProblem& p, double definitenessTolerance) {
+  // The dual method's test (smallest squared pivot relative to the largest diagonal entry), on
+  // H itself: with H positive definite the problem is strictly convex, and a KKT point is its
+  // unique minimiser whatever the active set that produced it.
+  L_ = p.H;
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> inPlace(L_);  // in place, no heap
+  if (inPlace.info() != Eigen::Success) return false;
+  double maxDiag = 0, minPivot = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n_; ++i) {
+    maxDiag = std::max(maxDiag, p.H(i, i));
+    minPivot = std::min(minPivot, L_(i, i) * L_(i, i));
+  }
+  return maxDiag > 0 && minPivot >= definitenessTolerance * maxDiag;
+}
+
+bool WarmSetShortcut::minimiseOnRows(const DenseProblem& p) {
+  // x = xp + Z w with W xp = rhs and W Z = 0; w minimises the objective on that affine set:
+  // (Z'HZ) w = -Z'(H xp + g).
+  basis_.particular(rhs_, xp_);
+  x_ = xp_;
+  const int free = basis_.nullity();
+  if (free > 0) {
+    basis_.multiplyByZ(p.H, n_, scratch_, HZ_);
+    basis_.multiplyZt(HZ_, free, scratch_, Hr_);
+    Eigen::Ref<Eigen::MatrixXd> block(Hr_.topLeftCorner(free, free));
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> reduced(block);
+    if (reduced.info() != Eigen::Success) return false;
+    s_.noalias() = p.H * xp_;
+    s_ += p.g;
+    basis_.applyZt(s_, rw_);
+    auto w = w_.head(free);
+    w = -rw_.head(free);
+    reduced.solveInPlace(w);
+    basis_.addZ(w_, x_);
+  }
+  return x_.allFinite();
+}
+
+bool WarmSetShortcut::isPrimalFeasible(const DenseProblem& p, const Eigen::VectorXi& warm) {
+  // The rows held in W hold by construction (to rounding far below the tolerance); every other
+  // row and bound gets the dual method's final-scan test.
+  const int m = p.m;
+  if (m > 0) {
+    cx_.head(m).noalias() = p.C.topRows(m) * x_;
+    const auto cx = cx_.head(m).array();
+    const auto inv = p.inverseRowNorm.head(m).array();
+    const double low = ((p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * inv).maxCoeff();
+    const double up = ((cx - p.upper.head(m).array() - p.upperThreshold.head(m).array()) * inv).maxCoeff();
+    if (!(low <= 0) || !(up <= 0)) {
+      // Held rows may score just above 0 only through rounding; look at the others one by one.
+      for (int i = 0; i < m; ++i) {
+        if (warm(i) != kInactive) continue;
+        if ((p.lower(i) - cx_(i)) > p.lowerThreshold(i) || (cx_(i) - p.upper(i)) > p.upperThreshold(i)) return false;
+      }
+    }
+  }
+  for (int j = 0; j < n_; ++j) {
+    if (warm(mCap_ + j) != kInactive) continue;
+    if (p.lb(j) - x_(j) > p.lbThreshold(j) || x_(j) - p.ub(j) > p.ubThreshold(j)) return false;
+  }
+  return true;
+}
+
+bool WarmSetShortcut::hasDualSigns(const DenseProblem& p, double dependencyTolerance) {
+  // W' u = H x + g on the pivot columns of W's elimination (the others hold because x minimises
+  // on the affine set). Convention H x + g + A'y + C'z + z_box = 0, so z = -u: a row at its
+  // lower side needs u >= 0, at its upper side u <= 0. A multiplier of the wrong sign by no
+  // more than rounding (dependency tolerance times the gradient's size, per unit row) is zero.
+  s_.noalias() = p.H * x_;
+  s_ += p.g;
+  basis_.solveTransposed(s_, u_);
+  const double allowance = dependencyTolerance * (1.0 + s_.lpNorm<Eigen::Infinity>());
+  for (int k = 0; k < held_ - ne_; ++k) {
+    const int i = index_(k);
+    const double rowNorm = i < mCap_ ? p.rowNorm(i) : 1.0;
+    const double signedValue = (side_(k) == kAtLower ? 1.0 : -1.0) * u_(ne_ + k) * rowNorm;
+    if (!(signedValue >= -allowance)) return false;
+  }
+  return true;
+}
+
+void WarmSetShortcut::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::VectorXd& zBox) const {
+  y.setZero();
+  z.setZero();
+  zBox.setZero();
+  for (int k = 0; k < ne_ && k < y.size(); ++k) y(k) = -u_(k);
+  for (int k = 0; k < held_ - ne_; ++k) {
+    const int i = index_(k);
+    if (i < mCap_) {
+      z(i) = -u_(ne_ + k);
+    } else {
+      zBox(i - mCap_) = -u_(ne_ + k);
+    }
+  }
+}
+
+}  // namespace dbm::qp_detail

@@ -1,0 +1,214 @@
+// The warm-set shortcut (src/qp/warm_set_shortcut.hpp): a warm start on changed matrices first
+// takes its active set as the optimal one and verifies it. Its answers must be those of a cold
+// solve by the dual method (an independent path), it must fire where the active set holds (no
+// iterations), and it must step aside (the dual method then runs) whenever its certificate does
+// not hold: a wrong active set, an H that is not positive definite, dependent rows.
+#include <catch2/catch.hpp>
+
+#include <dbm/qp/solver.hpp>
+
+#include "alloc_counter.hpp"
+#include "test_qp_problem.hpp"
+
+#include <random>
+
+using dbm::QPStart;
+using dbm::QPStatus;
+using dbm::test::QPData;
+
+namespace {
+
+const dbm::QPResult& run(dbm::QPSolver& s, const QPData& p, QPStart start = QPStart::Cold) {
+  return s.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, start);
+}
+
+// A strictly convex QP around a random x0 (as the benchmarks' controller-sized problems).
+QPData definiteProblem(std::mt19937& rng, int n, int ne, int m) {
+  const auto randn = [&](int r, int c) { return dbm::test::randomNormal(rng, r, c); };
+  std::uniform_real_distribution<double> width(0.05, 1.0);
+  QPData p(n);
+  const Eigen::MatrixXd F = randn(n, n);
+  p.H = F * F.transpose() / n + 0.1 * Eigen::MatrixXd::Identity(n, n);
+  p.g = 5.0 * randn(n, 1);
+  const Eigen::VectorXd x0 = randn(n, 1);
+  p.A = randn(ne, n);
+  p.b = p.A * x0;
+  p.C = randn(m, n);
+  p.lower = p.C * x0;
+  p.upper = p.lower;
+  for (int i = 0; i < m; ++i) {
+    p.lower(i) -= width(rng);
+    p.upper(i) += width(rng);
+  }
+  p.lb = x0.array() - 2.0;
+  p.ub = x0.array() + 2.0;
+  return p;
+}
+
+// Every entry of H, A, C, g and the bounds nudged by `size` (H kept symmetric and definite).
+void nudge(std::mt19937& rng, QPData& p, double size) {
+  std::normal_distribution<double> normal(0.0, size);
+  const int n = p.n();
+  for (int j = 0; j < n; ++j) {
+    p.g(j) += normal(rng);
+    for (int i = 0; i < p.C.rows(); ++i) p.C(i, j) += normal(rng);
+    for (int i = 0; i < p.A.rows(); ++i) p.A(i, j) += normal(rng);
+    for (int i = 0; i <= j; ++i) p.H(i, j) = p.H(j, i) = p.H(j, i) + 0.1 * normal(rng);
+  }
+  p.H.diagonal().array() += size;
+  for (int i = 0; i < p.C.rows(); ++i) {
+    const double shift = normal(rng);
+    p.lower(i) += shift;
+    p.upper(i) += shift;
+  }
+}
+
+void requireSameAnswer(const dbm::QPResult& warm, const dbm::QPResult& cold, const QPData& p) {
+  REQUIRE(warm.status == cold.status);
+  CHECK(warm.objective == Approx(cold.objective).epsilon(1e-9).margin(1e-9));
+  CHECK((warm.x - cold.x).lpNorm<Eigen::Infinity>() <= 1e-7);
+  CHECK((warm.active_set - cold.active_set).cwiseAbs().maxCoeff() == 0);
+  // KKT: stationarity with the reported multipliers, their signs, feasibility.
+  const Eigen::VectorXd stationarity = p.H * warm.x + p.g + p.A.transpose() * warm.y +
+                                       p.C.transpose() * warm.z.head(p.C.rows()) + warm.z_box;
+  CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-8 * (1.0 + p.g.lpNorm<Eigen::Infinity>()));
+  for (int i = 0; i < p.C.rows(); ++i) {
+    if (warm.active_set(i) == dbm::kAtLower) CHECK(warm.z(i) <= 1e-12);
+    if (warm.active_set(i) == dbm::kAtUpper) CHECK(warm.z(i) >= -1e-12);
+    if (warm.active_set(i) == dbm::kInactive) CHECK(warm.z(i) == 0.0);
+  }
+  if (cold.status == QPStatus::Optimal) CHECK(warm.violation <= 1e-8);
+  CHECK(std::abs(warm.violation - cold.violation) <= 1e-9);
+}
+
+}  // namespace
+
+TEST_CASE("warm starts on changed matrices: the shortcut fires where the active set holds", "[qp]") {
+  struct Size {
+    int n, ne, m;
+    double drift;
+  };
+  // Small drifts keep the active set over most ticks; the larger one changes it on many.
+  for (const Size size : {Size{20, 4, 30, 1e-4}, Size{33, 6, 40, 1e-3}, Size{30, 10, 80, 1e-2}}) {
+    DYNAMIC_SECTION("n = " << size.n << ", drift " << size.drift) {
+      std::mt19937 rng(17 + size.n);
+      QPData p = definiteProblem(rng, size.n, size.ne, size.m);
+      dbm::QPSolver warm(size.n, size.ne, size.m), cold(size.n, size.ne, size.m);
+      REQUIRE(run(warm, p).status == QPStatus::Optimal);
+      int shortcuts = 0, changed = 0;
+      for (int tick = 0; tick < 60; ++tick) {
+        nudge(rng, p, size.drift);
+        const dbm::QPResult w = run(warm, p, QPStart::Warm);
+        const dbm::QPResult& c = run(cold, p);
+        requireSameAnswer(w, c, p);
+        if (w.iterations == 0) ++shortcuts;
+        else ++changed;
+      }
+      INFO("shortcuts " << shortcuts << ", ticks with iterations " << changed);
+      if (size.drift < 1e-2) {
+        CHECK(shortcuts >= 20);
+      } else {
+        CHECK(changed >= 10);  // the fallback, after the shortcut was tried or skipped
+      }
+    }
+  }
+}
+
+TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
+  std::mt19937 rng(3);
+  const QPData base = definiteProblem(rng, 15, 3, 25);
+  dbm::QPSolver reference(15, 3, 25);
+  const dbm::QPResult optimum = run(reference, base);
+  REQUIRE(optimum.status == QPStatus::Optimal);
+
+  SECTION("a wrong active set: one constraint flipped, one dropped, one inactive row added") {
+    Eigen::VectorXi guess = optimum.active_set;
+    int flipped = -1, dropped = -1, added = -1;
+    for (int i = 0; i < 25; ++i) {
+      if (guess(i) != dbm::kInactive && flipped < 0) flipped = i;
+      else if (guess(i) != dbm::kInactive && dropped < 0) dropped = i;
+      else if (guess(i) == dbm::kInactive && added < 0) added = i;
+    }
+    REQUIRE(dropped >= 0);
+    for (int variant = 0; variant < 3; ++variant) {
+      Eigen::VectorXi g = guess;
+      if (variant == 0) g(flipped) = -g(flipped);
+      if (variant == 1) g(dropped) = dbm::kInactive;
+      if (variant == 2) g(added) = dbm::kAtUpper;
+      dbm::QPSolver s(15, 3, 25);
+      s.setActiveSet(g);
+      QPData p = base;
+      p.C.array() += 1e-6;  // changed matrices, so the shortcut is tried
+      dbm::QPSolver fresh(15, 3, 25);
+      const dbm::QPResult& cold = run(fresh, p);
+      const dbm::QPResult& w = run(s, p, QPStart::Warm);
+      requireSameAnswer(w, cold, p);
+      CHECK(w.iterations > 0);  // the dual method ran
+    }
+  }
+
+  SECTION("an H indefinite off the null space of A is left to the dual method") {
+    // H = diag(-1, 1, ..., 1) with x_0 fixed by an equality: convex on the feasible set only.
+    QPData p(6);
+    p.H = Eigen::MatrixXd::Identity(6, 6);
+    p.H(0, 0) = -1.0;
+    p.g = Eigen::VectorXd::LinSpaced(6, -1.0, 1.0);
+    p.A = Eigen::MatrixXd::Zero(1, 6);
+    p.A(0, 0) = 1.0;
+    p.b = Eigen::VectorXd::Constant(1, 0.5);
+    p.C = Eigen::MatrixXd::Zero(3, 6);
+    for (int i = 0; i < 3; ++i) p.C(i, i + 1) = 1.0;  // x_1..x_3 within +-0.2
+    p.lower = Eigen::VectorXd::Constant(3, -0.2);
+    p.upper = Eigen::VectorXd::Constant(3, 0.2);
+    dbm::QPSolver s(6, 1, 3);
+    REQUIRE(run(s, p).status == QPStatus::Optimal);
+    p.C(2, 3) = 1e-6;  // changed matrices
+    const dbm::QPResult w = run(s, p, QPStart::Warm);
+    dbm::QPSolver fresh(6, 1, 3);
+    const dbm::QPResult& cold = run(fresh, p);
+    REQUIRE(w.status == QPStatus::Optimal);
+    CHECK(w.objective == Approx(cold.objective).epsilon(1e-12));
+    CHECK(w.x(0) == Approx(0.5));
+  }
+
+  SECTION("an H that is not positive semi-definite is still rejected on a warm start") {
+    QPData p = base;
+    dbm::QPSolver s(15, 3, 25);
+    REQUIRE(run(s, p).status == QPStatus::Optimal);
+    p.H = -p.H;
+    CHECK_THROWS_AS(run(s, p, QPStart::Warm), std::invalid_argument);
+  }
+
+  SECTION("dependent rows in the warm set (a row of C repeating an equality)") {
+    QPData p = base;
+    p.C.row(0) = p.A.row(0);
+    p.lower(0) = p.b(0);
+    p.upper(0) = p.b(0) + 1.0;
+    dbm::QPSolver s(15, 3, 25);
+    Eigen::VectorXi g = Eigen::VectorXi::Zero(25 + 15);
+    g(0) = dbm::kAtLower;
+    s.setActiveSet(g);
+    dbm::QPSolver fresh(15, 3, 25);
+    const dbm::QPResult& cold = run(fresh, p);
+    const dbm::QPResult& w = run(s, p, QPStart::Warm);
+    REQUIRE(w.status == cold.status);
+    CHECK(w.objective == Approx(cold.objective).epsilon(1e-9).margin(1e-9));
+  }
+}
+
+TEST_CASE("a warm start answered by the shortcut allocates no heap memory", "[qp][alloc]") {
+  std::mt19937 rng(8);
+  QPData p = definiteProblem(rng, 40, 10, 120);
+  dbm::QPSolver s(40, 10, 120);
+  REQUIRE(run(s, p).status == QPStatus::Optimal);
+  nudge(rng, p, 1e-6);
+  int iterations = -1;
+  std::size_t allocations = 0;
+  {
+    dbm::test::AllocationScope scope;
+    iterations = run(s, p, QPStart::Warm).iterations;
+    allocations = scope.count();
+  }
+  REQUIRE(iterations == 0);  // the shortcut answered
+  CHECK(allocations == 0);
+}
