@@ -41,6 +41,7 @@ void EqualityBasis::allocate(int n, int neCap) {
   lu_.setZero(n, neCap);
   reduced_.setZero(n, std::max(neCap, 1));
   varPerm_.setZero(n);
+  position_.setZero(n);
   Z_.setZero(n, n);
   ZtZ_.setZero(n, n);
   orthonormal_ = true;
@@ -110,12 +111,9 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
     lu_.topLeftCorner(r, r).triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(X);
     if (!(X.cwiseAbs().maxCoeff() <= kMaxReducedEntry)) return false;
   }
-  // Z = P [-U1^-1 U2; I], row i of the permuted form being variable varPerm_(i).
-  for (int i = 0; i < r; ++i) Z_.row(varPerm_(i)).head(nr) = -X.col(i).transpose();
-  for (int i = r; i < n; ++i) {
-    Z_.row(varPerm_(i)).head(nr).setZero();
-    Z_(varPerm_(i), i - r) = 1.0;
-  }
+  // Z = P [-U1^-1 U2; I] is not formed: its products use X and the permutation, and its rows
+  // are read from them (zRow).
+  for (int i = 0; i < n; ++i) position_(varPerm_(i)) = i;
   orthonormal_ = false;
   ztzValid_ = false;
   return true;
@@ -245,6 +243,29 @@ void EqualityBasis::addZ(const Eigen::VectorXd& w, Eigen::VectorXd& x) {
   if (r > 0) gathered_.head(r).noalias() = reduced_.topLeftCorner(nr, r).transpose() * w.head(nr);
   for (int i = 0; i < r; ++i) x(varPerm_(i)) -= gathered_(i);
   for (int i = r; i < n_; ++i) x(varPerm_(i)) += w(i - r);
+}
+
+void EqualityBasis::zRow(int j, Eigen::VectorXd& out) const {
+  const int r = rank_, nr = n_ - r;
+  if (orthonormal_) {
+    out.head(nr) = Z_.row(j).head(nr).transpose();
+    return;
+  }
+  // Row j of P [-X'; I]: minus column i of X for a pivot variable, else a unit row.
+  const int i = position_(j);
+  if (i < r) {
+    out.head(nr) = -reduced_.col(i).head(nr);
+  } else {
+    out.head(nr).setZero();
+    out(i - r) = 1.0;
+  }
+}
+
+double EqualityBasis::zRowDot(int j, const Eigen::VectorXd& w) const {
+  const int r = rank_, nr = n_ - r;
+  if (orthonormal_) return Z_.row(j).head(nr).dot(w.head(nr));
+  const int i = position_(j);
+  return i < r ? -reduced_.col(i).head(nr).dot(w.head(nr)) : w(i - r);
 }
 
 void EqualityBasis::applyQ(Eigen::VectorXd& v) {

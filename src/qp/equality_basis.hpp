@@ -30,8 +30,10 @@ class EqualityBasis {
 
   int rank() const { return rank_; }
   int nullity() const { return n_ - rank_; }
-  /// n x n storage; the first nullity() columns are Z (A Z = 0).
-  const Eigen::MatrixXd& Z() const { return Z_; }
+  /// out.head(nullity()) = row j of Z (A Z = 0).
+  void zRow(int j, Eigen::VectorXd& out) const;
+  /// Row j of Z times w.head(nullity()).
+  double zRowDot(int j, const Eigen::VectorXd& w) const;
   /// Whether Z'Z = I (the QR); otherwise ZtZ() holds Z'Z.
   bool orthonormal() const { return orthonormal_; }
   /// n x n storage; the top-left nullity() block is Z'Z when !orthonormal() (formed on the
@@ -69,12 +71,12 @@ class EqualityBasis {
   // U(k, j) in rows j >= k and the multipliers L(k, j) in rows j < k; variables are permuted
   // (position i holds variable varPerm_(i)).
   Eigen::MatrixXd lu_, reduced_;  // reduced_: (U1^-1 U2)' in its top-left (n - rank) x rank
-  Eigen::VectorXi varPerm_;
+  Eigen::VectorXi varPerm_, position_;  // position_(varPerm_(i)) = i
   // QR: R on and above the diagonal of qr_, Householder vectors below.
   Eigen::MatrixXd qr_;
   Eigen::VectorXd tau_, norm0_, norm2_, exact2_, v_, t_, gathered_;
   Eigen::VectorXi perm_;  // column k of lu_ / qr_ is row perm_(k) of A
-  Eigen::MatrixXd Z_, ZtZ_;
+  Eigen::MatrixXd Z_, ZtZ_;  // Z_: the QR's orthonormal Z (variable reduction never forms Z)
 };
 
 }  // namespace dbm::qp_detail

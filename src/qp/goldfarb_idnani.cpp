@@ -173,7 +173,7 @@ void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
         basis_.applyZt(rowCopy_, znormal_);
       }
     } else {
-      znormal_.head(dim) = basis_.Z().row(id - neCap_ - mCap_).head(dim).transpose();
+      basis_.zRow(id - neCap_ - mCap_, znormal_);
     }
     d_.head(dim).noalias() = J_.topLeftCorner(dim, dim).transpose() * znormal_.head(dim);
   } else if (isRow(id)) {
@@ -452,7 +452,7 @@ bool GoldfarbIdnani::fromShortlist(const DenseProblem& p, int& id, int& sign, do
       v = fromCZ ? c0_(index) + CZ_.row(index).head(dim_).dot(w_.head(dim_)) : p.C.row(index).dot(x_);
     } else {
       const int j = index - mCap_;
-      v = fromCZ ? xp_(j) + basis_.Z().row(j).head(dim_).dot(w_.head(dim_)) : x_(j);
+      v = fromCZ ? xp_(j) + basis_.zRowDot(j, w_) : x_(j);
     }
     int s = 0;
     double sl = 0;
