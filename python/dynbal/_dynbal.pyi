@@ -230,7 +230,10 @@ class QPSolver:
               b: Optional[ArrayLike] = None, C: Optional[ArrayLike] = None, lower: Optional[ArrayLike] = None,
               upper: Optional[ArrayLike] = None, lb: Optional[ArrayLike] = None, ub: Optional[ArrayLike] = None,
               warm_start: bool = False, active_set: Optional[ArrayLike] = None,
-              x0: Optional[ArrayLike] = None) -> QPResult: ...
+              x0: Optional[ArrayLike] = None) -> QPResult:
+        """Solves the QP (None = absent). warm_start=True starts from the previous active set; on
+        changed matrices that set is first verified as the optimum (iterations == 0 when it is)."""
+        ...
 
 # --- feasibility ---
 

@@ -129,7 +129,10 @@ void bindQp(py::module_& m) {
           py::arg("upper") = py::none(), py::arg("lb") = py::none(), py::arg("ub") = py::none(),
           py::arg("warm_start") = false, py::arg("active_set") = py::none(), py::arg("x0") = py::none(),
           "Solves the QP (None = absent; H=None is an LP). warm_start=True starts from the previous\n"
-          "solve's active set; active_set= or x0= (constraints active at that point) seed it explicitly.");
+          "solve's active set; active_set= or x0= (constraints active at that point) seed it explicitly.\n"
+          "On changed matrices a warm start first checks whether that active set is still optimal\n"
+          "(positive definite H, a feasible point, multipliers of the right signs); if so it answers\n"
+          "with iterations == 0, else the dual active-set method runs from it.");
 }
 
 }  // namespace dynbal_bindings

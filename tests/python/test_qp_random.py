@@ -242,6 +242,38 @@ def test_warm_start_matches_cold_start():
             assert np.allclose(warm.x, fresh.x, atol=1e-5 * max(1, np.abs(fresh.x).max())) or not p.definite
 
 
+def test_warm_start_on_changed_matrices_matches_daqp():
+    """Sequences in which H, A, C, g and the bounds all drift, as between control ticks: every
+    warm answer (the verified active set where it holds, the dual method where it does not)
+    agrees with daqp's, and the verified shortcut (no iterations) answers many of the ticks."""
+    rng = np.random.default_rng(23)
+    shortcuts = compared = 0
+    for sequence in range(12):
+        p = make_problem(rng, ("pd", "feasible"))
+        solver = dynbal.QPSolver(p.n, p.A.shape[0], p.C.shape[0])
+        if solve_dynbal(p, solver).status != "optimal":
+            continue
+        drift = (1e-5, 1e-3, 3e-2)[sequence % 3]  # the last one changes the active set often
+        for tick in range(25):
+            E = 0.1 * drift * rng.normal(size=p.H.shape)
+            p.H = p.H + (E + E.T) / 2 + drift * np.eye(p.n)  # stays definite
+            p.A = p.A + drift * rng.normal(size=p.A.shape)
+            p.C = p.C + drift * rng.normal(size=p.C.shape)
+            p.g = p.g + drift * rng.normal(size=p.n)
+            warm = solve_dynbal(p, solver, warm=True)
+            st, f = solve_daqp(p)
+            if st == "other":
+                continue
+            assert warm.status == st, (sequence, tick, warm.status, st)
+            if st == "optimal":
+                assert close(warm.objective, f), (sequence, tick, warm.objective, f)
+                compared += 1
+                shortcuts += warm.iterations == 0
+    assert compared >= 200
+    assert shortcuts >= 100  # the verified active set answered
+    assert compared - shortcuts >= 10  # and the dual method ran from it
+
+
 def test_least_violation_point_matches_elastic_reference():
     """Infeasible problems: res.x minimises the squared violation of l <= Cx <= u."""
     rng = np.random.default_rng(11)
