@@ -77,15 +77,27 @@ bool WarmSetShortcut::hIsDefinite(const DenseProblem& p, double definitenessTole
   // The dual method's test (smallest squared pivot relative to the largest diagonal entry), on
   // H itself: with H positive definite the problem is strictly convex, and a KKT point is its
   // unique minimiser whatever the active set that produced it.
+  // Right-looking Cholesky of the lower triangle by contiguous column updates (plain loops:
+  // at these sizes they beat Eigen's blocked factorisation, and only the verdict is needed, so
+  // it stops at the first pivot that fails).
+  const int n = n_;
   L_ = p.H;
-  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> inPlace(L_);  // in place, no heap
-  if (inPlace.info() != Eigen::Success) return false;
-  double maxDiag = 0, minPivot = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < n_; ++i) {
-    maxDiag = std::max(maxDiag, p.H(i, i));
-    minPivot = std::min(minPivot, L_(i, i) * L_(i, i));
+  const double maxDiag = p.H.diagonal().maxCoeff();
+  if (!(maxDiag > 0)) return false;
+  const double smallest = definitenessTolerance * maxDiag;
+  for (int k = 0; k < n; ++k) {
+    double* __restrict ck = L_.col(k).data();
+    const double pivot = ck[k];
+    if (!(pivot >= smallest)) return false;  // pivot = L_kk^2; NaN fails too
+    const double inverse = 1.0 / std::sqrt(pivot);
+    for (int i = k + 1; i < n; ++i) ck[i] *= inverse;
+    for (int j = k + 1; j < n; ++j) {
+      double* __restrict cj = L_.col(j).data();
+      const double ljk = ck[j];
+      for (int i = j; i < n; ++i) cj[i] -= ljk * ck[i];
+    }
   }
-  return maxDiag > 0 && minPivot >= definitenessTolerance * maxDiag;
+  return true;
 }
 
 bool WarmSetShortcut::minimiseOnRows(const DenseProblem& p) {
