@@ -8,9 +8,11 @@ root=$PWD
 jobs=${JOBS:-2}
 
 echo "==> C++ build (Release) and ctest"
-cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DDBM_PYTHON="$root/.venv/bin/python" >/dev/null
+# Tests and benchmarks on explicitly: scripts/bench.sh configures the same directory without tests.
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DDBM_BUILD_TESTS=ON -DDBM_BUILD_BENCHMARKS=ON \
+  -DDBM_PYTHON="$root/.venv/bin/python" >/dev/null
 cmake --build build/release -j"$jobs"
-ctest --test-dir build/release -j"$jobs" --output-on-failure
+ctest --test-dir build/release -j"$jobs" --output-on-failure --no-tests=error
 
 echo "==> colcon build in a ROS 2-style workspace"
 ws=build/colcon_ws
