@@ -164,8 +164,10 @@ void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
   const int dim = dim_;
   if (eliminated_) {
     // The normal in w-space, Z' n: a row of C Z, or computed now; for a bound, a row of Z.
+    double rowNorm = 1.0;
     if (isRow(id)) {
       const int i = id - neCap_;
+      rowNorm = p.rowNorm(i);
       if (czValid_) {
         znormal_.head(dim) = CZ_.row(i).head(dim).transpose();
       } else {
@@ -175,6 +177,11 @@ void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
     } else {
       basis_.zRow(id - neCap_ - mCap_, znormal_);
     }
+    // A row in the span of the equalities' rows (to the dependency tolerance, relative to its
+    // own norm) is constant on the affine set: its normal in w-space is rounding noise, which
+    // the tests below (relative to d itself) cannot tell from a direction. It is taken as 0:
+    // such a row is never added, and a violated one proves infeasibility.
+    if (znormal_.head(dim).norm() <= dependencyTolerance_ * rowNorm) znormal_.head(dim).setZero();
     d_.head(dim).noalias() = J_.topLeftCorner(dim, dim).transpose() * znormal_.head(dim);
   } else if (isRow(id)) {
     rowCopy_ = p.C.row(id - neCap_).transpose();  // contiguous copy of the row

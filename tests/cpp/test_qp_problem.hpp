@@ -30,6 +30,30 @@ inline Eigen::MatrixXd randomNormal(std::mt19937& rng, int r, int c) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A random strictly convex or semi-definite QP that contains the point x0.
+inline QPData randomProblem(std::mt19937& rng, int n, int ne, int m, int rankH) {
+  std::uniform_real_distribution<double> uniform(0.1, 2.0);
+  const auto randn = [&](int r, int c) { return randomNormal(rng, r, c); };
+  QPData p(n);
+  const Eigen::MatrixXd F = randn(n, rankH);
+  p.H = F * F.transpose();
+  if (rankH == n) p.H.diagonal().array() += 0.1;
+  p.g = randn(n, 1);
+  const Eigen::VectorXd x0 = randn(n, 1);
+  p.A = randn(ne, n);
+  p.b = p.A * x0;
+  p.C = randn(m, n);
+  p.lower = p.C * x0;
+  p.upper = p.lower;
+  for (int i = 0; i < m; ++i) {
+    p.lower(i) -= uniform(rng);
+    p.upper(i) += uniform(rng);
+  }
+  p.lb = x0.array() - 3.0;
+  p.ub = x0.array() + 3.0;
+  return p;
+}
+
 /// H and g of sum_k (R_k x - c_k)^2, the least-squares form of many Hock-Schittkowski objectives;
 /// adds c'c to the constant.
 inline void setLeastSquares(QPData& p, const Eigen::MatrixXd& R, const Eigen::VectorXd& c) {

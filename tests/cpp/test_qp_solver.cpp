@@ -13,35 +13,12 @@
 using dbm::QPStatus;
 using dbm::test::kInf;
 using dbm::test::QPData;
+using dbm::test::randomProblem;
 
 namespace {
 
 const dbm::QPResult& run(dbm::QPSolver& s, const QPData& p, dbm::QPStart start = dbm::QPStart::Cold) {
   return s.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, start);
-}
-
-// A random strictly convex or semi-definite QP that contains the point x0.
-QPData randomProblem(std::mt19937& rng, int n, int ne, int m, int rankH) {
-  std::uniform_real_distribution<double> uniform(0.1, 2.0);
-  const auto randn = [&](int r, int c) { return dbm::test::randomNormal(rng, r, c); };
-  QPData p(n);
-  const Eigen::MatrixXd F = randn(n, rankH);
-  p.H = F * F.transpose();
-  if (rankH == n) p.H.diagonal().array() += 0.1;
-  p.g = randn(n, 1);
-  const Eigen::VectorXd x0 = randn(n, 1);
-  p.A = randn(ne, n);
-  p.b = p.A * x0;
-  p.C = randn(m, n);
-  p.lower = p.C * x0;
-  p.upper = p.lower;
-  for (int i = 0; i < m; ++i) {
-    p.lower(i) -= uniform(rng);
-    p.upper(i) += uniform(rng);
-  }
-  p.lb = x0.array() - 3.0;
-  p.ub = x0.array() + 3.0;
-  return p;
 }
 
 }  // namespace

@@ -22,28 +22,8 @@ const dbm::QPResult& run(dbm::QPSolver& s, const QPData& p, QPStart start = QPSt
   return s.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, start);
 }
 
-// A strictly convex QP around a random x0 (as the benchmarks' controller-sized problems).
-QPData definiteProblem(std::mt19937& rng, int n, int ne, int m) {
-  const auto randn = [&](int r, int c) { return dbm::test::randomNormal(rng, r, c); };
-  std::uniform_real_distribution<double> width(0.05, 1.0);
-  QPData p(n);
-  const Eigen::MatrixXd F = randn(n, n);
-  p.H = F * F.transpose() / n + 0.1 * Eigen::MatrixXd::Identity(n, n);
-  p.g = 5.0 * randn(n, 1);
-  const Eigen::VectorXd x0 = randn(n, 1);
-  p.A = randn(ne, n);
-  p.b = p.A * x0;
-  p.C = randn(m, n);
-  p.lower = p.C * x0;
-  p.upper = p.lower;
-  for (int i = 0; i < m; ++i) {
-    p.lower(i) -= width(rng);
-    p.upper(i) += width(rng);
-  }
-  p.lb = x0.array() - 2.0;
-  p.ub = x0.array() + 2.0;
-  return p;
-}
+// A strictly convex QP around a random x0.
+QPData definiteProblem(std::mt19937& rng, int n, int ne, int m) { return dbm::test::randomProblem(rng, n, ne, m, n); }
 
 // Every entry of H, A, C, g and the bounds nudged by `size` (H kept symmetric and definite).
 void nudge(std::mt19937& rng, QPData& p, double size) {
@@ -179,7 +159,7 @@ TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
     CHECK_THROWS_AS(run(s, p, QPStart::Warm), std::invalid_argument);
   }
 
-  SECTION("dependent rows in the warm set (a row of C repeating an equality)") {
+  SECTION("a warm row that repeats an equality is not added (it is constant on the affine set)") {
     QPData p = base;
     p.C.row(0) = p.A.row(0);
     p.lower(0) = p.b(0);
@@ -193,6 +173,25 @@ TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
     const dbm::QPResult& w = run(s, p, QPStart::Warm);
     REQUIRE(w.status == cold.status);
     CHECK(w.objective == Approx(cold.objective).epsilon(1e-9).margin(1e-9));
+    // The reference: the same problem without that row (it only repeats an equality).
+    QPData q = p;
+    q.lower(0) = -dbm::test::kInf;
+    q.upper(0) = dbm::test::kInf;
+    dbm::QPSolver without(15, 3, 25);
+    CHECK(w.objective == Approx(run(without, q).objective).epsilon(1e-9).margin(1e-9));
+  }
+
+  SECTION("a row repeating an equality, with sides that exclude its value: infeasible, cold and warm") {
+    QPData p = base;
+    p.C.row(0) = p.A.row(0);
+    p.lower(0) = p.b(0) + 0.5;
+    p.upper(0) = p.b(0) + 1.0;
+    dbm::QPSolver s(15, 3, 25);
+    CHECK(run(s, p).status == QPStatus::Infeasible);
+    Eigen::VectorXi g = Eigen::VectorXi::Zero(25 + 15);
+    g(0) = dbm::kAtLower;
+    s.setActiveSet(g);
+    CHECK(run(s, p, QPStart::Warm).status == QPStatus::Infeasible);
   }
 }
 
