@@ -316,7 +316,7 @@ bool GoldfarbIdnani::dropNegativeMultipliers(const DenseProblem& p, const Eigen:
         worstValue = u_(k);
         worst = k;
       }
-    if (worst < 0 || worstValue >= -1e-13 * largest) return true;
+    if (worst < 0 || worstValue >= -kNegligibleMultiplier * largest) return true;
     dropFromFactorization(worst);
     ++iterations;
     recomputeIterate(p, g);

@@ -29,6 +29,11 @@ namespace dbm::qp_detail {
 
 enum class CoreStatus { Optimal, Infeasible, MaxIterations, TimeLimit };
 
+/// An active inequality's multiplier of the wrong sign by at most this, relative to the largest
+/// |multiplier| (or 1), is rounding: a warm start keeps that constraint (and the warm-set
+/// shortcut accepts it) instead of releasing it.
+constexpr double kNegligibleMultiplier = 1e-13;
+
 struct CoreLimits {
   double feasibilityTolerance = 1e-9;
   double dependencyTolerance = 1e-10;

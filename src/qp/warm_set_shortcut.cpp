@@ -1,5 +1,7 @@
 #include "warm_set_shortcut.hpp"
 
+#include "goldfarb_idnani.hpp"
+
 #include <dbm/qp/result.hpp>
 
 #include <Eigen/Cholesky>
@@ -39,7 +41,7 @@ bool WarmSetShortcut::tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& w
   basis_.compute(Wt_, held_, dependencyTolerance);
   if (basis_.rank() < held_) return false;  // dependent rows: the dual method sorts them out
   if (!minimiseOnRows(p)) return false;
-  return isPrimalFeasible(p, warm) && hasDualSigns(p, dependencyTolerance);
+  return isPrimalFeasible(p, warm) && hasDualSigns(p);
 }
 
 bool WarmSetShortcut::gatherRows(const DenseProblem& p, const Eigen::VectorXi& warm) {
@@ -148,20 +150,20 @@ bool WarmSetShortcut::isPrimalFeasible(const DenseProblem& p, const Eigen::Vecto
   return true;
 }
 
-bool WarmSetShortcut::hasDualSigns(const DenseProblem& p, double dependencyTolerance) {
+bool WarmSetShortcut::hasDualSigns(const DenseProblem& p) {
   // W' u = H x + g on the pivot columns of W's elimination (the others hold because x minimises
   // on the affine set). Convention H x + g + A'y + C'z + z_box = 0, so z = -u: a row at its
-  // lower side needs u >= 0, at its upper side u <= 0. A multiplier of the wrong sign by no
-  // more than rounding (dependency tolerance times the gradient's size, per unit row) is zero.
+  // lower side needs u >= 0, at its upper side u <= 0, up to the rounding the dual method also
+  // tolerates (kNegligibleMultiplier).
   s_.noalias() = p.H * x_;
   s_ += p.g;
   basis_.solveTransposed(s_, u_);
-  const double allowance = dependencyTolerance * (1.0 + s_.lpNorm<Eigen::Infinity>());
-  for (int k = 0; k < held_ - ne_; ++k) {
-    const int i = index_(k);
-    const double rowNorm = i < mCap_ ? p.rowNorm(i) : 1.0;
-    const double signedValue = (side_(k) == kAtLower ? 1.0 : -1.0) * u_(ne_ + k) * rowNorm;
-    if (!(signedValue >= -allowance)) return false;
+  const int held = held_ - ne_;
+  double largest = 1.0;
+  for (int k = 0; k < held; ++k) largest = std::max(largest, std::abs(u_(ne_ + k)));
+  for (int k = 0; k < held; ++k) {
+    const double signedValue = (side_(k) == kAtLower ? 1.0 : -1.0) * u_(ne_ + k);
+    if (!(signedValue >= -kNegligibleMultiplier * largest)) return false;
   }
   return true;
 }

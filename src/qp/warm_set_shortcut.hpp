@@ -15,7 +15,8 @@
 //    dual method's), so a point satisfying the KKT conditions is the unique minimiser;
 //  * every row of C and every bound holds to the feasibility tolerance (the test of the dual
 //    method's final scan);
-//  * every active inequality's multiplier has the sign of its side.
+//  * every active inequality's multiplier has the sign of its side (to the rounding the dual
+//    method tolerates, kNegligibleMultiplier).
 // Anything else (a semi-definite or indefinite H, dependent rows in W, more rows than
 // variables, an active side that became infinite, a violated row, a multiplier of the wrong
 // sign) returns false, and the caller runs the dual method warm as before. All storage is sized
@@ -47,7 +48,7 @@ class WarmSetShortcut {
   bool gatherRows(const DenseProblem& p, const Eigen::VectorXi& warm);  // false: cannot apply
   bool minimiseOnRows(const DenseProblem& p);                           // false: no factor
   bool isPrimalFeasible(const DenseProblem& p, const Eigen::VectorXi& warm);
-  bool hasDualSigns(const DenseProblem& p, double dependencyTolerance);
+  bool hasDualSigns(const DenseProblem& p);
 
   int n_ = 0, neCap_ = 0, mCap_ = 0;
   int ne_ = 0, held_ = 0;  // rows of A in use; rows of W (A's included)
