@@ -106,6 +106,7 @@ void QPSolver::setSettings(const QPSettings& s) {
   if (work_ && s.least_violation && !work_->hasElastic && nIneq_ > 0)
     fail("QPSettings::least_violation cannot be switched on after construction");
   settings_ = s;
+  if (work_) work_->shortcut.invalidate();  // its cached verdicts used the old tolerances
 }
 
 void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) {

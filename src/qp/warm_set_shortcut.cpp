@@ -31,41 +31,53 @@ void WarmSetShortcut::allocate(int n, int neCap, int mCap) {
   rw_.setZero(n);
   w_.setZero(n);
   cx_.setZero(mCap);
+  factoredIndex_.setZero(n);
+  factoredSide_.setZero(n);
+  factorValid_ = false;
 }
 
 bool WarmSetShortcut::tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& warm, double dependencyTolerance,
                                  double definitenessTolerance) {
-  // The cheap refusals first: the rows, then H's definiteness, then the candidate itself.
+  // The cheap refusals first: the rows, then H's definiteness, then the candidate itself. The
+  // factorisations depend on H, A, C (p.version) and the held set only, so a later call on the
+  // same matrices and set (only g, b and the bounds changed) reuses them.
   if (!gatherRows(p, warm)) return false;
-  if (!hIsDefinite(p, definitenessTolerance)) return false;
-  basis_.compute(Wt_, held_, dependencyTolerance);
-  if (basis_.rank() < held_) return false;  // dependent rows: the dual method sorts them out
+  const bool reuse = factorValid_ && factoredVersion_ == p.version && sameHeldSet();
+  if (!reuse) {
+    factorValid_ = false;
+    if (!hIsDefinite(p, definitenessTolerance)) return false;
+    loadRows(p);
+    basis_.compute(Wt_, held_, dependencyTolerance);
+    if (basis_.rank() < held_) return false;  // dependent rows: the dual method sorts them out
+    if (!factorReducedHessian(p)) return false;
+    factorValid_ = true;
+    factoredVersion_ = p.version;
+    factoredNe_ = ne_;
+    factoredHeld_ = held_;
+    factoredIndex_.head(held_ - ne_) = index_.head(held_ - ne_);
+    factoredSide_.head(held_ - ne_) = side_.head(held_ - ne_);
+  }
   if (!minimiseOnRows(p)) return false;
   return isPrimalFeasible(p, warm) && hasDualSigns(p);
+}
+
+bool WarmSetShortcut::sameHeldSet() const {
+  const int count = held_ - ne_;
+  return factoredNe_ == ne_ && factoredHeld_ == held_ && factoredIndex_.head(count) == index_.head(count) &&
+         factoredSide_.head(count) == side_.head(count);
 }
 
 bool WarmSetShortcut::gatherRows(const DenseProblem& p, const Eigen::VectorXi& warm) {
   ne_ = p.ne;
   held_ = ne_;
-  if (ne_ > 0) {
-    Wt_.leftCols(ne_) = p.At.leftCols(ne_);
-    rhs_.head(ne_) = p.b.head(ne_);
-  }
+  if (ne_ > 0) rhs_.head(ne_) = p.b.head(ne_);
   for (int i = 0; i < mCap_ + n_; ++i) {
     const int side = warm(i);
     if (side == kInactive) continue;
     if (held_ == n_) return false;  // more rows than variables: a degenerate vertex
-    double value;
-    if (i < mCap_) {
-      if (i >= p.m) return false;  // a row the problem no longer has
-      value = side == kAtLower ? p.lower(i) : p.upper(i);
-      Wt_.col(held_) = p.C.row(i).transpose();
-    } else {
-      const int j = i - mCap_;
-      value = side == kAtLower ? p.lb(j) : p.ub(j);
-      Wt_.col(held_).setZero();
-      Wt_(j, held_) = 1.0;
-    }
+    if (i < mCap_ && i >= p.m) return false;  // a row the problem no longer has
+    const double value = i < mCap_ ? (side == kAtLower ? p.lower(i) : p.upper(i))
+                                   : (side == kAtLower ? p.lb(i - mCap_) : p.ub(i - mCap_));
     if (!std::isfinite(value)) return false;  // the active side has gone
     index_(held_ - ne_) = i;
     side_(held_ - ne_) = side;
@@ -73,6 +85,19 @@ bool WarmSetShortcut::gatherRows(const DenseProblem& p, const Eigen::VectorXi& w
     ++held_;
   }
   return true;
+}
+
+void WarmSetShortcut::loadRows(const DenseProblem& p) {
+  if (ne_ > 0) Wt_.leftCols(ne_) = p.At.leftCols(ne_);
+  for (int k = ne_; k < held_; ++k) {
+    const int i = index_(k - ne_);
+    if (i < mCap_) {
+      Wt_.col(k) = p.C.row(i).transpose();
+    } else {
+      Wt_.col(k).setZero();
+      Wt_(i - mCap_, k) = 1.0;
+    }
+  }
 }
 
 bool WarmSetShortcut::hIsDefinite(const DenseProblem& p, double definitenessTolerance) {
@@ -102,24 +127,32 @@ bool WarmSetShortcut::hIsDefinite(const DenseProblem& p, double definitenessTole
   return true;
 }
 
+bool WarmSetShortcut::factorReducedHessian(const DenseProblem& p) {
+  // Z'HZ for the free directions W leaves, factorised in place (its lower triangle in Hr_).
+  const int free = basis_.nullity();
+  if (free == 0) return true;
+  basis_.multiplyByZ(p.H, n_, scratch_, HZ_);
+  basis_.multiplyZt(HZ_, free, scratch_, Hr_);
+  Eigen::Ref<Eigen::MatrixXd> block(Hr_.topLeftCorner(free, free));
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> inPlace(block);
+  return inPlace.info() == Eigen::Success;
+}
+
 bool WarmSetShortcut::minimiseOnRows(const DenseProblem& p) {
   // x = xp + Z w with W xp = rhs and W Z = 0; w minimises the objective on that affine set:
-  // (Z'HZ) w = -Z'(H xp + g).
+  // (Z'HZ) w = -Z'(H xp + g), by the two triangular solves with the factor L L'.
   basis_.particular(rhs_, xp_);
   x_ = xp_;
   const int free = basis_.nullity();
   if (free > 0) {
-    basis_.multiplyByZ(p.H, n_, scratch_, HZ_);
-    basis_.multiplyZt(HZ_, free, scratch_, Hr_);
-    Eigen::Ref<Eigen::MatrixXd> block(Hr_.topLeftCorner(free, free));
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> reduced(block);
-    if (reduced.info() != Eigen::Success) return false;
     s_.noalias() = p.H * xp_;
     s_ += p.g;
     basis_.applyZt(s_, rw_);
     auto w = w_.head(free);
     w = -rw_.head(free);
-    reduced.solveInPlace(w);
+    const auto L = Hr_.topLeftCorner(free, free).triangularView<Eigen::Lower>();
+    L.solveInPlace(w);
+    L.transpose().solveInPlace(w);
     basis_.addZ(w_, x_);
   }
   return x_.allFinite();

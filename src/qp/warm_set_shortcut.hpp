@@ -37,6 +37,9 @@ class WarmSetShortcut {
   bool tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& warm, double dependencyTolerance,
                    double definitenessTolerance);
 
+  /// Forgets the cached factorisations (the tolerances they were checked with changed).
+  void invalidate() { factorValid_ = false; }
+
   const Eigen::VectorXd& x() const { return x_; }
   /// C x at x() for the rows in use.
   const Eigen::VectorXd& rowValues() const { return cx_; }
@@ -46,7 +49,10 @@ class WarmSetShortcut {
  private:
   bool hIsDefinite(const DenseProblem& p, double definitenessTolerance);
   bool gatherRows(const DenseProblem& p, const Eigen::VectorXi& warm);  // false: cannot apply
-  bool minimiseOnRows(const DenseProblem& p);                           // false: no factor
+  void loadRows(const DenseProblem& p);                                 // W' from the held set
+  bool sameHeldSet() const;                                             // as the factorised one
+  bool factorReducedHessian(const DenseProblem& p);                     // false: no factor
+  bool minimiseOnRows(const DenseProblem& p);                           // false: not finite
   bool isPrimalFeasible(const DenseProblem& p, const Eigen::VectorXi& warm);
   bool hasDualSigns(const DenseProblem& p);
 
@@ -59,6 +65,11 @@ class WarmSetShortcut {
   Eigen::VectorXi side_;   // ... and its side (kAtLower or kAtUpper)
   Eigen::MatrixXd L_, HZ_, Hr_, scratch_;
   Eigen::VectorXd xp_, x_, s_, u_, rw_, w_, cx_;
+  // What basis_ and Hr_ factorise: W for p.version and the held set below.
+  bool factorValid_ = false;
+  unsigned long factoredVersion_ = 0;
+  int factoredNe_ = -1, factoredHeld_ = -1;
+  Eigen::VectorXi factoredIndex_, factoredSide_;
 };
 
 }  // namespace dbm::qp_detail

@@ -195,6 +195,29 @@ TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
   }
 }
 
+TEST_CASE("the shortcut reuses its factorisations while only g, b and the bounds change", "[qp]") {
+  std::mt19937 rng(31);
+  std::normal_distribution<double> normal(0.0, 1e-4);
+  QPData p = definiteProblem(rng, 25, 5, 50);
+  dbm::QPSolver warm(25, 5, 50);
+  REQUIRE(run(warm, p).status == QPStatus::Optimal);
+  int shortcuts = 0;
+  for (int tick = 0; tick < 30; ++tick) {
+    if (tick % 3 == 0) {
+      nudge(rng, p, 1e-5);  // new matrices
+    } else {
+      for (int j = 0; j < 25; ++j) p.g(j) += normal(rng);  // same matrices, new g, b and bounds
+      for (int k = 0; k < 5; ++k) p.b(k) += normal(rng);
+      p.lower.array() -= 1e-5;
+    }
+    const dbm::QPResult w = run(warm, p, QPStart::Warm);
+    dbm::QPSolver fresh(25, 5, 50);
+    requireSameAnswer(w, run(fresh, p), p);
+    shortcuts += w.iterations == 0;
+  }
+  CHECK(shortcuts >= 20);
+}
+
 TEST_CASE("a warm start answered by the shortcut allocates no heap memory", "[qp][alloc]") {
   std::mt19937 rng(8);
   QPData p = definiteProblem(rng, 40, 10, 120);
@@ -209,5 +232,32 @@ TEST_CASE("a warm start answered by the shortcut allocates no heap memory", "[qp
     allocations = scope.count();
   }
   REQUIRE(iterations == 0);  // the shortcut answered
+  CHECK(allocations == 0);
+
+  // Off a vertex (free directions left, so the reduced Hessian is factorised), then again on
+  // the same matrices (the factorisations reused).
+  QPData q(12);
+  q.H = Eigen::MatrixXd::Identity(12, 12);
+  q.g = Eigen::VectorXd::LinSpaced(12, -1.0, 1.0);
+  q.A = Eigen::MatrixXd::Ones(1, 12);
+  q.b = Eigen::VectorXd::Zero(1);
+  q.C = Eigen::MatrixXd::Identity(3, 12);
+  q.lower = Eigen::VectorXd::Constant(3, -0.5);
+  q.upper = Eigen::VectorXd::Constant(3, 0.5);
+  dbm::QPSolver t(12, 1, 3);
+  const dbm::QPResult first = run(t, q);
+  REQUIRE(first.status == QPStatus::Optimal);
+  REQUIRE(first.active_set.cwiseAbs().sum() == 3);  // x_0..x_2 at their upper sides; 8 free directions
+  q.H(4, 4) = 1.5;  // new matrices
+  int a = -1, b = -1;
+  {
+    dbm::test::AllocationScope scope;
+    a = run(t, q, QPStart::Warm).iterations;
+    q.g(5) += 1e-3;  // same matrices
+    b = run(t, q, QPStart::Warm).iterations;
+    allocations = scope.count();
+  }
+  REQUIRE(a == 0);
+  REQUIRE(b == 0);
   CHECK(allocations == 0);
 }
