@@ -274,6 +274,32 @@ def test_warm_start_on_changed_matrices_matches_daqp():
     assert compared - shortcuts >= 10  # and the dual method ran from it
 
 
+def test_warm_row_repeating_an_equality_matches_daqp():
+    """A warm active set holding a row of C that repeats an equality (constant on the affine set):
+    the warm answer is daqp's, as it is cold."""
+    rng = np.random.default_rng(5)
+    compared = 0
+    for trial in range(40):
+        p = make_problem(rng, ("pd", "feasible"))
+        ne, m = p.A.shape[0], p.C.shape[0]
+        if ne == 0:
+            continue
+        p.C[0] = p.A[0]
+        p.lower[0], p.upper[0] = p.b[0], p.b[0] + 1.0
+        st, f = solve_daqp(p)
+        if st != "optimal":
+            continue
+        solver = dynbal.QPSolver(p.n, ne, m)
+        active = np.zeros(m + p.n, dtype=np.int32)
+        active[0] = -1  # row 0 at its lower side
+        res = solver.solve(p.H, p.g, A=p.A, b=p.b, C=p.C, lower=p.lower, upper=p.upper, lb=p.lb, ub=p.ub,
+                           active_set=active)
+        assert res.status == "optimal", (trial, res.status)
+        assert close(res.objective, f), (trial, res.objective, f)
+        compared += 1
+    assert compared >= 15
+
+
 def test_least_violation_point_matches_elastic_reference():
     """Infeasible problems: res.x minimises the squared violation of l <= Cx <= u."""
     rng = np.random.default_rng(11)
