@@ -7,13 +7,11 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace dbm::qp_detail {
 
-void WarmSetShortcut::allocate(int n, int neCap, int mCap) {
+void WarmSetShortcut::allocate(int n, int mCap) {
   n_ = n;
-  neCap_ = neCap;
   mCap_ = mCap;
   basis_.allocate(n, n);
   Wt_.setZero(n, n);

@@ -30,7 +30,8 @@ namespace dbm::qp_detail {
 
 class WarmSetShortcut {
  public:
-  void allocate(int n, int neCap, int mCap);
+  /// n variables, at most mCap rows of C (W has at most n rows, A's included).
+  void allocate(int n, int mCap);
 
   /// Tries warm (QPResult::active_set encoding) on p; true when its candidate is certified
   /// optimal, then x(), rowValues() and multipliers() describe it.
@@ -56,7 +57,7 @@ class WarmSetShortcut {
   bool isPrimalFeasible(const DenseProblem& p, const Eigen::VectorXi& warm);
   bool hasDualSigns(const DenseProblem& p);
 
-  int n_ = 0, neCap_ = 0, mCap_ = 0;
+  int n_ = 0, mCap_ = 0;
   int ne_ = 0, held_ = 0;  // rows of A in use; rows of W (A's included)
   EqualityBasis basis_;    // of W, capacity n rows
   Eigen::MatrixXd Wt_;     // n x n: column k is row k of W
