@@ -29,6 +29,7 @@ struct DenseProblem {
   Eigen::VectorXd inverseRowNorm, lowerThreshold, upperThreshold;  // size mCap
   Eigen::VectorXd lbThreshold, ubThreshold;                        // size n
   Eigen::VectorXd hScratch;                                         // size 2n, scratch of copyH
+  double tolerance = 1e-9;  ///< the feasibility tolerance of the thresholds (set by prepare)
 
   void allocate(int variables, int equalityCapacity, int inequalityCapacity) {
     n = variables;
@@ -60,6 +61,7 @@ struct DenseProblem {
   /// Recomputes the scan thresholds for the rows in use, and first the row norms unless they
   /// are current (the copy functions below compute them); call after every change of the data.
   void prepare(double tolerance, bool recomputeNorms = true) {
+    this->tolerance = tolerance;
     if (recomputeNorms) computeRowNorms();
     if (m > 0) {
       const auto norm = rowNorm.head(m).array();

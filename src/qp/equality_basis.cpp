@@ -62,43 +62,67 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
     perm_(k) = k;
     norm0_(k) = lu_.col(k).norm();
   }
-  // Row k is eliminated against the rows taken before it (left-looking: its multipliers by one
-  // triangular solve, then one matrix-vector product, which runs faster than the same flops as
-  // rank-1 updates); its largest remaining entry is its pivot. A row with nothing left is
-  // dependent: it moves behind the rows still to come and is not touched again.
+  // Right-looking elimination, two pivots at a time: once rows k and k+1 have their pivots,
+  // every later row loses its multiples of both in one pass over its column of lu_ (plain
+  // loops over contiguous memory, which the compiler vectorises; two rows per pass halve the
+  // memory traffic of the single-row update). A row with nothing left is dependent: it moves
+  // behind the rows still to come and is not touched again.
   int k = 0, last = ne;
-  while (k < last && k < n) {
-    auto col = lu_.col(k);
-    if (k > 0) {
-      // L(k, 0:k) from U1' L(k, 0:k)' = a_k(0:k) (U1' is lu_'s lower top-left corner), by
-      // forward substitution over its contiguous columns (a plain loop: Eigen's blocked solver
-      // costs several times the arithmetic at these sizes), then the remaining part
-      // a_k(k:n) - U(0:k, k:n)' L(k, 0:k)'.
-      double* __restrict l = col.data();
-      for (int c = 0; c < k; ++c) {
-        const double* __restrict u = lu_.col(c).data();
-        const double lc = l[c] / u[c];
-        l[c] = lc;
-        for (int i = c + 1; i < k; ++i) l[i] -= lc * u[i];
-      }
-      col.tail(n - k).noalias() -= lu_.block(k, 0, n - k, k) * col.head(k);
-    }
+  // Pivot of row `at` (its column fully updated): false (and the row moved behind) when dependent.
+  auto takePivot = [&](int at) {
+    auto col = lu_.col(at);
     Eigen::Index offset = 0;
-    const double big = col.tail(n - k).cwiseAbs().maxCoeff(&offset);
-    if (!(big > dependencyTolerance * norm0_(k))) {
+    const double big = col.tail(n - at).cwiseAbs().maxCoeff(&offset);
+    if (!(big > dependencyTolerance * norm0_(at))) {
       --last;
-      if (k != last) {
-        lu_.col(k).swap(lu_.col(last));
-        std::swap(perm_(k), perm_(last));
-        std::swap(norm0_(k), norm0_(last));
+      if (at != last) {
+        lu_.col(at).swap(lu_.col(last));
+        std::swap(perm_(at), perm_(last));
+        std::swap(norm0_(at), norm0_(last));
       }
+      return false;
+    }
+    const int pivot = at + static_cast<int>(offset);
+    if (pivot != at) {
+      lu_.row(at).head(ne).swap(lu_.row(pivot).head(ne));
+      std::swap(varPerm_(at), varPerm_(pivot));
+    }
+    return true;
+  };
+  // Row j loses its multiple of row `at` (entries below `at`).
+  auto eliminateOne = [&](int at, int j) {
+    const double* __restrict pa = lu_.col(at).data();
+    double* __restrict cj = lu_.col(j).data();
+    const double l = cj[at] / pa[at];
+    cj[at] = l;
+    for (int i = at + 1; i < n; ++i) cj[i] -= l * pa[i];
+  };
+  while (k < last && k < n) {
+    if (!takePivot(k)) continue;
+    if (k + 1 < last && k + 1 < n) {
+      eliminateOne(k, k + 1);
+      if (takePivot(k + 1)) {
+        const double* __restrict p0 = lu_.col(k).data();
+        const double* __restrict p1 = lu_.col(k + 1).data();
+        for (int j = k + 2; j < last; ++j) {
+          double* __restrict cj = lu_.col(j).data();
+          const double l0 = cj[k] / p0[k];
+          const double l1 = (cj[k + 1] - l0 * p0[k + 1]) / p1[k + 1];
+          cj[k] = l0;
+          cj[k + 1] = l1;
+          for (int i = k + 2; i < n; ++i) cj[i] -= l0 * p0[i] + l1 * p1[i];
+        }
+        k += 2;
+        continue;
+      }
+      // Row k + 1 was dependent (and moved behind): the rest lose only row k's multiple, except
+      // the row now at k + 1, which already has.
+      for (int j = k + 2; j < last; ++j) eliminateOne(k, j);
+      if (k + 1 < last) eliminateOne(k, k + 1);
+      ++k;
       continue;
     }
-    const int pivot = k + static_cast<int>(offset);
-    if (pivot != k) {
-      lu_.row(k).head(ne).swap(lu_.row(pivot).head(ne));
-      std::swap(varPerm_(k), varPerm_(pivot));
-    }
+    for (int j = k + 1; j < last; ++j) eliminateOne(k, j);
     ++k;
   }
   rank_ = k;

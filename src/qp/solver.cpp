@@ -5,6 +5,7 @@
 
 #include "../common/validate.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -253,20 +254,34 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
     limits.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(settings_.time_limit));
 
-  // A warm start that cannot keep the factorisation first checks whether its active set is
-  // still the optimal one (see warm_set_shortcut.hpp): bounded work, and no iterations.
-  if (warm && !hot && w.warmSetHeld &&
-      w.shortcut.tryWarmSet(p, w.main.warm, settings_.dependency_tolerance, settings_.definiteness_tolerance)) {
-    w.coreHoldsProblem = false;  // the core's factorisation is of an earlier problem, if any
-    QPResult& r = result_;
-    r.status = QPStatus::Optimal;
-    r.x = w.shortcut.x();
-    r.iterations = 0;
-    r.active_set = w.main.warm;
-    w.shortcut.multipliers(r.y, r.z, r.z_box);
-    w.warmSetHeld = true;
-    finishResult(H, g, b, &w.shortcut.rowValues(), t0);
-    return r;
+  // A warm start that cannot keep the factorisation first tries to reach the optimum from its
+  // active set on one factorisation of it (see warm_set_shortcut.hpp): bounded work. Its
+  // repair steps work in the full space (O(n^2) each) where the dual method works in the null
+  // space of A, so when A takes more than half the variables only an unchanged set is tried
+  // (after a tick whose set held). After failed tries it waits 1, 3, 7, ... warm solves before
+  // the next, so that problems on which it keeps failing (degenerate ones) rarely pay for it.
+  const int allowedChanges = 2 * ne <= n_ ? qp_detail::WarmSetShortcut::kMaxChanges : 0;
+  if (warm && !hot) {
+    if (w.shortcutWait > 0) {
+      --w.shortcutWait;
+    } else if (w.lastSetChanges <= allowedChanges) {
+      if (w.shortcut.tryWarmSet(p, w.main.warm, settings_.dependency_tolerance, settings_.definiteness_tolerance,
+                                allowedChanges == 0 ? 0 : settings_.max_iterations)) {
+        w.shortcutFailures = 0;
+        w.coreHoldsProblem = false;  // the core's factorisation is of an earlier problem, if any
+        QPResult& r = result_;
+        r.status = QPStatus::Optimal;
+        r.x = w.shortcut.x();
+        r.iterations = w.shortcut.steps();
+        r.active_set = w.shortcut.activeSet();
+        w.lastSetChanges = static_cast<int>((r.active_set.array() != w.main.warm.array()).count());
+        w.shortcut.multipliers(r.y, r.z, r.z_box);
+        finishResult(H, g, b, &w.shortcut.rowValues(), t0);
+        return r;
+      }
+      w.shortcutFailures = std::min(w.shortcutFailures + 1, qp_detail::Workspace::kMaxShortcutBackoff);
+      w.shortcutWait = (1 << w.shortcutFailures) - 1;
+    }
   }
 
   const Eigen::VectorXd* centre0 = nullptr;
@@ -341,10 +356,10 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   r.x = answer->x();
   r.iterations = iterations;
   r.active_set = answer->activeStatus();
+  // How far the set moved from the warm one: the shortcut's next chance (a cold solve gives no
+  // evidence either way).
+  w.lastSetChanges = warm ? static_cast<int>((r.active_set.array() != w.main.warm.array()).count()) : 0;
   answer->multipliers(r.y, r.z, r.z_box);
-  // Whether the next warm start should try the shortcut: active sets that held over the last
-  // tick tend to hold over the next (a cold solve gives no evidence either way).
-  w.warmSetHeld = !warm || (status == QPStatus::Optimal && r.active_set == w.main.warm);
   // An optimal solve's last scan already evaluated C x at the answer.
   finishResult(H, g, b, status == QPStatus::Optimal ? answer->rowValuesAtX() : nullptr, t0);
   return r;

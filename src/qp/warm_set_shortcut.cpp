@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dbm::qp_detail {
 
@@ -19,6 +20,9 @@ void WarmSetShortcut::allocate(int n, int mCap) {
   index_.setZero(n);
   side_.setZero(n);
   L_.setZero(n, n);
+  Href_.setZero(n, n);
+  referenceValid_ = false;
+  shift_ = 0.0;
   HZ_.setZero(n, n);
   Hr_.setZero(n, n);
   scratch_.setZero(n, n);
@@ -29,13 +33,32 @@ void WarmSetShortcut::allocate(int n, int mCap) {
   rw_.setZero(n);
   w_.setZero(n);
   cx_.setZero(mCap);
+  for (Eigen::VectorXd* v : {&x0_, &u0_, &xq_, &uq_, &xe_, &ue_, &zero_, &unit_, &np_, &z_, &ru_, &res_}) v->setZero(n);
+  base_.setZero(kMaxChanges);
+  pi_.setZero(kMaxChanges);
+  piq_.setZero(kMaxChanges);
+  N_.setZero(n, kMaxChanges);
+  Gx_.setZero(n, kMaxChanges);
+  Gu_.setZero(n, kMaxChanges);
+  S_.setZero(kMaxChanges, kMaxChanges);
+  lu_.setZero(kMaxChanges, kMaxChanges);
+  piv_.setZero(kMaxChanges);
+  type_.setZero(kMaxChanges);
+  cIndex_.setZero(kMaxChanges);
+  cSide_.setZero(kMaxChanges);
+  active_.setZero(mCap + n);
+  rowOfW_.setConstant(mCap + n, -1);
+  removed_.setZero(n);
+  score_.setZero(mCap + n);
+  candidates_.setZero(kMaxCandidates);
   factoredIndex_.setZero(n);
   factoredSide_.setZero(n);
   factorValid_ = false;
 }
 
 bool WarmSetShortcut::tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& warm, double dependencyTolerance,
-                                 double definitenessTolerance) {
+                                 double definitenessTolerance, int maxSteps) {
+  dependencyTolerance_ = dependencyTolerance;
   // The cheap refusals first: the rows, then H's definiteness, then the candidate itself. The
   // factorisations depend on H, A, C (p.version) and the held set only, so a later call on the
   // same matrices and set (only g, b and the bounds changed) reuses them.
@@ -56,7 +79,12 @@ bool WarmSetShortcut::tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& w
     factoredSide_.head(held_ - ne_) = side_.head(held_ - ne_);
   }
   if (!minimiseOnRows(p)) return false;
-  return isPrimalFeasible(p, warm) && hasDualSigns(p);
+  // The repair starts from the warm set, each of its rows found from its status index.
+  active_ = warm;
+  for (int k = ne_; k < held_; ++k) rowOfW_(index_(k - ne_)) = k;
+  const bool certified = repair(p, maxSteps);
+  for (int k = ne_; k < held_; ++k) rowOfW_(index_(k - ne_)) = -1;
+  return certified;
 }
 
 bool WarmSetShortcut::sameHeldSet() const {
@@ -99,21 +127,54 @@ void WarmSetShortcut::loadRows(const DenseProblem& p) {
 }
 
 bool WarmSetShortcut::hIsDefinite(const DenseProblem& p, double definitenessTolerance) {
-  // The dual method's test (smallest squared pivot relative to the largest diagonal entry), on
-  // H itself: with H positive definite the problem is strictly convex, and a KKT point is its
-  // unique minimiser whatever the active set that produced it.
-  // Right-looking Cholesky of the lower triangle by contiguous column updates (plain loops:
-  // at these sizes they beat Eigen's blocked factorisation, and only the verdict is needed, so
-  // it stops at the first pivot that fails).
+  // H must be positive definite: with it the problem is strictly convex, and a KKT point is its
+  // unique minimiser whatever the active set that produced it. The test asks for more than the
+  // dual method's pivot-ratio test: lambda_min(H) >= definitenessTolerance * max H_ii (every
+  // squared Cholesky pivot is at least lambda_min).
+  //
+  // A factorisation per tick would cost n^3/6 (a third of a warm solve at n = 60), but H drifts
+  // slowly between ticks. A successful Cholesky factorisation of H_ref - mu I proves
+  // lambda_min(H_ref) >= mu (less rounding), and by Weyl's inequality lambda_min(H) >=
+  // lambda_min(H_ref) - |H - H_ref|_F; so while H stays within mu - required of the reference
+  // in Frobenius norm, one pass over H settles it. The shift mu adapts: doubled after a
+  // successful factorisation, divided by 8 after a failed one.
   const int n = n_;
-  L_ = p.H;
   const double maxDiag = p.H.diagonal().maxCoeff();
   if (!(maxDiag > 0)) return false;
-  const double smallest = definitenessTolerance * maxDiag;
+  const double required = definitenessTolerance * maxDiag;
+  if (referenceValid_) {
+    double distance2 = 0;
+    for (int j = 0; j < n; ++j) distance2 += (p.H.col(j) - Href_.col(j)).squaredNorm();
+    const double distance = std::sqrt(distance2);
+    if (referenceMargin_ - distance >= required) return true;
+  }
+  referenceValid_ = false;
+  if (!(shift_ > 0) || !std::isfinite(shift_)) shift_ = 1e-3 * maxDiag;
+  if (shift_ > required && choleskySucceeds(p.H, shift_, 0.0)) {
+    // Rounding: the factor is exact for H - mu I + E with |E| of order n eps max|H_ij|.
+    referenceMargin_ = shift_ - 4.0 * n * n * std::numeric_limits<double>::epsilon() * p.hScale;
+    referenceValid_ = referenceMargin_ >= required;
+    if (referenceValid_) Href_ = p.H;
+    shift_ *= 2.0;
+    if (referenceValid_) return true;
+  } else {
+    shift_ /= 8.0;
+  }
+  // No useful reference: the plain test on H itself.
+  return choleskySucceeds(p.H, 0.0, required);
+}
+
+bool WarmSetShortcut::choleskySucceeds(const Eigen::MatrixXd& H, double shift, double smallestPivot) {
+  // Right-looking Cholesky of the lower triangle of H - shift I by contiguous column updates
+  // (plain loops: at these sizes they beat Eigen's blocked factorisation, and only the verdict
+  // is needed, so it stops at the first pivot below smallestPivot, or not above 0).
+  const int n = n_;
+  L_ = H;
+  if (shift != 0.0) L_.diagonal().array() -= shift;
   for (int k = 0; k < n; ++k) {
     double* __restrict ck = L_.col(k).data();
     const double pivot = ck[k];
-    if (!(pivot >= smallest)) return false;  // pivot = L_kk^2; NaN fails too
+    if (!(pivot > 0) || !(pivot >= smallestPivot)) return false;  // pivot = L_kk^2; NaN fails too
     const double inverse = 1.0 / std::sqrt(pivot);
     for (int i = k + 1; i < n; ++i) ck[i] *= inverse;
     for (int j = k + 1; j < n; ++j) {
@@ -156,62 +217,24 @@ bool WarmSetShortcut::minimiseOnRows(const DenseProblem& p) {
   return x_.allFinite();
 }
 
-bool WarmSetShortcut::isPrimalFeasible(const DenseProblem& p, const Eigen::VectorXi& warm) {
-  // The rows held in W hold by construction (to rounding far below the tolerance); every other
-  // row and bound gets the dual method's final-scan test.
-  const int m = p.m;
-  if (m > 0) {
-    cx_.head(m).noalias() = p.C.topRows(m) * x_;
-    const auto cx = cx_.head(m).array();
-    const auto inv = p.inverseRowNorm.head(m).array();
-    const double low = ((p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * inv).maxCoeff();
-    const double up = ((cx - p.upper.head(m).array() - p.upperThreshold.head(m).array()) * inv).maxCoeff();
-    if (!(low <= 0) || !(up <= 0)) {
-      // Held rows may score just above 0 only through rounding; look at the others one by one.
-      for (int i = 0; i < m; ++i) {
-        if (warm(i) != kInactive) continue;
-        if ((p.lower(i) - cx_(i)) > p.lowerThreshold(i) || (cx_(i) - p.upper(i)) > p.upperThreshold(i)) return false;
-      }
-    }
-  }
-  for (int j = 0; j < n_; ++j) {
-    if (warm(mCap_ + j) != kInactive) continue;
-    if (p.lb(j) - x_(j) > p.lbThreshold(j) || x_(j) - p.ub(j) > p.ubThreshold(j)) return false;
-  }
-  return true;
-}
-
-bool WarmSetShortcut::hasDualSigns(const DenseProblem& p) {
-  // W' u = H x + g on the pivot columns of W's elimination (the others hold because x minimises
-  // on the affine set). Convention H x + g + A'y + C'z + z_box = 0, so z = -u: a row at its
-  // lower side needs u >= 0, at its upper side u <= 0, up to the rounding the dual method also
-  // tolerates (kNegligibleMultiplier).
-  s_.noalias() = p.H * x_;
-  s_ += p.g;
-  basis_.solveTransposed(s_, u_);
-  const int held = held_ - ne_;
-  double largest = 1.0;
-  for (int k = 0; k < held; ++k) largest = std::max(largest, std::abs(u_(ne_ + k)));
-  for (int k = 0; k < held; ++k) {
-    const double signedValue = (side_(k) == kAtLower ? 1.0 : -1.0) * u_(ne_ + k);
-    if (!(signedValue >= -kNegligibleMultiplier * largest)) return false;
-  }
-  return true;
-}
-
 void WarmSetShortcut::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::VectorXd& zBox) const {
   y.setZero();
   z.setZero();
   zBox.setZero();
   for (int k = 0; k < ne_ && k < y.size(); ++k) y(k) = -u_(k);
-  for (int k = 0; k < held_ - ne_; ++k) {
-    const int i = index_(k);
+  // Rows of W (a removed one has u = 0), then the constraints the repair added (pi is the
+  // multiplier of the signed normal: the raw multiplier is sign * pi).
+  auto assign = [&](int i, double value) {
     if (i < mCap_) {
-      z(i) = -u_(ne_ + k);
+      z(i) = value;
     } else {
-      zBox(i - mCap_) = -u_(ne_ + k);
+      zBox(i - mCap_) = value;
     }
-  }
+  };
+  for (int k = 0; k < held_ - ne_; ++k) assign(index_(k), -u_(ne_ + k));
+  for (int j = 0; j < changes_; ++j)
+    if (type_(j) == static_cast<int>(Change::Add))
+      assign(cIndex_(j), -(cSide_(j) == kAtLowerSide ? 1.0 : -1.0) * pi_(j));
 }
 
 }  // namespace dbm::qp_detail

@@ -37,10 +37,14 @@ class Workspace {
   /// Least violation, phase A: min 1/2|s|^2 over (x, s) with l - s <= Cx <= u + s, s >= 0.
   Phase elastic;
   bool hasElastic = false;
-  /// A warm start on changed matrices first verifies the warm set directly (when the last
-  /// solve ended on the active set it started from, see warmSetHeld).
+  /// A warm start on changed matrices first tries the warm set and its repair; after f failed
+  /// tries in a row the next 2^f - 1 warm starts skip it (f at most kMaxShortcutBackoff).
   WarmSetShortcut shortcut;
-  bool warmSetHeld = true;
+  static constexpr int kMaxShortcutBackoff = 6;
+  int shortcutFailures = 0;
+  int shortcutWait = 0;
+  /// Entries of the active set that changed in the last warm solve (0 after a cold one).
+  int lastSetChanges = 0;
   Eigen::VectorXd originalLower, originalUpper, Hx, cx;
   Eigen::VectorXd initialPoint;
   bool haveInitialPoint = false;

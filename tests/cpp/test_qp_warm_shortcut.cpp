@@ -1,14 +1,16 @@
 // The warm-set shortcut (src/qp/warm_set_shortcut.hpp): a warm start on changed matrices first
 // takes its active set as the optimal one and verifies it. Its answers must be those of a cold
 // solve by the dual method (an independent path), it must fire where the active set holds (no
-// iterations), and it must step aside (the dual method then runs) whenever its certificate does
-// not hold: a wrong active set, an H that is not positive definite, dependent rows.
+// iterations), and whatever answers (its repair or the dual method) must be right when its
+// certificate does not hold: a wrong active set, an H that is not positive definite, dependent
+// rows. Its repair steps are tested on their own in test_qp_warm_repair.cpp.
 #include <catch2/catch.hpp>
 
 #include <dbm/qp/solver.hpp>
 
 #include "alloc_counter.hpp"
 #include "test_qp_problem.hpp"
+#include "test_qp_warm_helpers.hpp"
 
 #include <random>
 
@@ -17,50 +19,10 @@ using dbm::QPStatus;
 using dbm::test::QPData;
 
 namespace {
-
-const dbm::QPResult& run(dbm::QPSolver& s, const QPData& p, QPStart start = QPStart::Cold) {
-  return s.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, start);
-}
-
-// A strictly convex QP around a random x0.
-QPData definiteProblem(std::mt19937& rng, int n, int ne, int m) { return dbm::test::randomProblem(rng, n, ne, m, n); }
-
-// Every entry of H, A, C, g and the bounds nudged by `size` (H kept symmetric and definite).
-void nudge(std::mt19937& rng, QPData& p, double size) {
-  std::normal_distribution<double> normal(0.0, size);
-  const int n = p.n();
-  for (int j = 0; j < n; ++j) {
-    p.g(j) += normal(rng);
-    for (int i = 0; i < p.C.rows(); ++i) p.C(i, j) += normal(rng);
-    for (int i = 0; i < p.A.rows(); ++i) p.A(i, j) += normal(rng);
-    for (int i = 0; i <= j; ++i) p.H(i, j) = p.H(j, i) = p.H(j, i) + 0.1 * normal(rng);
-  }
-  p.H.diagonal().array() += size;
-  for (int i = 0; i < p.C.rows(); ++i) {
-    const double shift = normal(rng);
-    p.lower(i) += shift;
-    p.upper(i) += shift;
-  }
-}
-
-void requireSameAnswer(const dbm::QPResult& warm, const dbm::QPResult& cold, const QPData& p) {
-  REQUIRE(warm.status == cold.status);
-  CHECK(warm.objective == Approx(cold.objective).epsilon(1e-9).margin(1e-9));
-  CHECK((warm.x - cold.x).lpNorm<Eigen::Infinity>() <= 1e-7);
-  CHECK((warm.active_set - cold.active_set).cwiseAbs().maxCoeff() == 0);
-  // KKT: stationarity with the reported multipliers, their signs, feasibility.
-  const Eigen::VectorXd stationarity = p.H * warm.x + p.g + p.A.transpose() * warm.y +
-                                       p.C.transpose() * warm.z.head(p.C.rows()) + warm.z_box;
-  CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-8 * (1.0 + p.g.lpNorm<Eigen::Infinity>()));
-  for (int i = 0; i < p.C.rows(); ++i) {
-    if (warm.active_set(i) == dbm::kAtLower) CHECK(warm.z(i) <= 1e-12);
-    if (warm.active_set(i) == dbm::kAtUpper) CHECK(warm.z(i) >= -1e-12);
-    if (warm.active_set(i) == dbm::kInactive) CHECK(warm.z(i) == 0.0);
-  }
-  if (cold.status == QPStatus::Optimal) CHECK(warm.violation <= 1e-8);
-  CHECK(std::abs(warm.violation - cold.violation) <= 1e-9);
-}
-
+using dbm::test::definiteProblem;
+using dbm::test::nudge;
+using dbm::test::requireSameAnswer;
+using dbm::test::run;
 }  // namespace
 
 TEST_CASE("warm starts on changed matrices: the shortcut fires where the active set holds", "[qp]") {
@@ -102,6 +64,8 @@ TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
   REQUIRE(optimum.status == QPStatus::Optimal);
 
   SECTION("a wrong active set: one constraint flipped, one dropped, one inactive row added") {
+    // Repaired by the shortcut or solved by the dual method: either way iterations, and the
+    // cold answer.
     Eigen::VectorXi guess = optimum.active_set;
     int flipped = -1, dropped = -1, added = -1;
     for (int i = 0; i < 25; ++i) {
@@ -123,7 +87,7 @@ TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
       const dbm::QPResult& cold = run(fresh, p);
       const dbm::QPResult& w = run(s, p, QPStart::Warm);
       requireSameAnswer(w, cold, p);
-      CHECK(w.iterations > 0);  // the dual method ran
+      CHECK(w.iterations > 0);
     }
   }
 
