@@ -244,8 +244,9 @@ def test_warm_start_matches_cold_start():
 
 def test_warm_start_on_changed_matrices_matches_daqp():
     """Sequences in which H, A, C, g and the bounds all drift, as between control ticks: every
-    warm answer (the verified active set where it holds, the dual method where it does not)
-    agrees with daqp's, and the verified shortcut (no iterations) answers many of the ticks."""
+    warm answer (the verified active set where it holds; where it does not, the set repaired on
+    its own factorisation, or the dual method) agrees with daqp's, and the verified shortcut (no
+    iterations) answers many of the ticks."""
     rng = np.random.default_rng(23)
     shortcuts = compared = 0
     for sequence in range(12):
@@ -271,7 +272,47 @@ def test_warm_start_on_changed_matrices_matches_daqp():
                 shortcuts += warm.iterations == 0
     assert compared >= 200
     assert shortcuts >= 100  # the verified active set answered
-    assert compared - shortcuts >= 10  # and the dual method ran from it
+    assert compared - shortcuts >= 10  # and active sets were changed (repaired or re-solved)
+
+
+def test_warm_start_with_changing_active_sets_matches_daqp():
+    """Controller-shaped sequences (n_eq at most n / 2) whose drift changes a few active rows at
+    most ticks, so that warm starts repair their set in several steps: every answer agrees with
+    daqp's in verdict and objective."""
+    rng = np.random.default_rng(71)
+    changed = compared = 0
+    for sequence in range(6):
+        n, ne, m = (30, 6, 60) if sequence % 2 == 0 else (24, 0, 50)
+        x0 = rng.normal(size=n)
+        M = rng.normal(size=(n, n))
+        H = M @ M.T / n + 0.1 * np.eye(n)
+        A = rng.normal(size=(ne, n))
+        C = rng.normal(size=(m, n))
+        cx = C @ x0
+        p = Problem(H, 5.0 * rng.normal(size=n), A, A @ x0, C, cx - rng.uniform(0.05, 1.0, size=m),
+                    cx + rng.uniform(0.05, 1.0, size=m), x0 - 2.0, x0 + 2.0, True, True)
+        solver = dynbal.QPSolver(n, ne, m)
+        previous = solve_dynbal(p, solver).active_set
+        for tick in range(30):
+            E = 1e-3 * rng.normal(size=(n, n))
+            p.H = p.H + (E + E.T) / 2 + 1e-2 * np.eye(n)
+            p.A = p.A + 1e-2 * rng.normal(size=p.A.shape)
+            p.C = p.C + 1e-2 * rng.normal(size=p.C.shape)
+            p.g = p.g + 1e-2 * rng.normal(size=n)
+            shift = 1e-2 * rng.normal(size=m)
+            p.lower, p.upper = p.lower + shift, p.upper + shift
+            warm = solve_dynbal(p, solver, warm=True)
+            st, f = solve_daqp(p)
+            if st == "other":
+                continue
+            assert warm.status == st, (sequence, tick, warm.status, st)
+            if st == "optimal":
+                assert close(warm.objective, f), (sequence, tick, warm.objective, f)
+                compared += 1
+                changed += not np.array_equal(warm.active_set, previous)
+            previous = warm.active_set
+    assert compared >= 150
+    assert changed >= 100  # most ticks changed the active set
 
 
 def test_warm_row_repeating_an_equality_matches_daqp():
