@@ -306,13 +306,14 @@ void EqualityBasis::particular(const Eigen::VectorXd& b, Eigen::VectorXd& xp) {
   xp.setZero();
   const int r = rank_;
   if (!orthonormal_) {
-    // L U1 y = b (rows in the order taken), then x = P [y; 0].
-    for (int i = 0; i < r; ++i) t_(i) = b(perm_(i)) - lu_.col(i).head(i).dot(t_.head(i));
-    for (int i = r - 1; i >= 0; --i) {
-      const int below = r - i - 1;
-      t_(i) = (t_(i) - lu_.col(i).segment(i + 1, below).dot(t_.segment(i + 1, below))) / lu_(i, i);
-      xp(varPerm_(i)) = t_(i);
-    }
+    // L U1 y = b (rows in the order taken), then x = P [y; 0]. L' is the unit upper triangle of
+    // lu_'s leading block and U1' its lower triangle: Eigen's blocked triangular solves.
+    for (int i = 0; i < r; ++i) t_(i) = b(perm_(i));
+    const auto block = lu_.topLeftCorner(r, r);
+    auto t = t_.head(r);
+    block.triangularView<Eigen::UnitUpper>().transpose().solveInPlace(t);
+    block.triangularView<Eigen::Lower>().transpose().solveInPlace(t);
+    for (int i = 0; i < r; ++i) xp(varPerm_(i)) = t_(i);
     return;
   }
   // The independent rows read R11' (Q1' x) = b_P: forward substitution, then x = Q [y; 0].
@@ -328,17 +329,14 @@ void EqualityBasis::solveTransposed(const Eigen::VectorXd& s, Eigen::VectorXd& u
   u.head(ne_).setZero();
   const int r = rank_;
   if (!orthonormal_) {
-    // On the pivot columns A' u = s reads U1' L' u = s_B: forward with U1', back with L'.
+    // On the pivot columns A' u = s reads U1' L' u = s_B: forward with U1' (lu_'s lower
+    // triangle), back with L' (its unit upper triangle).
     for (int i = 0; i < r; ++i) t_(i) = s(varPerm_(i));
-    for (int j = 0; j < r; ++j) {
-      t_(j) /= lu_(j, j);
-      const int below = r - j - 1;
-      if (below > 0) t_.segment(j + 1, below).noalias() -= t_(j) * lu_.col(j).segment(j + 1, below);
-    }
-    for (int j = r - 1; j >= 0; --j) {
-      if (j > 0) t_.head(j).noalias() -= t_(j) * lu_.col(j).head(j);
-      u(perm_(j)) = t_(j);
-    }
+    const auto block = lu_.topLeftCorner(r, r);
+    auto t = t_.head(r);
+    block.triangularView<Eigen::Lower>().solveInPlace(t);
+    block.triangularView<Eigen::UnitUpper>().solveInPlace(t);
+    for (int j = 0; j < r; ++j) u(perm_(j)) = t_(j);
     return;
   }
   // A' P = Q1 R11 on the independent rows: R11 u_P = Q1' s by back substitution.
