@@ -318,11 +318,8 @@ bool WarmSetShortcut::repair(const DenseProblem& p, int maxSteps) {
   changes_ = 0;
   candidateCount_ = 0;
   steps_ = 0;
-  // The minimiser on W and its multipliers: v0 = K0^-1 [-g; c].
+  // From the minimiser on W and its multipliers, v0 = K0^-1 [-g; c] (minimiseOnRows).
   x0_ = x_;
-  s_.noalias() = p.H * x0_;
-  s_ += p.g;
-  basis_.solveTransposed(s_, u0_);
   u_.head(held_) = u0_.head(held_);
   removed_.head(held_).setZero();
   int steps = 0;

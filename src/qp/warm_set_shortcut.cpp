@@ -26,7 +26,6 @@ void WarmSetShortcut::allocate(int n, int mCap) {
   HZ_.setZero(n, n);
   Hr_.setZero(n, n);
   scratch_.setZero(n, n);
-  xp_.setZero(n);
   x_.setZero(n);
   s_.setZero(n);
   u_.setZero(n);
@@ -198,23 +197,10 @@ bool WarmSetShortcut::factorReducedHessian(const DenseProblem& p) {
 }
 
 bool WarmSetShortcut::minimiseOnRows(const DenseProblem& p) {
-  // x = xp + Z w with W xp = rhs and W Z = 0; w minimises the objective on that affine set:
-  // (Z'HZ) w = -Z'(H xp + g), by the two triangular solves with the factor L L'.
-  basis_.particular(rhs_, xp_);
-  x_ = xp_;
-  const int free = basis_.nullity();
-  if (free > 0) {
-    s_.noalias() = p.H * xp_;
-    s_ += p.g;
-    basis_.applyZt(s_, rw_);
-    auto w = w_.head(free);
-    w = -rw_.head(free);
-    const auto L = Hr_.topLeftCorner(free, free).triangularView<Eigen::Lower>();
-    L.solveInPlace(w);
-    L.transpose().solveInPlace(w);
-    basis_.addZ(w_, x_);
-  }
-  return x_.allFinite();
+  // The minimiser of the objective on W x = rhs and its multipliers: (x0, u0) = K0^-1 [-g; rhs].
+  res_ = -p.g;
+  solveK0(p, res_, &rhs_, x_, u0_);
+  return x_.allFinite() && u0_.head(held_).allFinite();
 }
 
 void WarmSetShortcut::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::VectorXd& zBox) const {

@@ -75,7 +75,7 @@ class WarmSetShortcut {
   void loadRows(const DenseProblem& p);                                 // W' from the held set
   bool sameHeldSet() const;                                             // as the factorised one
   bool factorReducedHessian(const DenseProblem& p);                     // false: no factor
-  bool minimiseOnRows(const DenseProblem& p);                           // false: not finite
+  bool minimiseOnRows(const DenseProblem& p);                           // x_, u0_; false: not finite
 
   // ---- the repair (warm_set_repair.cpp) ----
   enum class Change { Add, Remove };
@@ -113,7 +113,7 @@ class WarmSetShortcut {
   Eigen::MatrixXd Href_;
   double referenceMargin_ = 0, shift_ = 0;
   bool referenceValid_ = false;
-  Eigen::VectorXd xp_, x_, s_, u_, rw_, w_, cx_;
+  Eigen::VectorXd x_, s_, u_, rw_, w_, cx_;
   // The repair: the first candidate (x0_, u0_); the border of changes_ entries, each an added
   // constraint (status index, side, signed normal in N_) or a removed row of W; its columns of
   // K0^-1 V in Gx_ (x part) and Gu_ (u part); the Schur complement S = -U' K0^-1 V in S_ and

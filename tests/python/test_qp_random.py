@@ -242,6 +242,18 @@ def test_warm_start_matches_cold_start():
             assert np.allclose(warm.x, fresh.x, atol=1e-5 * max(1, np.abs(fresh.x).max())) or not p.definite
 
 
+def warm_solve_against_daqp(p, solver, where):
+    """Solves p warm and checks the verdict (and the objective when optimal) against daqp's;
+    returns the warm result and daqp's verdict ("other" when daqp gives none, then unchecked)."""
+    warm = solve_dynbal(p, solver, warm=True)
+    st, f = solve_daqp(p)
+    if st != "other":
+        assert warm.status == st, (where, warm.status, st)
+        if st == "optimal":
+            assert close(warm.objective, f), (where, warm.objective, f)
+    return warm, st
+
+
 def test_warm_start_on_changed_matrices_matches_daqp():
     """Sequences in which H, A, C, g and the bounds all drift, as between control ticks: every
     warm answer (the verified active set where it holds; where it does not, the set repaired on
@@ -261,13 +273,8 @@ def test_warm_start_on_changed_matrices_matches_daqp():
             p.A = p.A + drift * rng.normal(size=p.A.shape)
             p.C = p.C + drift * rng.normal(size=p.C.shape)
             p.g = p.g + drift * rng.normal(size=p.n)
-            warm = solve_dynbal(p, solver, warm=True)
-            st, f = solve_daqp(p)
-            if st == "other":
-                continue
-            assert warm.status == st, (sequence, tick, warm.status, st)
-            if st == "optimal":
-                assert close(warm.objective, f), (sequence, tick, warm.objective, f)
+            warm, verdict = warm_solve_against_daqp(p, solver, (sequence, tick))
+            if verdict == "optimal":
                 compared += 1
                 shortcuts += warm.iterations == 0
     assert compared >= 200
@@ -301,13 +308,10 @@ def test_warm_start_with_changing_active_sets_matches_daqp():
             p.g = p.g + 1e-2 * rng.normal(size=n)
             shift = 1e-2 * rng.normal(size=m)
             p.lower, p.upper = p.lower + shift, p.upper + shift
-            warm = solve_dynbal(p, solver, warm=True)
-            st, f = solve_daqp(p)
-            if st == "other":
+            warm, verdict = warm_solve_against_daqp(p, solver, (sequence, tick))
+            if verdict == "other":
                 continue
-            assert warm.status == st, (sequence, tick, warm.status, st)
-            if st == "optimal":
-                assert close(warm.objective, f), (sequence, tick, warm.objective, f)
+            if verdict == "optimal":
                 compared += 1
                 changed += not np.array_equal(warm.active_set, previous)
             previous = warm.active_set
