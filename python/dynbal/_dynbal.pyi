@@ -232,7 +232,8 @@ class QPSolver:
               warm_start: bool = False, active_set: Optional[ArrayLike] = None,
               x0: Optional[ArrayLike] = None) -> QPResult:
         """Solves the QP (None = absent). warm_start=True starts from the previous active set; on
-        changed matrices that set is first verified as the optimum (iterations == 0 when it is)."""
+        changed matrices that set is first repaired on one factorisation of it and the result
+        certified (iterations == 0 when the set held), else the dual method runs from it."""
         ...
 
 # --- feasibility ---

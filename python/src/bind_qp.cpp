@@ -130,9 +130,10 @@ void bindQp(py::module_& m) {
           py::arg("warm_start") = false, py::arg("active_set") = py::none(), py::arg("x0") = py::none(),
           "Solves the QP (None = absent; H=None is an LP). warm_start=True starts from the previous\n"
           "solve's active set; active_set= or x0= (constraints active at that point) seed it explicitly.\n"
-          "On changed matrices a warm start first checks whether that active set is still optimal\n"
-          "(positive definite H, a feasible point, multipliers of the right signs); if so it answers\n"
-          "with iterations == 0, else the dual active-set method runs from it.");
+          "On changed matrices a warm start first holds that active set as equalities and repairs it\n"
+          "by dual steps on that one factorisation; a certified optimum (positive definite H, a\n"
+          "feasible point, multipliers of the right signs) is returned (iterations == 0 when the set\n"
+          "held), else the dual active-set method runs from the set.");
 }
 
 }  // namespace dynbal_bindings

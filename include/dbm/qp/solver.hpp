@@ -42,11 +42,15 @@ enum class QPStart {
 /// that finds nothing violated ends the solve. The factorisations and C Z are kept while H,
 /// A and C stay bit-for-bit the same between solves. The equalities' multipliers are recovered
 /// at the end from the factorisation of A.
-/// A warm start on changed matrices first tries its active set as the answer (when the last
-/// solve ended on the set it started from): the rows of that set held as equalities give one
-/// candidate, which is returned (with 0 iterations) only if H is positive definite and the
-/// candidate is primal feasible with multipliers of the right signs, i.e. certified optimal;
-/// otherwise the dual method runs warm as above.
+/// A warm start on changed matrices first holds its active set's rows as equalities: one
+/// elimination of them gives a first candidate, and when that is not optimal Goldfarb-Idnani
+/// steps continue from it on the same factorisation (the later sets' KKT systems solved
+/// through it and a small Schur complement; at most 16 rows added or removed). The point it
+/// ends at is returned (iterations = those steps, 0 when the set held) only when certified
+/// optimal: H positive definite, primal feasible, multipliers of the right signs, stationary to
+/// rounding. Otherwise, and when A takes more than half the variables and the set has changed
+/// (where the dual method's smaller working space makes it the cheaper), the dual method runs
+/// warm as above.
 /// The iterate is dual feasible throughout and the dual objective never decreases, so a
 /// constraint that cannot enter (no primal step, no active multiplier to release) proves
 /// infeasibility. Ties in the ratio test go to the lowest active position (a Bland-type rule)
