@@ -72,6 +72,8 @@ void requireColdAnswer(const Repairer& r, const dbm::QPResult& cold, const QPDat
   const Eigen::VectorXd stationarity = p.H * s.x() + p.g + p.A.transpose() * y + p.C.transpose() * z + zBox;
   CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-8 * (1.0 + p.g.lpNorm<Eigen::Infinity>()));
   CHECK((z - cold.z).lpNorm<Eigen::Infinity>() <= 1e-6 * (1.0 + cold.z.lpNorm<Eigen::Infinity>()));
+  CHECK((zBox - cold.z_box).lpNorm<Eigen::Infinity>() <= 1e-6 * (1.0 + cold.z_box.lpNorm<Eigen::Infinity>()));
+  CHECK((y - cold.y).lpNorm<Eigen::Infinity>() <= 1e-6 * (1.0 + cold.y.lpNorm<Eigen::Infinity>()));
   for (int i = 0; i < p.C.rows(); ++i) {
     if (s.activeSet()(i) == dbm::kAtLower) CHECK(z(i) <= 1e-12);
     if (s.activeSet()(i) == dbm::kAtUpper) CHECK(z(i) >= -1e-12);
@@ -85,17 +87,26 @@ TEST_CASE("the repair reaches the cold optimum from the previous tick's active s
   struct Size {
     int n, ne, m;
     double drift;
+    double box;  // half-width of the bounds around the problem's interior point (0: the default)
   };
   // With and without equalities, at a vertex and off one (fewer active rows than free
-  // directions), with drifts that change a few active rows per tick.
-  for (const Size size : {Size{30, 6, 60, 1e-2}, Size{24, 0, 50, 1e-2}, Size{20, 10, 40, 2e-2}, Size{12, 2, 14, 5e-2}}) {
-    DYNAMIC_SECTION("n = " << size.n << ", n_eq = " << size.ne << ", n_ineq = " << size.m) {
+  // directions), with drifts that change a few active rows per tick; the last with tight
+  // bounds, so that bounds enter and leave the set.
+  for (const Size size : {Size{30, 6, 60, 1e-2, 0}, Size{24, 0, 50, 1e-2, 0}, Size{20, 10, 40, 2e-2, 0},
+                          Size{12, 2, 14, 5e-2, 0}, Size{20, 4, 10, 2e-2, 0.3}}) {
+    DYNAMIC_SECTION("n = " << size.n << ", n_eq = " << size.ne << ", n_ineq = " << size.m << ", box " << size.box) {
       std::mt19937 rng(5 + size.n);
       QPData p = definiteProblem(rng, size.n, size.ne, size.m);
+      if (size.box > 0) {
+        const Eigen::VectorXd centre = 0.5 * (p.lb + p.ub);
+        p.lb = centre.array() - size.box;
+        p.ub = centre.array() + size.box;
+        p.g *= 10.0;
+      }
       dbm::QPSolver cold(size.n, size.ne, size.m);
       Repairer repairer(size.n, size.ne, size.m);
       Eigen::VectorXi previous = run(cold, p).active_set;
-      int answered = 0, withSteps = 0, changedTicks = 0, infeasibleTicks = 0;
+      int answered = 0, withSteps = 0, changedTicks = 0, infeasibleTicks = 0, boundTicks = 0;
       for (int tick = 0; tick < 40; ++tick) {
         nudge(rng, p, size.drift);
         const dbm::QPResult reference = run(cold, p);
@@ -106,6 +117,7 @@ TEST_CASE("the repair reaches the cold optimum from the previous tick's active s
         }
         const bool changed = reference.active_set != previous;
         changedTicks += changed;
+        boundTicks += reference.active_set.tail(size.n) != previous.tail(size.n);
         if (repairer.tryFrom(p, previous)) {
           ++answered;
           withSteps += repairer.shortcut.steps() > 0;
@@ -115,10 +127,11 @@ TEST_CASE("the repair reaches the cold optimum from the previous tick's active s
         previous = reference.active_set;
       }
       INFO("answered " << answered << ", after steps " << withSteps << ", ticks with a new set " << changedTicks
-                        << ", infeasible " << infeasibleTicks);
+                        << ", infeasible " << infeasibleTicks << ", bound changes " << boundTicks);
       CHECK(changedTicks >= 10);
       CHECK(answered >= 40 - infeasibleTicks - 4);
       CHECK(withSteps >= changedTicks - 4);
+      if (size.box > 0) CHECK(boundTicks >= 5);  // bounds entered or left the set
     }
   }
 }
