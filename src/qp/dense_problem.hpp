@@ -2,6 +2,7 @@
 // A QP copied into solver-owned storage, so the solver can relax or extend it (least-violation
 // phases) without allocating. Only the first ne rows of A and m rows of C are in use.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 namespace dbm::qp_detail {
@@ -71,6 +72,23 @@ struct DenseProblem {
     }
     lbThreshold = tolerance * (1.0 + lb.array().abs());
     ubThreshold = tolerance * (1.0 + ub.array().abs());
+  }
+
+  /// The final-scan score of constraint `index` (row i of C, or mCap + j for the bound of x_j)
+  /// at the value v of its row (or of x_j): (violation - threshold) per unit row norm on its
+  /// worse side, > 0 when violated; lowerSide tells which side that is.
+  double sideScore(int index, double v, bool& lowerSide) const {
+    double low, up;
+    if (index < mCap) {
+      low = (lower(index) - v - lowerThreshold(index)) * inverseRowNorm(index);
+      up = (v - upper(index) - upperThreshold(index)) * inverseRowNorm(index);
+    } else {
+      const int j = index - mCap;
+      low = lb(j) - v - lbThreshold(j);
+      up = v - ub(j) - ubThreshold(j);
+    }
+    lowerSide = low >= up;
+    return std::max(low, up);
   }
 
   // Copy a matrix in and gather what its checks and the scans need (the row norms are the same

@@ -12,10 +12,6 @@ namespace dbm::qp_detail {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Multiplier-change entries below this are treated as zero in the ratio test: such a constraint
-// would only leave after an enormous dual step, and dividing by them amplifies rounding.
-constexpr double kRatioThreshold = 1e-14;
-
 }  // namespace
 
 void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
@@ -422,22 +418,15 @@ void GoldfarbIdnani::syncX() {
 }
 
 double GoldfarbIdnani::score(const DenseProblem& p, int index, double v, int& sign, double& slack) const {
-  double low, up, lowerSide, upperSide;
+  bool lowerSide = true;
+  const double value = p.sideScore(index, v, lowerSide);
+  sign = lowerSide ? +1 : -1;
   if (index < mCap_) {
-    lowerSide = p.lower(index);
-    upperSide = p.upper(index);
-    low = (lowerSide - v - p.lowerThreshold(index)) * p.inverseRowNorm(index);
-    up = (v - upperSide - p.upperThreshold(index)) * p.inverseRowNorm(index);
+    slack = lowerSide ? v - p.lower(index) : p.upper(index) - v;
   } else {
-    const int j = index - mCap_;
-    lowerSide = p.lb(j);
-    upperSide = p.ub(j);
-    low = lowerSide - v - p.lbThreshold(j);
-    up = v - upperSide - p.ubThreshold(j);
+    slack = lowerSide ? v - p.lb(index - mCap_) : p.ub(index - mCap_) - v;
   }
-  sign = low >= up ? +1 : -1;
-  slack = sign > 0 ? v - lowerSide : upperSide - v;
-  return std::max(low, up);
+  return value;
 }
 
 bool GoldfarbIdnani::chooseViolated(const DenseProblem& p, int& id, int& sign, double& slack) {

@@ -34,6 +34,11 @@ enum class CoreStatus { Optimal, Infeasible, MaxIterations, TimeLimit };
 /// shortcut accepts it) instead of releasing it.
 constexpr double kNegligibleMultiplier = 1e-13;
 
+/// Multiplier-change entries below this are treated as zero in the ratio test (of the dual
+/// method and of the warm-set repair): such a constraint would only leave after an enormous
+/// dual step, and dividing by them amplifies rounding.
+constexpr double kRatioThreshold = 1e-14;
+
 struct CoreLimits {
   double feasibilityTolerance = 1e-9;
   double dependencyTolerance = 1e-10;

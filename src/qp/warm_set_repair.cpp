@@ -24,10 +24,8 @@ namespace dbm::qp_detail {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// As in the dual method: multiplier rates below this do not block a step.
-constexpr double kRatioThreshold = 1e-14;
 // A new constraint whose curvature n'z is below this times |n|^2 / max|H_ij| lies (nearly) in
-// the span of the active ones: the dual method handles that case, the repair gives up.
+// the span of the active ones: only the multipliers move (a pure dual step).
 constexpr double kDependentCurvature = 1e-9;
 // Pivots of the Schur complement below this times its largest entry: the bordered system is
 // (nearly) singular, so the repair gives up.
@@ -202,20 +200,6 @@ void WarmSetShortcut::updateIterate() {
     if (type_(j) == static_cast<int>(Change::Remove)) u_(cIndex_(j)) = 0.0;
 }
 
-double WarmSetShortcut::score(const DenseProblem& p, int index, double v, int& side) const {
-  double low, up;
-  if (index < mCap_) {
-    low = (p.lower(index) - v - p.lowerThreshold(index)) * p.inverseRowNorm(index);
-    up = (v - p.upper(index) - p.upperThreshold(index)) * p.inverseRowNorm(index);
-  } else {
-    const int j = index - mCap_;
-    low = p.lb(j) - v - p.lbThreshold(j);
-    up = v - p.ub(j) - p.ubThreshold(j);
-  }
-  side = low >= up ? kAtLowerSide : -kAtLowerSide;
-  return std::max(low, up);
-}
-
 bool WarmSetShortcut::fullScan(const DenseProblem& p) {
   // The dual method's final-scan test on every constraint outside the set; the violated ones
   // (the kMaxCandidates worst, worst first) become the next candidates.
@@ -260,13 +244,13 @@ bool WarmSetShortcut::chooseViolated(const DenseProblem& p, int& index, int& sid
       const int i = candidates_(k);
       if (active_(i) != kInactive) continue;
       const double v = i < mCap_ ? p.C.row(i).dot(x_) : x_(i - mCap_);
-      int s = 0;
-      const double value = score(p, i, v, s);
+      bool lowerSide = true;
+      const double value = p.sideScore(i, v, lowerSide);
       if (value > bestScore) {
         bestScore = value;
         best = k;
-        side = s;
-        slack = normalDot(p, i, s, x_) - rhsOf(p, i, s);
+        side = lowerSide ? kAtLowerSide : -kAtLowerSide;
+        slack = normalDot(p, i, side, x_) - rhsOf(p, i, side);
       }
     }
     if (best >= 0) {

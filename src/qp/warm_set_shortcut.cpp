@@ -57,7 +57,6 @@ void WarmSetShortcut::allocate(int n, int mCap) {
 
 bool WarmSetShortcut::tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& warm, double dependencyTolerance,
                                  double definitenessTolerance, int maxSteps) {
-  dependencyTolerance_ = dependencyTolerance;
   // The cheap refusals first: the rows, then H's definiteness, then the candidate itself. The
   // factorisations depend on H, A, C (p.version) and the held set only, so a later call on the
   // same matrices and set (only g, b and the bounds changed) reuses them.

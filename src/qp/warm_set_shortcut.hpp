@@ -94,7 +94,6 @@ class WarmSetShortcut {
   // The most violated constraint not in the set (index, side, slack < 0); false when none.
   bool chooseViolated(const DenseProblem& p, int& index, int& side, double& slack);
   bool fullScan(const DenseProblem& p);
-  double score(const DenseProblem& p, int index, double v, int& side) const;
   bool dropNegativeMultipliers(const DenseProblem& p, int limit, int& steps);
   bool certify(const DenseProblem& p);
   double multiplierOfRow(int k) const { return (side_(k - ne_) == kAtLowerSide ? 1.0 : -1.0) * u_(k); }
@@ -128,7 +127,6 @@ class WarmSetShortcut {
   Eigen::VectorXi candidates_;
   int changes_ = 0, candidateCount_ = 0, steps_ = 0;
   double hScale_ = 1.0;
-  double dependencyTolerance_ = 1e-10;
   static constexpr int kMaxCandidates = 16;
   // What basis_ and Hr_ factorise: W for p.version and the held set below.
   bool factorValid_ = false;
