@@ -29,7 +29,6 @@ struct DenseProblem {
   // tol * (|row| + |bound|), i.e. tol * (1 + |bound| / |row|) per unit row norm.
   Eigen::VectorXd inverseRowNorm, lowerThreshold, upperThreshold;  // size mCap
   Eigen::VectorXd lbThreshold, ubThreshold;                        // size n
-  Eigen::VectorXd hScratch;                                         // size 2n, scratch of copyH
   double tolerance = 1e-9;  ///< the feasibility tolerance of the thresholds (set by prepare)
 
   void allocate(int variables, int equalityCapacity, int inequalityCapacity) {
@@ -55,7 +54,6 @@ struct DenseProblem {
     upperThreshold.setZero(mCap);
     lbThreshold.setZero(n);
     ubThreshold.setZero(n);
-    hScratch.setZero(2 * n);
     hValid = aValid = cValid = false;
   }
 
@@ -101,29 +99,67 @@ struct DenseProblem {
 
   bool copyH(const Eigen::Ref<const Eigen::MatrixXd>& given) {
     hValid = false;
-    // Per row: the largest |entry| and the sum of (v - v), which is 0 unless an entry is inf or
-    // NaN (both element-wise, so the loop vectorises); the symmetry over the copy afterwards.
-    hScratch.setZero();
-    double* __restrict big = hScratch.data();
-    double* __restrict bad = hScratch.data() + n;
+    // One pass: the copy, the largest |entry| and the sum of (v - v), which is 0 unless an entry
+    // is inf or NaN; in Eigen's packets, as the compiler would not vectorise these reductions.
+    // The symmetry over the copy afterwards.
+    using namespace Eigen::internal;
+    using Packet = packet_traits<double>::type;
+    constexpr int kSize = packet_traits<double>::size;
+    Packet big = pset1<Packet>(0.0), bad = big;
+    double bigTail = 0.0, badTail = 0.0;
     for (int j = 0; j < n; ++j) {
       const double* __restrict src = given.col(j).data();
       double* __restrict dst = H.col(j).data();
-      for (int i = 0; i < n; ++i) {
+      int i = 0;
+      for (; i + kSize <= n; i += kSize) {
+        const Packet v = ploadu<Packet>(src + i);
+        pstoreu(dst + i, v);
+        big = pmax(big, pabs(v));
+        bad = padd(bad, psub(v, v));
+      }
+      for (; i < n; ++i) {
         const double v = src[i];
         dst[i] = v;
-        big[i] = std::max(big[i], std::abs(v));
-        bad[i] += v - v;
+        bigTail = std::max(bigTail, std::abs(v));
+        badTail += v - v;
       }
     }
-    if (!(hScratch.tail(n).array() == 0.0).all()) return false;
-    hScale = std::max(1.0, hScratch.head(n).maxCoeff());
-    double asym = 0.0;
-    for (int j = 0; j < n; ++j)
-      for (int i = j + 1; i < n; ++i) asym = std::max(asym, std::abs(H(i, j) - H(j, i)));
-    hAsymmetry = asym;
+    if (!(predux(bad) + badTail == 0.0)) return false;
+    hScale = std::max({1.0, predux_max(big), bigTail});
+    hAsymmetry = asymmetry();
     return true;
   }
+
+  // max |H_ij - H_ji| of the copy: tiles of one packet's width below the diagonal against their
+  // transposes above it (loads of contiguous columns, transposed in registers), and plain loops
+  // for the diagonal tiles and the rows beyond the last full tile.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wignored-attributes"  // PacketBlock of an SSE/AVX type, as in Eigen
+  double asymmetry() const {
+    using namespace Eigen::internal;
+    using Packet = packet_traits<double>::type;
+    constexpr int kSize = packet_traits<double>::size;
+    const int full = n - n % kSize;
+    Packet worst = pset1<Packet>(0.0);
+    for (int jb = 0; jb < full; jb += kSize)
+      for (int ib = jb + kSize; ib < full; ib += kSize) {
+        PacketBlock<Packet, kSize> below, above;
+        for (int t = 0; t < kSize; ++t) {
+          below.packet[t] = ploadu<Packet>(&H(ib, jb + t));  // column jb + t of the lower tile
+          above.packet[t] = ploadu<Packet>(&H(jb, ib + t));  // column ib + t of the upper tile
+        }
+        ptranspose(above);  // above.packet[t]: row jb + t of the upper tile
+        for (int t = 0; t < kSize; ++t) worst = pmax(worst, pabs(psub(below.packet[t], above.packet[t])));
+      }
+    double asym = predux_max(worst);
+    for (int jb = 0; jb < full; jb += kSize)
+      for (int j = jb; j < jb + kSize; ++j)
+        for (int i = j + 1; i < jb + kSize; ++i) asym = std::max(asym, std::abs(H(i, j) - H(j, i)));
+    for (int i = full; i < n; ++i)
+      for (int j = 0; j < i; ++j) asym = std::max(asym, std::abs(H(i, j) - H(j, i)));
+    return asym;
+  }
+#pragma GCC diagnostic pop
 
   bool copyA(const Eigen::Ref<const Eigen::MatrixXd>& given) {
     aValid = false;
@@ -136,8 +172,53 @@ struct DenseProblem {
   bool copyC(const Eigen::Ref<const Eigen::MatrixXd>& given) {
     cValid = false;
     if (m == 0) return true;
-    C.topRows(m) = given;
-    return computeInequalityNorms();
+    // The copy and the squared row norms in one pass, four columns at a time, in Eigen's packets
+    // (C is the largest input: a second pass over it costs as much as the copy).
+    using namespace Eigen::internal;
+    using Packet = packet_traits<double>::type;
+    constexpr int kSize = packet_traits<double>::size;
+    double* n2 = rowNorm.data();
+    for (int i = 0; i < m; ++i) n2[i] = 0.0;
+    int j = 0;
+    for (; j + 4 <= n; j += 4) {
+      const double* s0 = given.col(j).data();
+      const double* s1 = given.col(j + 1).data();
+      const double* s2 = given.col(j + 2).data();
+      const double* s3 = given.col(j + 3).data();
+      double* d0 = C.col(j).data();
+      double* d1 = C.col(j + 1).data();
+      double* d2 = C.col(j + 2).data();
+      double* d3 = C.col(j + 3).data();
+      int i = 0;
+      for (; i + kSize <= m; i += kSize) {
+        const Packet a = ploadu<Packet>(s0 + i), b = ploadu<Packet>(s1 + i);
+        const Packet c = ploadu<Packet>(s2 + i), d = ploadu<Packet>(s3 + i);
+        pstoreu(d0 + i, a);
+        pstoreu(d1 + i, b);
+        pstoreu(d2 + i, c);
+        pstoreu(d3 + i, d);
+        const Packet sum = padd(padd(pmul(a, a), pmul(b, b)), padd(pmul(c, c), pmul(d, d)));
+        pstoreu(n2 + i, padd(ploadu<Packet>(n2 + i), sum));
+      }
+      for (; i < m; ++i) {
+        const double a = s0[i], b = s1[i], c = s2[i], d = s3[i];
+        d0[i] = a;
+        d1[i] = b;
+        d2[i] = c;
+        d3[i] = d;
+        n2[i] += (a * a + b * b) + (c * c + d * d);
+      }
+    }
+    for (; j < n; ++j) {
+      const double* src = given.col(j).data();
+      double* dst = C.col(j).data();
+      for (int i = 0; i < m; ++i) {
+        const double a = src[i];
+        dst[i] = a;
+        n2[i] += a * a;
+      }
+    }
+    return finishInequalityNorms();
   }
 
   void computeRowNorms() {
@@ -167,6 +248,12 @@ struct DenseProblem {
       n2 += (C.col(j).head(m).cwiseAbs2() + C.col(j + 1).head(m).cwiseAbs2()) +
             (C.col(j + 2).head(m).cwiseAbs2() + C.col(j + 3).head(m).cwiseAbs2());
     for (; j < n; ++j) n2 += C.col(j).head(m).cwiseAbs2();
+    return finishInequalityNorms();
+  }
+
+  // rowNorm holds squared norms: their square roots (1 for a zero row); false when one is not
+  // finite.
+  bool finishInequalityNorms() {
     bool finite = true;
     for (int i = 0; i < m; ++i) {
       const double v = std::sqrt(rowNorm(i));

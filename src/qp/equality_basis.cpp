@@ -1,6 +1,7 @@
 #include "equality_basis.hpp"
 
 #include "blocked_product.hpp"
+#include "triangular_solve.hpp"
 
 #include <Eigen/Householder>
 #include <algorithm>
@@ -22,6 +23,87 @@ void reflectColumns(Block&& B, const Essential& essential, double tau) {
     const double t = tau * (col(0) + essential.dot(col.tail(len)));
     col(0) -= t;
     col.tail(len).noalias() -= t * essential;
+  }
+}
+
+// Pivot rows per panel of the elimination.
+constexpr int kPanel = 4;
+
+// The multipliers l of the first W pivot rows of a panel (pivot columns p[0..W-1] of lu_, pivots
+// at k..k+W-1) in column c, by forward substitution on the panel's block; stored in c in place of
+// the entries they eliminate.
+template <int W>
+void panelMultipliers(const double* const p[kPanel], int k, double* c, double l[kPanel]) {
+  for (int t = 0; t < W; ++t) {
+    double v = c[k + t];
+    for (int s = 0; s < t; ++s) v -= l[s] * p[s][k + t];
+    l[t] = v / p[t][k + t];
+    c[k + t] = l[t];
+  }
+}
+
+// Sum over t < W of l[t] p[t] at entry i (packet or scalar).
+template <int W, typename Packet, typename Load>
+Packet panelCombination(const Packet* l, Load load) {
+  using Eigen::internal::padd;
+  using Eigen::internal::pmul;
+  Packet sum = pmul(l[0], load(0));
+  for (int t = 1; t < W; ++t) sum = padd(sum, pmul(l[t], load(t)));
+  return sum;
+}
+
+// Column c (and column d, when given) loses its multiples l (m) of the first W pivot rows of a
+// panel on entries [begin, end): the inner loop of the elimination, in Eigen's packets (the
+// compiler's own vectorisation of such loops spent a quarter of its instructions on loop control
+// at these lengths).
+template <int W>
+void subtractPanelRows(const double* const p[kPanel], const double l[kPanel], const double m[kPanel], int begin,
+                       int end, double* __restrict c, double* __restrict d) {
+  using namespace Eigen::internal;
+  using Packet = packet_traits<double>::type;
+  constexpr int kSize = packet_traits<double>::size;
+  Packet lp[W], mp[W];
+  for (int t = 0; t < W; ++t) {
+    lp[t] = pset1<Packet>(l[t]);
+    mp[t] = pset1<Packet>(d != nullptr ? m[t] : 0.0);
+  }
+  int i = begin;
+  if (d != nullptr) {
+    for (; i + kSize <= end; i += kSize) {
+      Packet v[W];
+      for (int t = 0; t < W; ++t) v[t] = ploadu<Packet>(p[t] + i);
+      const auto at = [&](int t) { return v[t]; };
+      pstoreu(c + i, psub(ploadu<Packet>(c + i), panelCombination<W>(lp, at)));
+      pstoreu(d + i, psub(ploadu<Packet>(d + i), panelCombination<W>(mp, at)));
+    }
+  } else {
+    for (; i + kSize <= end; i += kSize) {
+      const auto at = [&](int t) { return ploadu<Packet>(p[t] + i); };
+      pstoreu(c + i, psub(ploadu<Packet>(c + i), panelCombination<W>(lp, at)));
+    }
+  }
+  for (; i < end; ++i) {
+    const auto at = [&](int t) { return p[t][i]; };
+    c[i] -= panelCombination<W>(l, at);
+    if (d != nullptr) d[i] -= panelCombination<W>(m, at);
+  }
+}
+
+// Column c loses its multiples of the first W pivot rows of the panel at k (entries from k on).
+template <int W>
+void eliminateByPanel(const double* const p[kPanel], int k, int n, double* c) {
+  double l[kPanel];
+  panelMultipliers<W>(p, k, c, l);
+  subtractPanelRows<W>(p, l, nullptr, k + W, n, c, nullptr);
+}
+
+void eliminateByPanel(int width, const double* const p[kPanel], int k, int n, double* c) {
+  switch (width) {
+    case 1: eliminateByPanel<1>(p, k, n, c); break;
+    case 2: eliminateByPanel<2>(p, k, n, c); break;
+    case 3: eliminateByPanel<3>(p, k, n, c); break;
+    case 4: eliminateByPanel<4>(p, k, n, c); break;
+    default: break;
   }
 }
 }  // namespace
@@ -62,17 +144,27 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
     perm_(k) = k;
     norm0_(k) = lu_.col(k).norm();
   }
-  // Right-looking elimination, two pivots at a time: once rows k and k+1 have their pivots,
-  // every later row loses its multiples of both in one pass over its column of lu_ (plain
-  // loops over contiguous memory, which the compiler vectorises; two rows per pass halve the
-  // memory traffic of the single-row update). A row with nothing left is dependent: it moves
-  // behind the rows still to come and is not touched again.
+  // Right-looking elimination in panels of up to kPanel rows: the panel's rows take their pivots
+  // one at a time (each first losing its multiples of the panel's earlier rows), then every later
+  // row loses its multiples of all of them in one pass over its column of lu_ (four multiply-adds
+  // per load and store of its entries, two rows per pass). A row with nothing left is
+  // dependent: it moves behind the rows still to come and is not touched again, and the row that
+  // takes its place joins the panel instead.
   int k = 0, last = ne;
   // Pivot of row `at` (its column fully updated): false (and the row moved behind) when dependent.
   auto takePivot = [&](int at) {
-    auto col = lu_.col(at);
-    Eigen::Index offset = 0;
-    const double big = col.tail(n - at).cwiseAbs().maxCoeff(&offset);
+    // Plain loops for the search and the swap: at these lengths Eigen's visitor and its strided
+    // row swap cost several times the loads and stores themselves.
+    const double* col = lu_.col(at).data();
+    int pivot = at;
+    double big = std::abs(col[at]);
+    for (int i = at + 1; i < n; ++i) {
+      const double v = std::abs(col[i]);
+      if (v > big) {
+        big = v;
+        pivot = i;
+      }
+    }
     if (!(big > dependencyTolerance * norm0_(at))) {
       --last;
       if (at != last) {
@@ -82,48 +174,39 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
       }
       return false;
     }
-    const int pivot = at + static_cast<int>(offset);
     if (pivot != at) {
-      lu_.row(at).head(ne).swap(lu_.row(pivot).head(ne));
+      double* base = lu_.data();
+      const Eigen::Index ld = lu_.outerStride();
+      for (int c = 0; c < ne; ++c) std::swap(base[c * ld + at], base[c * ld + pivot]);
       std::swap(varPerm_(at), varPerm_(pivot));
     }
     return true;
   };
-  // Row j loses its multiple of row `at` (entries below `at`).
-  auto eliminateOne = [&](int at, int j) {
-    const double* __restrict pa = lu_.col(at).data();
-    double* __restrict cj = lu_.col(j).data();
-    const double l = cj[at] / pa[at];
-    cj[at] = l;
-    for (int i = at + 1; i < n; ++i) cj[i] -= l * pa[i];
-  };
+
   while (k < last && k < n) {
-    if (!takePivot(k)) continue;
-    if (k + 1 < last && k + 1 < n) {
-      eliminateOne(k, k + 1);
-      if (takePivot(k + 1)) {
-        const double* __restrict p0 = lu_.col(k).data();
-        const double* __restrict p1 = lu_.col(k + 1).data();
-        for (int j = k + 2; j < last; ++j) {
-          double* __restrict cj = lu_.col(j).data();
-          const double l0 = cj[k] / p0[k];
-          const double l1 = (cj[k + 1] - l0 * p0[k + 1]) / p1[k + 1];
-          cj[k] = l0;
-          cj[k + 1] = l1;
-          for (int i = k + 2; i < n; ++i) cj[i] -= l0 * p0[i] + l1 * p1[i];
-        }
-        k += 2;
-        continue;
-      }
-      // Row k + 1 was dependent (and moved behind): the rest lose only row k's multiple, except
-      // the row now at k + 1, which already has.
-      for (int j = k + 2; j < last; ++j) eliminateOne(k, j);
-      if (k + 1 < last) eliminateOne(k, k + 1);
-      ++k;
-      continue;
+    const double* p[kPanel] = {};
+    int width = 0;
+    while (width < kPanel && k + width < last && k + width < n) {
+      const int c = k + width;
+      eliminateByPanel(width, p, k, n, lu_.col(c).data());
+      if (!takePivot(c)) continue;
+      p[width++] = lu_.col(c).data();
     }
-    for (int j = k + 1; j < last; ++j) eliminateOne(k, j);
-    ++k;
+    const int next = k + width;
+    int j = next;
+    if (width == kPanel) {
+      // Two later rows per pass: each load of the pivot rows serves eight multiply-adds.
+      for (; j + 1 < last; j += 2) {
+        double la[kPanel], lb[kPanel];
+        double* ca = lu_.col(j).data();
+        double* cb = lu_.col(j + 1).data();
+        panelMultipliers<kPanel>(p, k, ca, la);
+        panelMultipliers<kPanel>(p, k, cb, lb);
+        subtractPanelRows<kPanel>(p, la, lb, next, n, ca, cb);
+      }
+    }
+    for (; j < last; ++j) eliminateByPanel(width, p, k, n, lu_.col(j).data());
+    k = next;
   }
   rank_ = k;
   const int r = rank_, nr = n - r;
@@ -307,12 +390,10 @@ void EqualityBasis::particular(const Eigen::VectorXd& b, Eigen::VectorXd& xp) {
   const int r = rank_;
   if (!orthonormal_) {
     // L U1 y = b (rows in the order taken), then x = P [y; 0]. L' is the unit upper triangle of
-    // lu_'s leading block and U1' its lower triangle: Eigen's blocked triangular solves.
+    // lu_'s leading block and U1' its lower triangle.
     for (int i = 0; i < r; ++i) t_(i) = b(perm_(i));
-    const auto block = lu_.topLeftCorner(r, r);
-    auto t = t_.head(r);
-    block.triangularView<Eigen::UnitUpper>().transpose().solveInPlace(t);
-    block.triangularView<Eigen::Lower>().transpose().solveInPlace(t);
+    triangular::solveUnitUpperTransposed(lu_.data(), lu_.outerStride(), r, t_.data());
+    triangular::solveLowerTransposed(lu_.data(), lu_.outerStride(), r, t_.data());
     for (int i = 0; i < r; ++i) xp(varPerm_(i)) = t_(i);
     return;
   }
@@ -332,10 +413,8 @@ void EqualityBasis::solveTransposed(const Eigen::VectorXd& s, Eigen::VectorXd& u
     // On the pivot columns A' u = s reads U1' L' u = s_B: forward with U1' (lu_'s lower
     // triangle), back with L' (its unit upper triangle).
     for (int i = 0; i < r; ++i) t_(i) = s(varPerm_(i));
-    const auto block = lu_.topLeftCorner(r, r);
-    auto t = t_.head(r);
-    block.triangularView<Eigen::Lower>().solveInPlace(t);
-    block.triangularView<Eigen::UnitUpper>().solveInPlace(t);
+    triangular::solveLower(lu_.data(), lu_.outerStride(), r, t_.data());
+    triangular::solveUnitUpper(lu_.data(), lu_.outerStride(), r, t_.data());
     for (int j = 0; j < r; ++j) u(perm_(j)) = t_(j);
     return;
   }

@@ -255,18 +255,17 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
                                std::chrono::duration<double>(settings_.time_limit));
 
   // A warm start that cannot keep the factorisation first tries to reach the optimum from its
-  // active set on one factorisation of it (see warm_set_shortcut.hpp): bounded work. Its
-  // repair steps work in the full space (O(n^2) each) where the dual method works in the null
-  // space of A, so when A takes more than half the variables only an unchanged set is tried
-  // (after a tick whose set held). After failed tries it waits 1, 3, 7, ... warm solves before
-  // the next, so that problems on which it keeps failing (degenerate ones) rarely pay for it.
-  const int allowedChanges = 2 * ne <= n_ ? qp_detail::WarmSetShortcut::kMaxChanges : 0;
+  // active set on one factorisation of it (see warm_set_shortcut.hpp): bounded work. It is tried
+  // when the last warm solve changed at most kMaxChanges entries of the set. After failed tries
+  // it waits 1, 3, 7, ... warm solves before the next, so that problems on which it keeps failing
+  // (degenerate ones) rarely pay for it.
+  constexpr int kAllowedChanges = qp_detail::WarmSetShortcut::kMaxChanges;
   if (warm && !hot) {
     if (w.shortcutWait > 0) {
       --w.shortcutWait;
-    } else if (w.lastSetChanges <= allowedChanges) {
+    } else if (w.lastSetChanges <= kAllowedChanges) {
       if (w.shortcut.tryWarmSet(p, w.main.warm, settings_.dependency_tolerance, settings_.definiteness_tolerance,
-                                allowedChanges == 0 ? 0 : settings_.max_iterations)) {
+                                settings_.max_iterations)) {
         w.shortcutFailures = 0;
         w.coreHoldsProblem = false;  // the core's factorisation is of an earlier problem, if any
         QPResult& r = result_;
