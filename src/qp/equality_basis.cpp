@@ -392,7 +392,11 @@ void EqualityBasis::particular(const Eigen::VectorXd& b, Eigen::VectorXd& xp) {
     // L U1 y = b (rows in the order taken), then x = P [y; 0]. L' is the unit upper triangle of
     // lu_'s leading block and U1' its lower triangle.
     for (int i = 0; i < r; ++i) t_(i) = b(perm_(i));
-    triangular::solveUnitUpperTransposed(lu_.data(), lu_.outerStride(), r, t_.data());
+    // Leading zeros of t stay zero in the forward solve (a unit b, for one, skips most of it).
+    int first = 0;
+    while (first < r && t_(first) == 0.0) ++first;
+    const Eigen::Index ld = lu_.outerStride();
+    triangular::solveUnitUpperTransposed(lu_.data() + first * ld + first, ld, r - first, t_.data() + first);
     triangular::solveLowerTransposed(lu_.data(), lu_.outerStride(), r, t_.data());
     for (int i = 0; i < r; ++i) xp(varPerm_(i)) = t_(i);
     return;

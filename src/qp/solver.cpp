@@ -275,7 +275,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
         r.active_set = w.shortcut.activeSet();
         w.lastSetChanges = static_cast<int>((r.active_set.array() != w.main.warm.array()).count());
         w.shortcut.multipliers(r.y, r.z, r.z_box);
-        finishResult(H, g, b, &w.shortcut.rowValues(), t0);
+        finishResult(H, g, b, &w.shortcut.rowValues(), &w.shortcut.hx(), t0);
         return r;
       }
       w.shortcutFailures = std::min(w.shortcutFailures + 1, qp_detail::Workspace::kMaxShortcutBackoff);
@@ -360,19 +360,23 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   w.lastSetChanges = warm ? static_cast<int>((r.active_set.array() != w.main.warm.array()).count()) : 0;
   answer->multipliers(r.y, r.z, r.z_box);
   // An optimal solve's last scan already evaluated C x at the answer.
-  finishResult(H, g, b, status == QPStatus::Optimal ? answer->rowValuesAtX() : nullptr, t0);
+  finishResult(H, g, b, status == QPStatus::Optimal ? answer->rowValuesAtX() : nullptr, nullptr, t0);
   return r;
 }
 
 void QPSolver::finishResult(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
                             const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::VectorXd* rowValuesAtX,
-                            std::chrono::steady_clock::time_point start) {
+                            const Eigen::VectorXd* hxAtX, std::chrono::steady_clock::time_point start) {
   qp_detail::Workspace& w = *work_;
   const qp_detail::DenseProblem& p = w.main.problem;
   QPResult& r = result_;
   const int ne = p.ne, m = p.m;
-  w.Hx.noalias() = H * r.x;
-  r.objective = 0.5 * r.x.dot(w.Hx) + g.dot(r.x);
+  const Eigen::VectorXd* hx = hxAtX;
+  if (hx == nullptr) {
+    w.Hx.noalias() = H * r.x;
+    hx = &w.Hx;
+  }
+  r.objective = 0.5 * r.x.dot(*hx) + g.dot(r.x);
   if (r.status == QPStatus::Optimal || r.status == QPStatus::Infeasible) {
     w.main.warm = r.active_set;
     w.haveWarm = true;

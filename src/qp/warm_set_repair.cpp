@@ -201,12 +201,14 @@ void WarmSetShortcut::updateIterate() {
 }
 
 bool WarmSetShortcut::fullScan(const DenseProblem& p) {
-  // The dual method's final-scan test on every constraint outside the set; the violated ones
-  // (the kMaxCandidates worst, worst first) become the next candidates.
+  // The dual method's final-scan test on every constraint outside the set. The kMaxCandidates
+  // highest scores, violated or not (worst first), become the next candidates: the violated ones
+  // to add, and the nearly violated ones to watch, since the steps that follow (and the next
+  // tick's changes) mostly violate constraints that were close to their sides.
   const int m = p.m;
   candidateCount_ = 0;
   auto consider = [&](int index, double s) {
-    if (!(s > 0) || active_(index) != kInactive) return;
+    if (!(s > -kInf) || active_(index) != kInactive) return;
     if (candidateCount_ == kMaxCandidates && !(s > score_(candidates_(kMaxCandidates - 1)))) return;
     int k = candidateCount_ < kMaxCandidates ? candidateCount_++ : kMaxCandidates - 1;
     while (k > 0 && score_(candidates_(k - 1)) < s) {
@@ -222,16 +224,14 @@ bool WarmSetShortcut::fullScan(const DenseProblem& p) {
     const auto low = (p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * inv;
     const auto up = (cx - p.upper.head(m).array() - p.upperThreshold.head(m).array()) * inv;
     score_.head(m) = low.max(up);
-    if (score_.head(m).maxCoeff() > 0)
-      for (int i = 0; i < m; ++i) consider(i, score_(i));
+    for (int i = 0; i < m; ++i) consider(i, score_(i));
   }
   {
     const auto x = x_.array();
     score_.segment(mCap_, n_) = (p.lb.array() - x - p.lbThreshold.array()).max(x - p.ub.array() - p.ubThreshold.array());
-    if (score_.segment(mCap_, n_).maxCoeff() > 0)
-      for (int j = 0; j < n_; ++j) consider(mCap_ + j, score_(mCap_ + j));
+    for (int j = 0; j < n_; ++j) consider(mCap_ + j, score_(mCap_ + j));
   }
-  return candidateCount_ > 0;
+  return candidateCount_ > 0 && score_(candidates_(0)) > 0;
 }
 
 bool WarmSetShortcut::chooseViolated(const DenseProblem& p, int& index, int& side, double& slack) {
@@ -300,8 +300,18 @@ bool WarmSetShortcut::repair(const DenseProblem& p, int maxSteps) {
   const int limit = std::min(maxSteps, kMaxSteps);
   hScale_ = p.hScale;
   changes_ = 0;
-  candidateCount_ = 0;
   steps_ = 0;
+  // The candidates left by the last full scan (at the previous answer, after a certified try)
+  // are checked before the first full scan: they are the constraints that were closest to
+  // their sides, and between ticks the newly violated ones are nearly always among them. Only
+  // those still outside the set and in the problem stay. (They are hints: the repair still ends
+  // only at a full scan that finds nothing violated.)
+  int kept = 0;
+  for (int k = 0; k < candidateCount_; ++k) {
+    const int i = candidates_(k);
+    if ((i >= mCap_ || i < p.m) && active_(i) == kInactive) candidates_(kept++) = i;
+  }
+  candidateCount_ = kept;
   // From the minimiser on W and its multipliers, v0 = K0^-1 [-g; c] (minimiseOnRows).
   x0_ = x_;
   u_.head(held_) = u0_.head(held_);
@@ -412,9 +422,9 @@ bool WarmSetShortcut::certify(const DenseProblem& p) {
     if (!(std::abs(v - value) <= threshold)) return false;
   }
   // Stationarity: H x + g = W' u + N pi.
-  res_.noalias() = p.H * x_;
-  const double hx = res_.lpNorm<Eigen::Infinity>();
-  res_ += p.g;
+  hx_.noalias() = p.H * x_;
+  const double hx = hx_.lpNorm<Eigen::Infinity>();
+  res_ = hx_ + p.g;
   res_.noalias() -= Wt_.leftCols(held_) * u_.head(held_);
   if (changes_ > 0) {
     for (int j = 0; j < changes_; ++j)

@@ -32,7 +32,7 @@ void WarmSetShortcut::allocate(int n, int mCap) {
   rw_.setZero(n);
   w_.setZero(n);
   cx_.setZero(mCap);
-  for (Eigen::VectorXd* v : {&x0_, &u0_, &xq_, &uq_, &xe_, &ue_, &zero_, &unit_, &np_, &z_, &ru_, &res_}) v->setZero(n);
+  for (Eigen::VectorXd* v : {&x0_, &u0_, &xq_, &uq_, &xe_, &ue_, &zero_, &unit_, &np_, &z_, &ru_, &res_, &hx_}) v->setZero(n);
   base_.setZero(kMaxChanges);
   pi_.setZero(kMaxChanges);
   piq_.setZero(kMaxChanges);

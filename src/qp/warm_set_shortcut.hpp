@@ -61,6 +61,8 @@ class WarmSetShortcut {
   const Eigen::VectorXd& x() const { return x_; }
   /// C x at x() for the rows in use.
   const Eigen::VectorXd& rowValues() const { return cx_; }
+  /// H x at x() (the certificate's).
+  const Eigen::VectorXd& hx() const { return hx_; }
   /// The final active set (QPResult::active_set encoding).
   const Eigen::VectorXi& activeSet() const { return active_; }
   /// Dual steps taken after the first candidate (0 when the warm set was optimal).
@@ -112,7 +114,7 @@ class WarmSetShortcut {
   Eigen::MatrixXd Href_;
   double referenceMargin_ = 0, shift_ = 0;
   bool referenceValid_ = false;
-  Eigen::VectorXd x_, s_, u_, rw_, w_, cx_;
+  Eigen::VectorXd x_, s_, u_, rw_, w_, cx_, hx_;
   // The repair: the first candidate (x0_, u0_); the border of changes_ entries, each an added
   // constraint (status index, side, signed normal in N_) or a removed row of W; its columns of
   // K0^-1 V in Gx_ (x part) and Gu_ (u part); the Schur complement S = -U' K0^-1 V in S_ and

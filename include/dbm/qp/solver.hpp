@@ -96,11 +96,12 @@ class QPSolver {
   const QPResult& result() const { return result_; }
 
  private:
-  // The objective, the violation (from C x at x when given), the time and the warm-start state,
-  // once result_'s status, x, iterations, active set and multipliers are set.
+  // The objective (from H x at x when given), the violation (from C x at x when given), the time
+  // and the warm-start state, once result_'s status, x, iterations, active set and multipliers
+  // are set.
   void finishResult(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
                     const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::VectorXd* rowValuesAtX,
-                    std::chrono::steady_clock::time_point start);
+                    const Eigen::VectorXd* hxAtX, std::chrono::steady_clock::time_point start);
 
   int n_, nEq_, nIneq_;
   QPSettings settings_;
