@@ -30,14 +30,14 @@ void reflectColumns(Block&& B, const Essential& essential, double tau) {
 constexpr int kPanel = 4;
 
 // The multipliers l of the first W pivot rows of a panel (pivot columns p[0..W-1] of lu_, pivots
-// at k..k+W-1) in column c, by forward substitution on the panel's block; stored in c in place of
-// the entries they eliminate.
+// at k..k+W-1, inv their inverses) in column c, by forward substitution on the panel's block;
+// stored in c in place of the entries they eliminate.
 template <int W>
-void panelMultipliers(const double* const p[kPanel], int k, double* c, double l[kPanel]) {
+void panelMultipliers(const double* const p[kPanel], const double inv[kPanel], int k, double* c, double l[kPanel]) {
   for (int t = 0; t < W; ++t) {
     double v = c[k + t];
     for (int s = 0; s < t; ++s) v -= l[s] * p[s][k + t];
-    l[t] = v / p[t][k + t];
+    l[t] = v * inv[t];
     c[k + t] = l[t];
   }
 }
@@ -91,18 +91,18 @@ void subtractPanelRows(const double* const p[kPanel], const double l[kPanel], co
 
 // Column c loses its multiples of the first W pivot rows of the panel at k (entries from k on).
 template <int W>
-void eliminateByPanel(const double* const p[kPanel], int k, int n, double* c) {
+void eliminateByPanel(const double* const p[kPanel], const double inv[kPanel], int k, int n, double* c) {
   double l[kPanel];
-  panelMultipliers<W>(p, k, c, l);
+  panelMultipliers<W>(p, inv, k, c, l);
   subtractPanelRows<W>(p, l, nullptr, k + W, n, c, nullptr);
 }
 
-void eliminateByPanel(int width, const double* const p[kPanel], int k, int n, double* c) {
+void eliminateByPanel(int width, const double* const p[kPanel], const double inv[kPanel], int k, int n, double* c) {
   switch (width) {
-    case 1: eliminateByPanel<1>(p, k, n, c); break;
-    case 2: eliminateByPanel<2>(p, k, n, c); break;
-    case 3: eliminateByPanel<3>(p, k, n, c); break;
-    case 4: eliminateByPanel<4>(p, k, n, c); break;
+    case 1: eliminateByPanel<1>(p, inv, k, n, c); break;
+    case 2: eliminateByPanel<2>(p, inv, k, n, c); break;
+    case 3: eliminateByPanel<3>(p, inv, k, n, c); break;
+    case 4: eliminateByPanel<4>(p, inv, k, n, c); break;
     default: break;
   }
 }
@@ -121,6 +121,7 @@ void EqualityBasis::allocate(int n, int neCap) {
   t_.setZero(n);
   gathered_.setZero(n);
   lu_.setZero(n, neCap);
+  inversePivot_.setZero(std::max(neCap, 1));
   reduced_.setZero(n, std::max(neCap, 1));
   varPerm_.setZero(n);
   position_.setZero(n);
@@ -185,12 +186,15 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
 
   while (k < last && k < n) {
     const double* p[kPanel] = {};
+    double* inv = inversePivot_.data() + k;  // the panel's inverse pivots
     int width = 0;
     while (width < kPanel && k + width < last && k + width < n) {
       const int c = k + width;
-      eliminateByPanel(width, p, k, n, lu_.col(c).data());
+      eliminateByPanel(width, p, inv, k, n, lu_.col(c).data());
       if (!takePivot(c)) continue;
-      p[width++] = lu_.col(c).data();
+      p[width] = lu_.col(c).data();
+      inv[width] = 1.0 / lu_(c, c);
+      ++width;
     }
     const int next = k + width;
     int j = next;
@@ -200,12 +204,12 @@ bool EqualityBasis::reduceVariables(const Eigen::MatrixXd& At, double dependency
         double la[kPanel], lb[kPanel];
         double* ca = lu_.col(j).data();
         double* cb = lu_.col(j + 1).data();
-        panelMultipliers<kPanel>(p, k, ca, la);
-        panelMultipliers<kPanel>(p, k, cb, lb);
+        panelMultipliers<kPanel>(p, inv, k, ca, la);
+        panelMultipliers<kPanel>(p, inv, k, cb, lb);
         subtractPanelRows<kPanel>(p, la, lb, next, n, ca, cb);
       }
     }
-    for (; j < last; ++j) eliminateByPanel(width, p, k, n, lu_.col(j).data());
+    for (; j < last; ++j) eliminateByPanel(width, p, inv, k, n, lu_.col(j).data());
     k = next;
   }
   rank_ = k;
@@ -397,7 +401,7 @@ void EqualityBasis::particular(const Eigen::VectorXd& b, Eigen::VectorXd& xp) {
     while (first < r && t_(first) == 0.0) ++first;
     const Eigen::Index ld = lu_.outerStride();
     triangular::solveUnitUpperTransposed(lu_.data() + first * ld + first, ld, r - first, t_.data() + first);
-    triangular::solveLowerTransposed(lu_.data(), lu_.outerStride(), r, t_.data());
+    triangular::solveLowerTransposed(lu_.data(), lu_.outerStride(), r, inversePivot_.data(), t_.data());
     for (int i = 0; i < r; ++i) xp(varPerm_(i)) = t_(i);
     return;
   }
@@ -417,7 +421,7 @@ void EqualityBasis::solveTransposed(const Eigen::VectorXd& s, Eigen::VectorXd& u
     // On the pivot columns A' u = s reads U1' L' u = s_B: forward with U1' (lu_'s lower
     // triangle), back with L' (its unit upper triangle).
     for (int i = 0; i < r; ++i) t_(i) = s(varPerm_(i));
-    triangular::solveLower(lu_.data(), lu_.outerStride(), r, t_.data());
+    triangular::solveLower(lu_.data(), lu_.outerStride(), r, inversePivot_.data(), t_.data());
     triangular::solveUnitUpper(lu_.data(), lu_.outerStride(), r, t_.data());
     for (int j = 0; j < r; ++j) u(perm_(j)) = t_(j);
     return;

@@ -71,6 +71,7 @@ class EqualityBasis {
   // U(k, j) in rows j >= k and the multipliers L(k, j) in rows j < k; variables are permuted
   // (position i holds variable varPerm_(i)).
   Eigen::MatrixXd lu_, reduced_;  // reduced_: (U1^-1 U2)' in its top-left (n - rank) x rank
+  Eigen::VectorXd inversePivot_;  // 1 / U(k, k), for the triangular solves
   Eigen::VectorXi varPerm_, position_;  // position_(varPerm_(i)) = i
   // QR: R on and above the diagonal of qr_, Householder vectors below.
   Eigen::MatrixXd qr_;

@@ -393,11 +393,11 @@ void QPSolver::finishResult(const Eigen::Ref<const Eigen::MatrixXd>& H, const Ei
       w.cx.head(m).noalias() = p.C.topRows(m) * r.x;
       rowValuesAtX = &w.cx;
     }
-    const Eigen::VectorXd& cx = *rowValuesAtX;
-    for (int i = 0; i < m; ++i) {
-      violation = std::max(violation, (p.lower(i) - cx(i)) / p.rowNorm(i));
-      violation = std::max(violation, (cx(i) - p.upper(i)) / p.rowNorm(i));
-    }
+    // Per unit row norm (by the stored inverses: a division per row costs more than the rest).
+    const auto cx = rowValuesAtX->head(m).array();
+    const auto inv = p.inverseRowNorm.head(m).array();
+    const double worst = ((p.lower.head(m).array() - cx) * inv).max((cx - p.upper.head(m).array()) * inv).maxCoeff();
+    violation = std::max(violation, worst);
   }
   for (int j = 0; j < n_; ++j) violation = std::max({violation, p.lb(j) - r.x(j), r.x(j) - p.ub(j)});
   r.violation = violation;

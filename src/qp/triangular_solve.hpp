@@ -11,6 +11,8 @@
 //
 // The forms (T the r x r block): T lower with its diagonal, x <- T^-1 x and x <- T^-T x; T unit
 // upper (its diagonal taken as 1, the strictly lower part ignored), x <- T^-1 x and x <- T^-T x.
+// The lower forms take the inverses of T's diagonal (inv): a division per entry, in a chain of
+// dependent ones, costs more time than the rest of the solve.
 
 #include <Eigen/Core>
 
@@ -43,18 +45,18 @@ inline void dot4(const double* c0, const double* c1, const double* c2, const dou
   }
 }
 
-/// x <- L^-1 x, L lower triangular (forward substitution by columns).
-inline void solveLower(const double* __restrict L, long ld, int r, double* __restrict x) {
+/// x <- L^-1 x, L lower triangular (forward substitution by columns); inv[i] = 1 / L(i, i).
+inline void solveLower(const double* __restrict L, long ld, int r, const double* __restrict inv, double* __restrict x) {
   int j = 0;
   for (; j + 4 <= r; j += 4) {
     const double* __restrict c0 = L + j * ld;
     const double* __restrict c1 = c0 + ld;
     const double* __restrict c2 = c1 + ld;
     const double* __restrict c3 = c2 + ld;
-    const double a0 = x[j] / c0[j];
-    const double a1 = (x[j + 1] - c0[j + 1] * a0) / c1[j + 1];
-    const double a2 = (x[j + 2] - c0[j + 2] * a0 - c1[j + 2] * a1) / c2[j + 2];
-    const double a3 = (x[j + 3] - c0[j + 3] * a0 - c1[j + 3] * a1 - c2[j + 3] * a2) / c3[j + 3];
+    const double a0 = x[j] * inv[j];
+    const double a1 = (x[j + 1] - c0[j + 1] * a0) * inv[j + 1];
+    const double a2 = (x[j + 2] - c0[j + 2] * a0 - c1[j + 2] * a1) * inv[j + 2];
+    const double a3 = (x[j + 3] - c0[j + 3] * a0 - c1[j + 3] * a1 - c2[j + 3] * a2) * inv[j + 3];
     x[j] = a0;
     x[j + 1] = a1;
     x[j + 2] = a2;
@@ -63,7 +65,7 @@ inline void solveLower(const double* __restrict L, long ld, int r, double* __res
   }
   for (; j < r; ++j) {
     const double* __restrict c = L + j * ld;
-    const double a = x[j] / c[j];
+    const double a = x[j] * inv[j];
     x[j] = a;
     for (int i = j + 1; i < r; ++i) x[i] -= c[i] * a;
   }
@@ -122,8 +124,10 @@ inline void solveUnitUpperTransposed(const double* __restrict U, long ld, int r,
   }
 }
 
-/// x <- L^-T x, L lower triangular (back substitution by dot products of columns).
-inline void solveLowerTransposed(const double* __restrict L, long ld, int r, double* __restrict x) {
+/// x <- L^-T x, L lower triangular (back substitution by dot products of columns); inv[i] =
+/// 1 / L(i, i).
+inline void solveLowerTransposed(const double* __restrict L, long ld, int r, const double* __restrict inv,
+                                 double* __restrict x) {
   int i = r;  // entries i.. are done
   for (; i >= 4; i -= 4) {
     const int b = i - 4;
@@ -133,11 +137,10 @@ inline void solveLowerTransposed(const double* __restrict L, long ld, int r, dou
     const double* __restrict c3 = c2 + ld;
     double s[4];
     dot4(c0 + i, c1 + i, c2 + i, c3 + i, x + i, r - i, s);
-    const double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
-    const double a3 = (x[b + 3] - s3) / c3[b + 3];
-    const double a2 = (x[b + 2] - s2 - c2[b + 3] * a3) / c2[b + 2];
-    const double a1 = (x[b + 1] - s1 - c1[b + 2] * a2 - c1[b + 3] * a3) / c1[b + 1];
-    const double a0 = (x[b] - s0 - c0[b + 1] * a1 - c0[b + 2] * a2 - c0[b + 3] * a3) / c0[b];
+    const double a3 = (x[b + 3] - s[3]) * inv[b + 3];
+    const double a2 = (x[b + 2] - s[2] - c2[b + 3] * a3) * inv[b + 2];
+    const double a1 = (x[b + 1] - s[1] - c1[b + 2] * a2 - c1[b + 3] * a3) * inv[b + 1];
+    const double a0 = (x[b] - s[0] - c0[b + 1] * a1 - c0[b + 2] * a2 - c0[b + 3] * a3) * inv[b];
     x[b] = a0;
     x[b + 1] = a1;
     x[b + 2] = a2;
@@ -147,7 +150,7 @@ inline void solveLowerTransposed(const double* __restrict L, long ld, int r, dou
     const double* __restrict c = L + i * ld;
     double s = 0;
     for (int k = i + 1; k < r; ++k) s += c[k] * x[k];
-    x[i] = (x[i] - s) / c[i];
+    x[i] = (x[i] - s) * inv[i];
   }
 }
 

@@ -208,8 +208,9 @@ bool WarmSetShortcut::fullScan(const DenseProblem& p) {
   const int m = p.m;
   candidateCount_ = 0;
   auto consider = [&](int index, double s) {
-    if (!(s > -kInf) || active_(index) != kInactive) return;
+    // Most rows fall below the list's last score: that test first.
     if (candidateCount_ == kMaxCandidates && !(s > score_(candidates_(kMaxCandidates - 1)))) return;
+    if (!(s > -kInf) || active_(index) != kInactive) return;
     int k = candidateCount_ < kMaxCandidates ? candidateCount_++ : kMaxCandidates - 1;
     while (k > 0 && score_(candidates_(k - 1)) < s) {
       candidates_(k) = candidates_(k - 1);
