@@ -254,14 +254,13 @@ struct DenseProblem {
   // rowNorm holds squared norms: their square roots (1 for a zero row); false when one is not
   // finite.
   bool finishInequalityNorms() {
-    bool finite = true;
-    for (int i = 0; i < m; ++i) {
-      const double v = std::sqrt(rowNorm(i));
-      finite = finite && std::isfinite(v);
-      rowNorm(i) = v > 0 ? v : 1.0;
-    }
+    auto norm = rowNorm.head(m).array();
+    norm = norm.sqrt();  // vectorised: a square root per row in a scalar loop costs its latency
+    const bool finite = norm.isFinite().all();
+    norm = (norm > 0).select(norm, 1.0);
     return finite;
   }
+
 };
 
 }  // namespace dbm::qp_detail

@@ -89,7 +89,8 @@ double WarmSetShortcut::rhsOf(const DenseProblem& p, int index, int side) const 
 }
 
 bool WarmSetShortcut::factorBorder() {
-  // LU with partial pivoting of the (at most kMaxChanges square) Schur complement.
+  // LU with partial pivoting of the (at most kMaxChanges square) Schur complement; the inverses
+  // of U's diagonal are kept for the solves.
   const int c = changes_;
   if (c == 0) return true;
   auto M = lu_.topLeftCorner(c, c);
@@ -102,9 +103,10 @@ bool WarmSetShortcut::factorBorder() {
     if (!(pivot > kSingularPivot * big)) return false;
     piv_(k) = k + static_cast<int>(r);
     if (piv_(k) != k) M.row(k).swap(M.row(piv_(k)));
+    inversePivot_(k) = 1.0 / M(k, k);
     const int below = c - k - 1;
     if (below > 0) {
-      M.col(k).tail(below) /= M(k, k);
+      M.col(k).tail(below) *= inversePivot_(k);
       M.bottomRightCorner(below, below).noalias() -= M.col(k).tail(below) * M.row(k).tail(below);
     }
   }
@@ -117,8 +119,13 @@ void WarmSetShortcut::solveBorder(Eigen::VectorXd& rhs) {
   for (int k = 0; k < c; ++k)
     if (piv_(k) != k) std::swap(rhs(k), rhs(piv_(k)));
   const auto M = lu_.topLeftCorner(c, c);
-  M.triangularView<Eigen::UnitLower>().solveInPlace(rhs.head(c));
-  M.triangularView<Eigen::Upper>().solveInPlace(rhs.head(c));
+  // L (unit lower) forward, then U backward by columns, multiplying by U's inverse diagonal.
+  for (int k = 0; k < c; ++k)
+    if (k + 1 < c) rhs.segment(k + 1, c - k - 1).noalias() -= rhs(k) * M.col(k).tail(c - k - 1);
+  for (int k = c - 1; k >= 0; --k) {
+    rhs(k) *= inversePivot_(k);
+    if (k > 0) rhs.head(k).noalias() -= rhs(k) * M.col(k).head(k);
+  }
 }
 
 bool WarmSetShortcut::appendChange(const DenseProblem& p, Change type, int index, int side) {
@@ -345,16 +352,20 @@ bool WarmSetShortcut::repair(const DenseProblem& p, int maxSteps) {
       const double curvature = np_.dot(z_);
       const bool primalStep = curvature > kDependentCurvature * normSq / hScale_;
       // Dual step: the first active inequality whose multiplier reaches zero.
-      double partial = kInf;
+      // The smallest ratio value / rate is kept as the fraction (bestValue, bestRate) and compared
+      // by cross-multiplication (rates are positive): one division at the end instead of one per
+      // entry.
+      double bestValue = kInf, bestRate = 1.0;
       int leavingRow = -1, leavingChange = -1;
       for (int k = ne_; k < held_; ++k) {
         if (removed_(k)) continue;
         const double sign = side_(k - ne_) == kAtLowerSide ? 1.0 : -1.0;
         const double rate = -sign * ru_(k);
         if (rate <= kRatioThreshold) continue;
-        const double ratio = std::max(0.0, sign * u_(k)) / rate;
-        if (ratio < partial) {
-          partial = ratio;
+        const double value = std::max(0.0, sign * u_(k));
+        if (value * bestRate < bestValue * rate) {
+          bestValue = value;
+          bestRate = rate;
           leavingRow = k;
           leavingChange = -1;
         }
@@ -363,13 +374,15 @@ bool WarmSetShortcut::repair(const DenseProblem& p, int maxSteps) {
         if (type_(j) != static_cast<int>(Change::Add)) continue;
         const double rate = -piq_(j);
         if (rate <= kRatioThreshold) continue;
-        const double ratio = std::max(0.0, pi_(j)) / rate;
-        if (ratio < partial) {
-          partial = ratio;
+        const double value = std::max(0.0, pi_(j));
+        if (value * bestRate < bestValue * rate) {
+          bestValue = value;
+          bestRate = rate;
           leavingChange = j;
           leavingRow = -1;
         }
       }
+      const double partial = bestValue == kInf ? kInf : bestValue / bestRate;
       if (!primalStep && partial == kInf) return false;  // infeasible, or degenerate: the dual method decides
       const double full = primalStep ? -slack / curvature : kInf;
       const double step = std::min(full, partial);

@@ -34,6 +34,7 @@ void WarmSetShortcut::allocate(int n, int mCap) {
   cx_.setZero(mCap);
   for (Eigen::VectorXd* v : {&x0_, &u0_, &xq_, &uq_, &xe_, &ue_, &zero_, &unit_, &np_, &z_, &ru_, &res_, &hx_}) v->setZero(n);
   base_.setZero(kMaxChanges);
+  inversePivot_.setZero(kMaxChanges);
   pi_.setZero(kMaxChanges);
   piq_.setZero(kMaxChanges);
   N_.setZero(n, kMaxChanges);

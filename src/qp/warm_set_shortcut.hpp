@@ -120,6 +120,7 @@ class WarmSetShortcut {
   // K0^-1 V in Gx_ (x part) and Gu_ (u part); the Schur complement S = -U' K0^-1 V in S_ and
   // its LU in lu_, piv_; pi_ the added constraints' multipliers.
   Eigen::VectorXd x0_, u0_, base_, pi_, xq_, uq_, xe_, ue_, zero_, unit_, np_, piq_, z_, ru_, res_;
+  Eigen::VectorXd inversePivot_;  // 1 / U(k, k) of the border's LU
   Eigen::MatrixXd N_, Gx_, Gu_, S_, lu_;
   Eigen::VectorXi piv_, type_, cIndex_, cSide_;
   Eigen::VectorXi active_;  // status index -> side in the current set (kInactive when not)
