@@ -77,11 +77,6 @@ void WarmSetShortcut::loadNormal(const DenseProblem& p, int index, int side, Eig
   }
 }
 
-double WarmSetShortcut::normalDot(const DenseProblem& p, int index, int side, const Eigen::VectorXd& v) const {
-  const double sign = side == kAtLowerSide ? 1.0 : -1.0;
-  return sign * (index < mCap_ ? p.C.row(index).dot(v) : v(index - mCap_));
-}
-
 double WarmSetShortcut::rhsOf(const DenseProblem& p, int index, int side) const {
   if (index < mCap_) return side == kAtLowerSide ? p.lower(index) : -p.upper(index);
   const int j = index - mCap_;
@@ -239,7 +234,22 @@ bool WarmSetShortcut::fullScan(const DenseProblem& p) {
     score_.segment(mCap_, n_) = (p.lb.array() - x - p.lbThreshold.array()).max(x - p.ub.array() - p.ubThreshold.array());
     for (int j = 0; j < n_; ++j) consider(mCap_ + j, score_(mCap_ + j));
   }
+  loadCandidateRows(p);
   return candidateCount_ > 0 && score_(candidates_(0)) > 0;
+}
+
+void WarmSetShortcut::loadCandidateRows(const DenseProblem& p) {
+  // The candidates' normals as contiguous columns: evaluating them all is then one product,
+  // where a dot product with a row of (column-major) C is a chain of dependent additions.
+  for (int k = 0; k < candidateCount_; ++k) {
+    const int i = candidates_(k);
+    if (i < mCap_) {
+      candidateRows_.col(k) = p.C.row(i).transpose();
+    } else {
+      candidateRows_.col(k).setZero();
+      candidateRows_(i - mCap_, k) = 1.0;
+    }
+  }
 }
 
 bool WarmSetShortcut::chooseViolated(const DenseProblem& p, int& index, int& side, double& slack) {
@@ -248,22 +258,26 @@ bool WarmSetShortcut::chooseViolated(const DenseProblem& p, int& index, int& sid
   for (int attempt = 0; attempt < 2; ++attempt) {
     int best = -1;
     double bestScore = 0;
-    for (int k = 0; k < candidateCount_; ++k) {
+    const int count = candidateCount_;
+    if (count > 0) candidateValues_.head(count).noalias() = candidateRows_.leftCols(count).transpose() * x_;
+    for (int k = 0; k < count; ++k) {
       const int i = candidates_(k);
       if (active_(i) != kInactive) continue;
-      const double v = i < mCap_ ? p.C.row(i).dot(x_) : x_(i - mCap_);
+      const double v = candidateValues_(k);
       bool lowerSide = true;
       const double value = p.sideScore(i, v, lowerSide);
       if (value > bestScore) {
         bestScore = value;
         best = k;
         side = lowerSide ? kAtLowerSide : -kAtLowerSide;
-        slack = normalDot(p, i, side, x_) - rhsOf(p, i, side);
+        slack = (lowerSide ? v : -v) - rhsOf(p, i, side);
       }
     }
     if (best >= 0) {
       index = candidates_(best);
-      candidates_(best) = candidates_(--candidateCount_);
+      const int last = --candidateCount_;
+      candidates_(best) = candidates_(last);
+      candidateRows_.col(best) = candidateRows_.col(last);
       return true;
     }
     if (attempt == 0 && !fullScan(p)) return false;
@@ -320,6 +334,7 @@ bool WarmSetShortcut::repair(const DenseProblem& p, int maxSteps) {
     if ((i >= mCap_ || i < p.m) && active_(i) == kInactive) candidates_(kept++) = i;
   }
   candidateCount_ = kept;
+  loadCandidateRows(p);  // from this problem's C
   // From the minimiser on W and its multipliers, v0 = K0^-1 [-g; c] (minimiseOnRows).
   x0_ = x_;
   u_.head(held_) = u0_.head(held_);

@@ -51,6 +51,8 @@ void WarmSetShortcut::allocate(int n, int mCap) {
   removed_.setZero(n);
   score_.setZero(mCap + n);
   candidates_.setZero(kMaxCandidates);
+  candidateRows_.setZero(n, kMaxCandidates);
+  candidateValues_.setZero(kMaxCandidates);
   factoredIndex_.setZero(n);
   factoredSide_.setZero(n);
   factorValid_ = false;

@@ -91,10 +91,10 @@ class WarmSetShortcut {
   void solveBorder(Eigen::VectorXd& rhs);    // rhs <- S^-1 rhs (first changes_ entries)
   void updateIterate();                      // x, u, pi of the current set
   void loadNormal(const DenseProblem& p, int index, int side, Eigen::VectorXd& out) const;
-  double normalDot(const DenseProblem& p, int index, int side, const Eigen::VectorXd& v) const;
   double rhsOf(const DenseProblem& p, int index, int side) const;
   // The most violated constraint not in the set (index, side, slack < 0); false when none.
   bool chooseViolated(const DenseProblem& p, int& index, int& side, double& slack);
+  void loadCandidateRows(const DenseProblem& p);  // candidateRows_ from candidates_
   bool fullScan(const DenseProblem& p);
   bool dropNegativeMultipliers(const DenseProblem& p, int limit, int& steps);
   bool certify(const DenseProblem& p);
@@ -128,6 +128,8 @@ class WarmSetShortcut {
   Eigen::VectorXi removed_; // row of W -> 1 when removed
   Eigen::VectorXd score_;
   Eigen::VectorXi candidates_;
+  Eigen::MatrixXd candidateRows_;    // n x kMaxCandidates: column k is candidate k's normal (unsigned)
+  Eigen::VectorXd candidateValues_;  // their values at x
   int changes_ = 0, candidateCount_ = 0, steps_ = 0;
   double hScale_ = 1.0;
   static constexpr int kMaxCandidates = 16;
