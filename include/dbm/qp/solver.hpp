@@ -48,9 +48,9 @@ enum class QPStart {
 /// through it and a small Schur complement; at most 16 rows added or removed). The point it
 /// ends at is returned (iterations = those steps, 0 when the set held) only when certified
 /// optimal: H positive definite, primal feasible, multipliers of the right signs, stationary to
-/// rounding. Otherwise, and when A takes more than half the variables and the set has changed
-/// (where the dual method's smaller working space makes it the cheaper), the dual method runs
-/// warm as above.
+/// rounding. Its scans first re-check the constraints that were closest to their sides at the
+/// previous answer, and scan everything only when none of those is violated. Otherwise the dual
+/// method runs warm as above.
 /// The iterate is dual feasible throughout and the dual objective never decreases, so a
 /// constraint that cannot enter (no primal step, no active multiplier to release) proves
 /// infeasibility. Ties in the ratio test go to the lowest active position (a Bland-type rule)
