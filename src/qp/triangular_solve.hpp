@@ -18,6 +18,15 @@
 
 namespace dbm::qp_detail::triangular {
 
+/// The four consecutive columns j..j+3 of T.
+struct FourColumns {
+  const double *c0, *c1, *c2, *c3;
+};
+inline FourColumns fourColumns(const double* T, long ld, int j) {
+  const double* c0 = T + j * ld;
+  return {c0, c0 + ld, c0 + 2 * ld, c0 + 3 * ld};
+}
+
 /// s[t] = sum over k < len of c_t[k] x[k], for the four columns c_0..c_3.
 inline void dot4(const double* c0, const double* c1, const double* c2, const double* c3, const double* x, int len,
                  double s[4]) {
@@ -49,10 +58,7 @@ inline void dot4(const double* c0, const double* c1, const double* c2, const dou
 inline void solveLower(const double* __restrict L, long ld, int r, const double* __restrict inv, double* __restrict x) {
   int j = 0;
   for (; j + 4 <= r; j += 4) {
-    const double* __restrict c0 = L + j * ld;
-    const double* __restrict c1 = c0 + ld;
-    const double* __restrict c2 = c1 + ld;
-    const double* __restrict c3 = c2 + ld;
+    const auto [c0, c1, c2, c3] = fourColumns(L, ld, j);
     const double a0 = x[j] * inv[j];
     const double a1 = (x[j + 1] - c0[j + 1] * a0) * inv[j + 1];
     const double a2 = (x[j + 2] - c0[j + 2] * a0 - c1[j + 2] * a1) * inv[j + 2];
@@ -76,10 +82,7 @@ inline void solveUnitUpper(const double* __restrict U, long ld, int r, double* _
   int j = r;  // columns j.. are done
   for (; j >= 4; j -= 4) {
     const int b = j - 4;
-    const double* __restrict c0 = U + b * ld;
-    const double* __restrict c1 = c0 + ld;
-    const double* __restrict c2 = c1 + ld;
-    const double* __restrict c3 = c2 + ld;
+    const auto [c0, c1, c2, c3] = fourColumns(U, ld, b);
     const double a3 = x[b + 3];
     const double a2 = x[b + 2] - c3[b + 2] * a3;
     const double a1 = x[b + 1] - c3[b + 1] * a3 - c2[b + 1] * a2;
@@ -100,10 +103,7 @@ inline void solveUnitUpper(const double* __restrict U, long ld, int r, double* _
 inline void solveUnitUpperTransposed(const double* __restrict U, long ld, int r, double* __restrict x) {
   int i = 0;
   for (; i + 4 <= r; i += 4) {
-    const double* __restrict c0 = U + i * ld;
-    const double* __restrict c1 = c0 + ld;
-    const double* __restrict c2 = c1 + ld;
-    const double* __restrict c3 = c2 + ld;
+    const auto [c0, c1, c2, c3] = fourColumns(U, ld, i);
     double s[4];
     dot4(c0, c1, c2, c3, x, i, s);
     const double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
@@ -131,10 +131,7 @@ inline void solveLowerTransposed(const double* __restrict L, long ld, int r, con
   int i = r;  // entries i.. are done
   for (; i >= 4; i -= 4) {
     const int b = i - 4;
-    const double* __restrict c0 = L + b * ld;
-    const double* __restrict c1 = c0 + ld;
-    const double* __restrict c2 = c1 + ld;
-    const double* __restrict c3 = c2 + ld;
+    const auto [c0, c1, c2, c3] = fourColumns(L, ld, b);
     double s[4];
     dot4(c0 + i, c1 + i, c2 + i, c3 + i, x + i, r - i, s);
     const double a3 = (x[b + 3] - s[3]) * inv[b + 3];
