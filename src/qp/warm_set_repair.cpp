@@ -323,11 +323,12 @@ bool WarmSetShortcut::repair(const DenseProblem& p, int maxSteps) {
   hScale_ = p.hScale;
   changes_ = 0;
   steps_ = 0;
-  // The candidates left by the last full scan (at the previous answer, after a certified try)
-  // are checked before the first full scan: they are the constraints that were closest to
-  // their sides, and between ticks the newly violated ones are nearly always among them. Only
-  // those still outside the set and in the problem stay. (They are hints: the repair still ends
-  // only at a full scan that finds nothing violated.)
+  // The candidates left by the last full scan (at the previous answer when the last try was
+  // certified) are checked before the first full scan: they are the constraints that were
+  // closest to their sides, and between ticks the newly violated ones are mostly among them (on
+  // bench_qp's (60, 40, 300) sequence this halves the full scans). Only those still outside the
+  // set and in the problem stay. They are hints: the repair still ends only at a full scan that
+  // finds nothing violated.
   int kept = 0;
   for (int k = 0; k < candidateCount_; ++k) {
     const int i = candidates_(k);
