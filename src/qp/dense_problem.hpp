@@ -89,10 +89,11 @@ struct DenseProblem {
     return std::max(low, up);
   }
 
-  // Copy a matrix in and gather what its checks and the scans need (the row norms are the same
-  // functions computeRowNorms uses). Each returns
-  // false when an entry is not finite (or so large that its square overflows: the caller then
-  // checks entry by entry), and leaves the copy marked invalid until it has been checked.
+  // Copy a matrix in and gather what its checks and the scans need, in the same pass (A's row
+  // norms by computeEqualityNorms, C's squared ones during the copy, both finished as
+  // computeRowNorms finishes them). Each returns false when an entry is not finite (or so large
+  // that its square overflows: the caller then checks entry by entry), and leaves the copy marked
+  // invalid until it has been checked.
   bool hValid = false, aValid = false, cValid = false;  ///< the copies hold checked input
   double hScale = 1.0;      ///< max(1, max |H_ij|) of the copy
   double hAsymmetry = 0.0;  ///< max |H_ij - H_ji| of the copy

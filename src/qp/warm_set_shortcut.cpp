@@ -26,17 +26,11 @@ void WarmSetShortcut::allocate(int n, int mCap) {
   HZ_.setZero(n, n);
   Hr_.setZero(n, n);
   scratch_.setZero(n, n);
-  x_.setZero(n);
-  s_.setZero(n);
-  u_.setZero(n);
-  rw_.setZero(n);
-  w_.setZero(n);
   cx_.setZero(mCap);
-  for (Eigen::VectorXd* v : {&x0_, &u0_, &xq_, &uq_, &xe_, &ue_, &zero_, &unit_, &np_, &z_, &ru_, &res_, &hx_}) v->setZero(n);
-  base_.setZero(kMaxChanges);
-  inversePivot_.setZero(kMaxChanges);
-  pi_.setZero(kMaxChanges);
-  piq_.setZero(kMaxChanges);
+  for (Eigen::VectorXd* v : {&x_, &s_, &u_, &rw_, &w_, &x0_, &u0_, &xq_, &uq_, &xe_, &ue_, &zero_, &unit_, &np_, &z_,
+                             &ru_, &res_, &hx_})
+    v->setZero(n);
+  for (Eigen::VectorXd* v : {&base_, &inversePivot_, &pi_, &piq_}) v->setZero(kMaxChanges);
   N_.setZero(n, kMaxChanges);
   Gx_.setZero(n, kMaxChanges);
   Gu_.setZero(n, kMaxChanges);
