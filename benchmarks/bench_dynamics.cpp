@@ -9,7 +9,7 @@
 #include <dbm/dynamics/inertia_matrix.hpp>
 #include <dbm/dynamics/inverse_dynamics.hpp>
 #include <dbm/dynamics/kinematics.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/model.hpp>
 
 #include <random>
 #include <vector>

@@ -5,7 +5,7 @@
 // set). Also can-break and the CoM-offset QP.
 #include <benchmark/benchmark.h>
 
-#include <dbm/feasibility.hpp>
+#include <dbm/feasibility/motion_checker.hpp>
 
 #include <Eigen/Geometry>
 #include <cmath>

@@ -4,7 +4,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
-#include <dbm/data.hpp>
+#include <dbm/dynamics/data.hpp>
 #include <dbm/dynamics/all_terms.hpp>
 #include <dbm/dynamics/center_of_mass.hpp>
 #include <dbm/dynamics/configuration.hpp>
@@ -12,7 +12,7 @@
 #include <dbm/dynamics/inverse_dynamics.hpp>
 #include <dbm/dynamics/kinematics.hpp>
 #include <dbm/dynamics/robots.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/model.hpp>
 
 #include <stdexcept>
 

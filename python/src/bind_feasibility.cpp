@@ -1,7 +1,7 @@
 // dynbal.check_motion, can_break, com_offset and MotionChecker: paper section 3 (eq. 19-21).
 #include "bindings.hpp"
 
-#include <dbm/feasibility.hpp>
+#include <dbm/feasibility/motion_checker.hpp>
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -73,7 +73,6 @@ namespace dynbal_bindings {
 
 namespace {
 using Vec3 = Eigen::Vector3d;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 dbm::MotionDemand demandFrom(double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
                              const Vec3Arg& gravity) {
@@ -88,7 +87,7 @@ dbm::MotionDemand demandFrom(double mass, const Vec3Arg& com, const Vec3Arg& acc
 
 // bound=None: free; a number: the same box on every axis; three numbers: one per axis.
 Vec3 boxFrom(const py::object& bound) {
-  if (bound.is_none()) return Vec3::Constant(kInf);
+  if (bound.is_none()) return Vec3::Constant(dbm::kInf);
   if (py::isinstance<py::float_>(bound) || py::isinstance<py::int_>(bound)) return Vec3::Constant(bound.cast<double>());
   return bound.cast<Vec3>();
 }

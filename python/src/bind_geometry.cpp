@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
+#include <variant>
 
 #include "bindings.hpp"
 
@@ -26,6 +28,11 @@ dbm::FrictionCone makeCone(double mu, int faces, const std::string& orientation,
 Eigen::Vector3d orZero(const std::optional<Eigen::Vector3d>& v) { return v ? *v : Eigen::Vector3d::Zero(); }
 
 dbm::HullBackend backendFrom(const std::string& name) { return dbm::parseHullBackend(name); }
+
+int stanceIndex(const dbm::Stance& s, const std::variant<int, std::string>& contact) {
+  if (const int* index = std::get_if<int>(&contact)) return *index;  // range-checked by the stance
+  return s.indexOf(std::get<std::string>(contact));
+}
 
 }  // namespace
 
@@ -61,6 +68,8 @@ void bindGeometry(py::module_& m) {
                              "Contact points (n x 2); for a surface, the hull corners counter-clockwise.")
       .def_property_readonly("reference", &dbm::Contact::reference, "Point moments are taken about (contact frame).")
       .def_property_readonly("cone", &dbm::Contact::cone)
+      .def_static("from_site", &dbm::Contact::fromSite, py::arg("site"), py::arg("cone"),
+                  "The contact of a model's ContactSite, in the site's frame (1 vertex: point, 2: line, more: surface).")
       .def("partial", &dbm::Contact::partial, py::arg("vertex_indices"),
            "A contact on some of this contact's vertices (1: point, 2: line, >= 3: surface).")
       .def("__repr__", [](const dbm::Contact& c) {
@@ -121,6 +130,19 @@ void bindGeometry(py::module_& m) {
       .def_readonly("E", &dbm::CompositeMatrix::E)
       .def("__iter__", [](const dbm::CompositeMatrix& c) { return py::iter(py::make_tuple(c.Z, c.E)); });
 
+  py::class_<dbm::StanceRows>(m, "StanceRows", "Where one contact sits in F_ext, Zbar and Ebar.")
+      .def_readonly("wrench_offset", &dbm::StanceRows::wrench_offset)
+      .def_readonly("wrench_size", &dbm::StanceRows::wrench_size)
+      .def_readonly("inequality_offset", &dbm::StanceRows::inequality_offset)
+      .def_readonly("inequality_count", &dbm::StanceRows::inequality_count)
+      .def_readonly("equality_offset", &dbm::StanceRows::equality_offset)
+      .def_readonly("equality_count", &dbm::StanceRows::equality_count)
+      .def("__repr__", [](const dbm::StanceRows& r) {
+        return "StanceRows(wrench=[" + std::to_string(r.wrench_offset) + ", +" + std::to_string(r.wrench_size) +
+               "), Z=[" + std::to_string(r.inequality_offset) + ", +" + std::to_string(r.inequality_count) + "), E=[" +
+               std::to_string(r.equality_offset) + ", +" + std::to_string(r.equality_count) + "))";
+      });
+
   py::class_<dbm::Stance>(m, "Stance",
                           "Contacts placed in the world. F_ext stacks, in add() order, each contact's world-frame\n"
                           "force (3) and, for line and surface contacts, its world-frame moment (3) about the\n"
@@ -141,6 +163,15 @@ void bindGeometry(py::module_& m) {
           py::arg("name") = py::none(), py::arg("dbm") = py::none(),
           "Places a contact (rotation: contact axes in world coordinates; position: frame origin).\n"
           "Its DBM is computed unless given. Without a name it is called 'contact<index>'. Returns its index.")
+      .def(
+          "set_placement",
+          [](dbm::Stance& s, const std::variant<int, std::string>& contact, const Eigen::Matrix3d& rotation,
+             const Eigen::Vector3d& position) { s.setPlacement(stanceIndex(s, contact), rotation, position); },
+          py::arg("contact"), py::arg("rotation"), py::arg("position"),
+          "Moves a contact (name or index) to a new placement; its DBM and layout stay.")
+      .def(
+          "row_range", [](const dbm::Stance& s, const std::variant<int, std::string>& contact) { return s.rowRange(stanceIndex(s, contact)); },
+          py::arg("contact"), "Where a contact (name or index) sits in F_ext, Zbar and Ebar (a StanceRows).")
       .def("without", &dbm::Stance::without, py::arg("name"), "A copy without the named contact.")
       .def("index_of", &dbm::Stance::indexOf, py::arg("name"))
       .def_property_readonly("names",

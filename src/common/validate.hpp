@@ -38,4 +38,17 @@ void requireShape(const Eigen::DenseBase<Derived>& m, Eigen::Index rows, Eigen::
          (cols >= 0 ? show(cols) : std::string("any")) + ", got " + show(m.rows()) + " x " + show(m.cols()));
 }
 
+/// R must be a rotation: finite, max |R'R - I| <= 1e-9 and det R > 0. `what` names it in the
+/// message; it is only turned into a string when the check fails (no allocation otherwise).
+template <class What>
+void requireRotation(const Eigen::Matrix3d& R, const What& what) {
+  bool finite = R.allFinite();
+  const double orthogonality = finite ? (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() : 0.0;
+  if (finite && orthogonality <= 1e-9 && R.determinant() > 0.0) return;
+  const std::string name(what);
+  if (!finite) requireFinite(R, name.c_str());
+  fail(name + " is not a rotation matrix (max |R^T R - I| = " + show(orthogonality) + ", det = " + show(R.determinant()) +
+       ")");
+}
+
 }  // namespace dbm::detail

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include <dbm/model.hpp>
+#include <dbm/dynamics/model.hpp>
 
 namespace dbm::detail {
 

@@ -1,5 +1,5 @@
 // Data: every buffer sized once, for its model.
-#include <dbm/data.hpp>
+#include <dbm/dynamics/data.hpp>
 
 #include "../common/validate.hpp"
 

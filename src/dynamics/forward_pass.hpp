@@ -1,8 +1,8 @@
 #pragma once
 // The two halves of forward kinematics, without input checks, for algorithms that have
 // already checked their inputs (internal).
-#include <dbm/data.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/data.hpp>
+#include <dbm/dynamics/model.hpp>
 
 namespace dbm::detail {
 

@@ -4,7 +4,6 @@
 // over the mass) and of the centroidal momentum matrix (moved to the CoM).
 #include "mass_properties.hpp"
 
-#include "skew.hpp"
 
 namespace dbm::detail {
 
@@ -18,7 +17,7 @@ void placeBodyInertias(const Model& model, Data& data) {
     out.mass = body.mass;
     out.first_moment = body.mass * c;
     out.inertia_at_origin =
-        placement.rotation * body.inertia * placement.rotation.transpose() - body.mass * skewSquared(c);
+        placement.rotation * body.inertia * placement.rotation.transpose() - body.mass * spatial::skewSquared(c);
   }
 }
 

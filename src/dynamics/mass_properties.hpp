@@ -1,8 +1,8 @@
 #pragma once
 // Steps shared by CRBA, RNEA, the CoM and the centroidal quantities (internal). None of them
 // checks inputs or allocates.
-#include <dbm/data.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/data.hpp>
+#include <dbm/dynamics/model.hpp>
 
 namespace dbm::detail {
 

@@ -1,10 +1,9 @@
 // Model bookkeeping: building the tree joint by joint, lookups by name, derived sizes.
-#include <dbm/model.hpp>
+#include <dbm/dynamics/model.hpp>
 
 #include <cmath>
 
 #include "../common/validate.hpp"
-#include "skew.hpp"
 
 namespace dbm {
 
@@ -19,7 +18,7 @@ BodyInertia BodyInertia::merged(const BodyInertia& other) const {
   out.com = (mass * com + other.mass * other.com) / m;
   // Parallel-axis theorem: move both inertias to the common centre of mass.
   const Eigen::Vector3d d1 = com - out.com, d2 = other.com - out.com;
-  out.inertia = inertia + other.inertia - mass * skewSquared(d1) - other.mass * skewSquared(d2);
+  out.inertia = inertia + other.inertia - mass * spatial::skewSquared(d1) - other.mass * spatial::skewSquared(d2);
   return out;
 }
 
@@ -162,9 +161,7 @@ int Model::addFrame(const std::string& frame_name, const std::string& parent_fra
   if (hasFrame(frame_name)) fail("frame '" + frame_name + "' already exists");
   detail::requireFinite(placement.rotation, "placement rotation");
   detail::requireFinite(placement.translation, "placement translation");
-  const Eigen::Matrix3d& r = placement.rotation;
-  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-9 || r.determinant() < 0.0)
-    fail("placement rotation of frame '" + frame_name + "' is not a rotation matrix");
+  detail::requireRotation(placement.rotation, "placement rotation of frame '" + frame_name + "'");
   const Frame& parent = frames[frameId(parent_frame)];
   frames.push_back(Frame{frame_name, parent.joint, parent.placement * placement, FrameKind::User});
   return static_cast<int>(frames.size()) - 1;

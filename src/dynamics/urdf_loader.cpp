@@ -10,7 +10,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include <dbm/model.hpp>
+#include <dbm/dynamics/model.hpp>
 
 #include "../common/validate.hpp"
 #include "contact_sites.hpp"

@@ -1,6 +1,6 @@
 // The feasibility programs of paper section 3 on the dense active-set solver (the margin LP in
 // the reduced form described in feasibility.hpp).
-#include <dbm/feasibility.hpp>
+#include <dbm/feasibility/motion_checker.hpp>
 
 #include "../common/validate.hpp"
 
@@ -13,7 +13,6 @@
 namespace dbm {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 QPSettings checkerSettings() {
   QPSettings s;
@@ -22,7 +21,7 @@ QPSettings checkerSettings() {
 }
 
 // The force scale of a demand, which sets the margin cap and the tolerance on t.
-double forceScale(const Eigen::Matrix<double, 6, 1>& wrench) { return std::max(1.0, wrench.head<3>().norm()); }
+double forceScale(const Vector6d& wrench) { return std::max(1.0, wrench.head<3>().norm()); }
 
 // A demand out of the range of rank-deficient equalities by more than this (relative to
 // max(1, |b|_inf)) cannot be produced by the contacts (the QP solver's feasibility tolerance).
@@ -218,7 +217,7 @@ MotionChecker::OffsetProgram& MotionChecker::offsetProgram() {
 
 const MotionCheck& MotionChecker::runMargin(const MotionDemand& demand, int broken) {
   demand.validate();
-  const Eigen::Matrix<double, 6, 1> wrench = demand.requiredWrench();
+  const Vector6d wrench = demand.requiredWrench();
   const double scale = forceScale(wrench);
   MarginVariant& v = marginVariant(broken);
   // The demand with moments about the world origin: b = T(c)^-1 w = [f; m + c x f].
@@ -285,7 +284,7 @@ const ComOffset& MotionChecker::comOffset(const MotionDemand& demand, const Eige
       detail::fail("bound on the CoM offset must be >= 0 (or inf), got " + detail::show(box(i)) + " on axis " +
                    detail::show(i));
   OffsetProgram& o = offsetProgram();
-  const Eigen::Matrix<double, 6, 1> wrench = demand.requiredWrench();
+  const Vector6d wrench = demand.requiredWrench();
   stance_.contactMatrix(demand.com, G_);
   o.A.topLeftCorner(6, w_) = G_;
   // Eq. 21: moving the CoM by Delta adds W x Delta to the moment the contacts must supply.

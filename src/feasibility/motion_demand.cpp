@@ -1,11 +1,11 @@
-#include <dbm/feasibility.hpp>
+#include <dbm/feasibility/motion_checker.hpp>
 
 #include "../common/validate.hpp"
 
 namespace dbm {
 
-Eigen::Matrix<double, 6, 1> MotionDemand::requiredWrench() const {
-  Eigen::Matrix<double, 6, 1> w;
+Vector6d MotionDemand::requiredWrench() const {
+  Vector6d w;
   w.head<3>() = mass * (comAcceleration - gravity);
   w.tail<3>() = angularMomentumRate;
   return w;

@@ -1,4 +1,4 @@
-#include <dbm/balance_matrix.hpp>
+#include <dbm/geometry/balance_matrix.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "../common/validate.hpp"
-#include "../hull/hull.hpp"
+#include "hull/hull.hpp"
 
 namespace dbm {
 

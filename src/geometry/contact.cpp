@@ -1,4 +1,4 @@
-#include <dbm/contact.hpp>
+#include <dbm/geometry/contact.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -106,9 +106,18 @@ Contact Contact::partial(const std::vector<int>& vertexIndices) const {
                    detail::show(vertices_.rows()) + ")");
     sub.row(static_cast<Eigen::Index>(i)) = vertices_.row(index);
   }
-  if (sub.rows() == 1) return point(cone_, sub.row(0).transpose(), reference_);
-  if (sub.rows() == 2) return line(sub.row(0).transpose(), sub.row(1).transpose(), cone_, reference_);
-  return surface(sub, cone_, reference_);
+  return fromVertices(sub, cone_, reference_);
+}
+
+Contact Contact::fromSite(const ContactSite& site, const FrictionCone& cone) {
+  if (site.vertices.rows() == 0) detail::fail("contact site '" + site.name + "' has no vertices");
+  return fromVertices(site.vertices, cone, Eigen::Vector3d::Zero());
+}
+
+Contact Contact::fromVertices(const MatrixX2d& vertices, const FrictionCone& cone, const Eigen::Vector3d& reference) {
+  if (vertices.rows() == 1) return point(cone, vertices.row(0).transpose(), reference);
+  if (vertices.rows() == 2) return line(vertices.row(0).transpose(), vertices.row(1).transpose(), cone, reference);
+  return surface(vertices, cone, reference);
 }
 
 }  // namespace dbm

@@ -1,4 +1,4 @@
-#include <dbm/friction_cone.hpp>
+#include <dbm/geometry/friction_cone.hpp>
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include <dbm/stance.hpp>
+#include <dbm/geometry/stance.hpp>
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -9,12 +9,19 @@ namespace dbm {
 
 namespace {
 
+// The message is only built when a check fails: setPlacement runs every tick.
+struct ContactField {
+  const char* field;
+  const std::string& name;
+  operator std::string() const { return std::string(field) + " of contact '" + name + "'"; }
+};
+
 void requireRotation(const Eigen::Matrix3d& R, const std::string& name) {
-  detail::requireFinite(R, ("rotation of contact '" + name + "'").c_str());
-  const double orthogonality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (orthogonality > 1e-9 || R.determinant() < 0.0)
-    detail::fail("rotation of contact '" + name + "' is not a rotation matrix (|R^T R - I| = " +
-                 detail::show(orthogonality) + ", det = " + detail::show(R.determinant()) + ")");
+  detail::requireRotation(R, ContactField{"rotation", name});
+}
+
+void requirePosition(const Eigen::Vector3d& p, const std::string& name) {
+  if (!p.allFinite()) detail::requireFinite(p, std::string(ContactField{"position", name}).c_str());
 }
 
 // A new contact needs a fresh non-empty name, a proper rotation and a finite position.
@@ -24,13 +31,7 @@ void requirePlacement(const std::vector<PlacedContact>& existing, const std::str
   if (std::any_of(existing.begin(), existing.end(), [&](const PlacedContact& c) { return c.name == name; }))
     detail::fail("a contact named '" + name + "' is already in the stance");
   requireRotation(R, name);
-  detail::requireFinite(p, ("position of contact '" + name + "'").c_str());
-}
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
+  requirePosition(p, name);
 }
 
 }  // namespace
@@ -51,15 +52,19 @@ int Stance::add(const std::string& name, const Contact& contact, const BalanceMa
   detail::requireFinite(dbm.E, "balance matrix E");
 
   PlacedContact placed{name, contact, rotation, position, dbm, {}, wrenchSize_, 6};
+  placed.inequality_offset = inequalityCount_;
+  placed.equality_offset = equalityCount_;
   if (contact.kind() == ContactKind::Point) {
     // A point contact carries a force alone, held by its friction pyramid (eq. 3).
     placed.pyramid = contact.cone().faceForm();
     placed.size = 3;
-    inequalityCount_ += contact.cone().faces();
+    placed.inequality_count = contact.cone().faces();
   } else {
-    inequalityCount_ += static_cast<int>(dbm.Z.rows());
-    equalityCount_ += static_cast<int>(dbm.E.rows());
+    placed.inequality_count = static_cast<int>(dbm.Z.rows());
+    placed.equality_count = static_cast<int>(dbm.E.rows());
   }
+  inequalityCount_ += placed.inequality_count;
+  equalityCount_ += placed.equality_count;
   wrenchSize_ += placed.size;
   contacts_.push_back(std::move(placed));
   return contactCount() - 1;
@@ -76,10 +81,31 @@ Stance Stance::without(const std::string& name) const {
   return out;
 }
 
-const PlacedContact& Stance::contact(int index) const {
+void Stance::setPlacement(int index, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position) {
+  PlacedContact& c = contacts_[static_cast<std::size_t>(indexInRange(index))];
+  requireRotation(rotation, c.name);
+  requirePosition(position, c.name);
+  c.rotation = rotation;
+  c.position = position;
+}
+
+void Stance::setPlacement(const std::string& name, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position) {
+  setPlacement(indexOf(name), rotation, position);
+}
+
+StanceRows Stance::rowRange(int index) const {
+  const PlacedContact& c = contact(index);
+  return {c.offset, c.size, c.inequality_offset, c.inequality_count, c.equality_offset, c.equality_count};
+}
+
+int Stance::indexInRange(int index) const {
   if (index < 0 || index >= contactCount())
     detail::fail("contact index " + detail::show(index) + " is out of range [0, " + detail::show(contactCount()) + ")");
-  return contacts_[static_cast<std::size_t>(index)];
+  return index;
+}
+
+const PlacedContact& Stance::contact(int index) const {
+  return contacts_[static_cast<std::size_t>(indexInRange(index))];
 }
 
 int Stance::indexOf(const std::string& name) const {
@@ -102,24 +128,19 @@ void Stance::compositeMatrix(Eigen::MatrixXd& Z, Eigen::MatrixXd& E) const {
   if (E.rows() != equalityCount_ || E.cols() != wrenchSize_) E.resize(equalityCount_, wrenchSize_);
   Z.setZero();
   E.setZero();
-  int zRow = 0, eRow = 0;
   for (const PlacedContact& c : contacts_) {
     const Eigen::Matrix3d Rt = c.rotation.transpose();
+    const int zRow = c.inequality_offset, k = c.inequality_count, eRow = c.equality_offset, e = c.equality_count;
     if (c.size == 3) {
-      const int m = static_cast<int>(c.pyramid.rows());
-      Z.block(zRow, c.offset, m, 3).noalias() = c.pyramid * Rt;
-      zRow += m;
+      Z.block(zRow, c.offset, k, 3).noalias() = c.pyramid * Rt;
       continue;
     }
-    const Eigen::Index k = c.dbm.Z.rows(), e = c.dbm.E.rows();
     Z.block(zRow, c.offset, k, 3).noalias() = c.dbm.Z.leftCols<3>() * Rt;
     Z.block(zRow, c.offset + 3, k, 3).noalias() = c.dbm.Z.rightCols<3>() * Rt;
     if (e > 0) {
       E.block(eRow, c.offset, e, 3).noalias() = c.dbm.E.leftCols<3>() * Rt;
       E.block(eRow, c.offset + 3, e, 3).noalias() = c.dbm.E.rightCols<3>() * Rt;
     }
-    zRow += static_cast<int>(k);
-    eRow += static_cast<int>(e);
   }
 }
 
@@ -136,7 +157,7 @@ void Stance::contactMatrix(const Eigen::Vector3d& com, Eigen::MatrixXd& G) const
   G.setZero();
   for (const PlacedContact& c : contacts_) {
     G.block<3, 3>(0, c.offset).setIdentity();
-    G.block<3, 3>(3, c.offset) = skew(c.referencePoint() - com);
+    G.block<3, 3>(3, c.offset) = spatial::skew(c.referencePoint() - com);
     if (c.size == 6) G.block<3, 3>(3, c.offset + 3).setIdentity();
   }
 }

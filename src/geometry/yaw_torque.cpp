@@ -1,4 +1,4 @@
-#include <dbm/yaw_torque.hpp>
+#include <dbm/geometry/yaw_torque.hpp>
 
 #include <Eigen/Geometry>
 #include <algorithm>

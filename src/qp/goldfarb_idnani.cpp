@@ -11,7 +11,6 @@
 namespace dbm::qp_detail {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
 void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {

@@ -11,7 +11,6 @@
 namespace dbm::qp_detail {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // Tolerance of the unboundedness certificate, relative to the scale of the data.
 constexpr double kRayTolerance = 1e-9;
 

@@ -14,7 +14,6 @@
 namespace dbm {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 using detail::fail;
 using detail::show;
 

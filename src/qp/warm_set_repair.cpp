@@ -23,7 +23,6 @@
 namespace dbm::qp_detail {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // A new constraint whose curvature n'z is below this times |n|^2 / max|H_ij| lies (nearly) in
 // the span of the active ones: only the multipliers move (a pure dual step).
 constexpr double kDependentCurvature = 1e-9;

@@ -1,9 +1,9 @@
 #pragma once
 // Shared helpers of the dynamics tests: the models they use and finite-difference tools.
-#include <dbm/data.hpp>
+#include <dbm/dynamics/data.hpp>
 #include <dbm/dynamics/configuration.hpp>
 #include <dbm/dynamics/kinematics.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/model.hpp>
 
 #include <Eigen/Geometry>
 #include <random>

@@ -1,7 +1,7 @@
 #pragma once
 // Random contacts for property tests: convex polygons of random size, random pyramids and
 // reference points, from a seeded generator so failures reproduce.
-#include <dbm/contact.hpp>
+#include <dbm/geometry/contact.hpp>
 
 #include <cmath>
 #include <random>

@@ -1,5 +1,5 @@
 #include <catch2/catch.hpp>
-#include <dbm/balance_matrix.hpp>
+#include <dbm/geometry/balance_matrix.hpp>
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>

@@ -1,5 +1,5 @@
 #include <catch2/catch.hpp>
-#include <dbm/contact.hpp>
+#include <dbm/geometry/contact.hpp>
 
 #include <limits>
 

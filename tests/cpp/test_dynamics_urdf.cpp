@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <dbm/dynamics/robots.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/model.hpp>
 
 #include <cmath>
 #include <cstdlib>

@@ -4,7 +4,7 @@
 // tests/python/test_feasibility.py.
 #include <catch2/catch.hpp>
 
-#include <dbm/feasibility.hpp>
+#include <dbm/feasibility/motion_checker.hpp>
 
 #include "alloc_counter.hpp"
 #include "random_contacts.hpp"
@@ -204,7 +204,7 @@ dbm::MotionCheck fullMarginLp(const dbm::Stance& stance, const dbm::MotionDemand
   const dbm::CompositeMatrix cm = stance.compositeMatrix();
   const int w = stance.wrenchSize(), nE = static_cast<int>(cm.E.rows()), nZ = static_cast<int>(cm.Z.rows());
   const double inf = std::numeric_limits<double>::infinity();
-  const Eigen::Matrix<double, 6, 1> wrench = d.requiredWrench();
+  const dbm::Vector6d wrench = d.requiredWrench();
   const double cap = std::max(1.0, wrench.head<3>().norm());
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 + nE, w + 1), C(nZ, w + 1);
   A.topLeftCorner(6, w) = stance.contactMatrix(d.com);

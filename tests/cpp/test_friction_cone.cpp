@@ -1,5 +1,5 @@
 #include <catch2/catch.hpp>
-#include <dbm/friction_cone.hpp>
+#include <dbm/geometry/friction_cone.hpp>
 
 #include <cmath>
 #include <limits>

@@ -12,7 +12,7 @@
 #include <cstddef>
 #include <random>
 
-using dbm::test::kInf;
+using dbm::kInf;
 using dbm::test::QPData;
 
 namespace {

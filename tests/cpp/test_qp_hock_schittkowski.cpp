@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-using dbm::test::kInf;
+using dbm::kInf;
 using dbm::test::QPData;
 
 namespace {

@@ -28,7 +28,6 @@ inline Eigen::MatrixXd randomNormal(std::mt19937& rng, int r, int c) {
   return M;
 }
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A random strictly convex or semi-definite QP that contains the point x0.
 inline QPData randomProblem(std::mt19937& rng, int n, int ne, int m, int rankH) {

@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 using dbm::QPStatus;
-using dbm::test::kInf;
+using dbm::kInf;
 using dbm::test::QPData;
 using dbm::test::randomProblem;
 

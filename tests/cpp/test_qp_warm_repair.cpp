@@ -42,8 +42,8 @@ void load(DenseProblem& d, const QPData& p) {
     d.lower.head(m) = p.lower;
     d.upper.head(m) = p.upper;
   }
-  d.lb = p.lb.size() ? Eigen::VectorXd(p.lb) : Eigen::VectorXd::Constant(p.n(), -dbm::test::kInf);
-  d.ub = p.ub.size() ? Eigen::VectorXd(p.ub) : Eigen::VectorXd::Constant(p.n(), dbm::test::kInf);
+  d.lb = p.lb.size() ? Eigen::VectorXd(p.lb) : Eigen::VectorXd::Constant(p.n(), -dbm::kInf);
+  d.ub = p.ub.size() ? Eigen::VectorXd(p.ub) : Eigen::VectorXd::Constant(p.n(), dbm::kInf);
   d.prepare(kTolerance, false);
   ++d.version;
 }
@@ -157,8 +157,8 @@ TEST_CASE("the repair says so when it cannot answer", "[qp]") {
     p.g = Eigen::VectorXd::Ones(4);
     p.C = Eigen::MatrixXd::Zero(2, 4);
     p.C(0, 0) = p.C(1, 0) = 1.0;
-    p.lower = Eigen::Vector2d(1.0, -dbm::test::kInf);
-    p.upper = Eigen::Vector2d(dbm::test::kInf, 0.0);
+    p.lower = Eigen::Vector2d(1.0, -dbm::kInf);
+    p.upper = Eigen::Vector2d(dbm::kInf, 0.0);
     Repairer repairer(4, 0, 2);
     CHECK_FALSE(repairer.tryFrom(p, Eigen::VectorXi::Zero(2 + 4)));
     Eigen::VectorXi lower = Eigen::VectorXi::Zero(2 + 4);

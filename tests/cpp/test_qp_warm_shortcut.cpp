@@ -139,8 +139,8 @@ TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
     CHECK(w.objective == Approx(cold.objective).epsilon(1e-9).margin(1e-9));
     // The reference: the same problem without that row (it only repeats an equality).
     QPData q = p;
-    q.lower(0) = -dbm::test::kInf;
-    q.upper(0) = dbm::test::kInf;
+    q.lower(0) = -dbm::kInf;
+    q.upper(0) = dbm::kInf;
     dbm::QPSolver without(15, 3, 25);
     CHECK(w.objective == Approx(run(without, q).objective).epsilon(1e-9).margin(1e-9));
   }

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
-#include <dbm/stance.hpp>
-#include <dbm/yaw_torque.hpp>
+#include <dbm/geometry/stance.hpp>
+#include <dbm/geometry/yaw_torque.hpp>
 
 #include <Eigen/Geometry>
 #include <limits>
@@ -189,4 +189,86 @@ TEST_CASE("the yaw-torque range is exactly what the DBM admits", "[yaw]") {
     CHECK(a.lower + shift == Approx(b.lower).margin(1e-9));
     CHECK(a.upper + shift == Approx(b.upper).margin(1e-9));
   }
+}
+
+TEST_CASE("setPlacement moves a contact as a fresh stance would place it, without allocating", "[stance]") {
+  std::mt19937 rng(11);
+  Stance moved = fourContacts(rng);
+  const Eigen::Matrix3d R = randomRotation(rng);
+  const Eigen::Vector3d p(0.2, -0.4, 0.3);
+  // The oracle: the same contacts added afresh with the hand at (R, p).
+  Stance fresh;
+  for (const PlacedContact& c : moved.contacts())
+    fresh.add(c.name, c.contact, c.dbm, c.name == "hand" ? R : c.rotation, c.name == "hand" ? p : c.position);
+
+  const Eigen::MatrixXd G0 = moved.contactMatrix({0.0, 0.0, 0.9});
+  Eigen::MatrixXd Z = moved.compositeMatrix().Z, E = moved.compositeMatrix().E, G = G0;
+  {
+    test::AllocationScope scope;
+    moved.setPlacement("hand", R, p);
+    moved.compositeMatrix(Z, E);
+    moved.contactMatrix({0.0, 0.0, 0.9}, G);
+    CHECK(scope.count() == 0);
+  }
+  CHECK((Z - fresh.compositeMatrix().Z).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((E - fresh.compositeMatrix().E).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((G - fresh.contactMatrix({0.0, 0.0, 0.9})).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((G - G0).cwiseAbs().maxCoeff() > 0.1);  // the hand's moment arm did change
+
+  CHECK_THROWS_WITH(moved.setPlacement(7, R, p), Catch::Contains("out of range"));
+  CHECK_THROWS_WITH(moved.setPlacement("knee", R, p), Catch::Contains("knee"));
+  CHECK_THROWS_WITH(moved.setPlacement("hand", 2.0 * R, p), Catch::Contains("rotation of contact 'hand'"));
+  CHECK_THROWS_WITH(moved.setPlacement("hand", R, Eigen::Vector3d(0.0, std::nan(""), 0.0)),
+                    Catch::Contains("position of contact 'hand'"));
+  Eigen::Matrix3d bad = R;
+  bad(1, 1) = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(moved.setPlacement(0, bad, p), Catch::Contains("must be finite"));
+  CHECK((moved.contact(2).position - p).norm() == 0.0);  // a rejected move leaves the contact where it was
+}
+
+TEST_CASE("rowRange gives each contact's slice of F_ext, Zbar and Ebar", "[stance]") {
+  std::mt19937 rng(12);
+  const Stance s = fourContacts(rng);
+  const CompositeMatrix zbar = s.compositeMatrix();
+  int wrench = 0, z = 0, e = 0;
+  for (int i = 0; i < s.contactCount(); ++i) {
+    const StanceRows r = s.rowRange(i);
+    CHECK(r.wrench_offset == wrench);
+    CHECK(r.inequality_offset == z);
+    CHECK(r.equality_offset == e);
+    const PlacedContact& c = s.contact(i);
+    const bool point = c.contact.kind() == ContactKind::Point;
+    CHECK(r.wrench_size == (point ? 3 : 6));
+    CHECK(r.inequality_count == (point ? c.contact.cone().faces() : c.dbm.Z.rows()));
+    CHECK(r.equality_count == (point ? 0 : c.dbm.E.rows()));
+    // The block is exactly where the contact's rows are nonzero.
+    CHECK(zbar.Z.block(r.inequality_offset, r.wrench_offset, r.inequality_count, r.wrench_size).cwiseAbs().maxCoeff() > 0.0);
+    CHECK(zbar.Z.middleRows(r.inequality_offset, r.inequality_count).cwiseAbs().sum() ==
+          Approx(zbar.Z.block(r.inequality_offset, r.wrench_offset, r.inequality_count, r.wrench_size).cwiseAbs().sum()));
+    wrench += r.wrench_size;
+    z += r.inequality_count;
+    e += r.equality_count;
+  }
+  CHECK(wrench == s.wrenchSize());
+  CHECK(z == s.inequalityCount());
+  CHECK(e == s.equalityCount());
+  CHECK_THROWS_WITH(s.rowRange(-1), Catch::Contains("out of range"));
+}
+
+TEST_CASE("Contact::fromSite gives the contact of a site's polygon", "[stance]") {
+  const FrictionCone cone = FrictionCone::typeA(0.5, 4);
+  ContactSite sole{"left_sole", "left_foot", foot()};
+  const Contact surface = Contact::fromSite(sole, cone);
+  CHECK(surface.kind() == ContactKind::Surface);
+  CHECK(surface.vertices().rows() == 4);
+  CHECK(surface.reference().norm() == 0.0);
+  ContactSite hand{"hand", "hand_frame", MatrixX2d(1, 2)};
+  hand.vertices << 0.01, -0.02;
+  const Contact point = Contact::fromSite(hand, cone);
+  CHECK(point.kind() == ContactKind::Point);
+  CHECK(point.vertices().row(0) == hand.vertices.row(0));
+  ContactSite edge{"edge", "f", foot().topRows(2)};
+  CHECK(Contact::fromSite(edge, cone).kind() == ContactKind::Line);
+  ContactSite empty{"nothing", "f", MatrixX2d(0, 2)};
+  CHECK_THROWS_WITH(Contact::fromSite(empty, cone), Catch::Contains("nothing"));
 }

@@ -2,7 +2,7 @@
 // inside its friction pyramid, sum to it. The oracle is non-negative least squares on the
 // generators, which knows nothing about hulls.
 #include <catch2/catch.hpp>
-#include <dbm/balance_matrix.hpp>
+#include <dbm/geometry/balance_matrix.hpp>
 
 #include <random>
 

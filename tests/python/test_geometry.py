@@ -443,3 +443,45 @@ def test_stance_rejects_bad_input():
         d.contains([0, 0, 1, 0, 0, math.nan])
     with pytest.raises(ValueError):
         dynbal.yaw_torque_range(d, np.zeros((1, 2)), normal_force=-1.0)
+
+
+def test_set_placement_and_row_range():
+    cone = dynbal.FrictionCone(mu=0.6, faces=4)
+    foot = dynbal.SurfaceContact(vertices=[[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05]], cone=cone)
+    hand = dynbal.PointContact(cone=cone)
+    s = dynbal.Stance()
+    s.add(foot, name="left")
+    s.add(hand, position=[0.3, 0.2, 1.0], name="hand")
+    s.add(dynbal.LineContact(points=[[0.1, 0.0], [-0.1, 0.0]], cone=cone), name="edge")
+    R = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    s.set_placement("hand", R, [0.5, -0.1, 1.2])
+    s.set_placement(0, np.eye(3), [0.0, 0.1, 0.0])
+    # oracle: a stance built afresh at the new placements
+    fresh = dynbal.Stance()
+    fresh.add(foot, position=[0.0, 0.1, 0.0], name="left")
+    fresh.add(hand, rotation=R, position=[0.5, -0.1, 1.2], name="hand")
+    fresh.add(dynbal.LineContact(points=[[0.1, 0.0], [-0.1, 0.0]], cone=cone), name="edge")
+    np.testing.assert_array_equal(s.composite_matrix().Z, fresh.composite_matrix().Z)
+    np.testing.assert_array_equal(s.contact_matrix([0, 0, 1]), fresh.contact_matrix([0, 0, 1]))
+    rows = [s.row_range(name) for name in ("left", "hand", "edge")]
+    assert [(r.wrench_offset, r.wrench_size) for r in rows] == [(0, 6), (6, 3), (9, 6)]
+    assert [r.inequality_offset for r in rows] == [0, rows[0].inequality_count, rows[0].inequality_count + 4]
+    assert rows[1].inequality_count == 4 and rows[2].equality_count == 1 and rows[2].equality_offset == 0
+    assert s.row_range(2).inequality_offset == rows[2].inequality_offset
+    with pytest.raises(ValueError, match="rotation of contact 'hand'"):
+        s.set_placement("hand", 2 * np.eye(3), [0, 0, 0])
+    with pytest.raises(ValueError, match="out of range"):
+        s.row_range(5)
+    with pytest.raises(ValueError, match="knee"):
+        s.set_placement("knee", np.eye(3), [0, 0, 0])
+
+
+def test_contact_from_site():
+    model = dynbal.Model.humanoid()
+    cone = dynbal.FrictionCone(mu=0.8, faces=4)
+    for site in model.contact_sites:
+        c = dynbal.Contact.from_site(site, cone)
+        n = len(site.vertices)
+        assert c.kind == ("point" if n == 1 else "line" if n == 2 else "surface")
+        if n >= 3:
+            assert len(c.vertices) == n  # the sites are convex: every vertex is a corner

@@ -2,8 +2,8 @@
 // Everything one control tick needs from the model, from a single forward pass.
 #include <Eigen/Core>
 
-#include <dbm/data.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/data.hpp>
+#include <dbm/dynamics/model.hpp>
 
 namespace dbm {
 

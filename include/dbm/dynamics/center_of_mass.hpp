@@ -2,8 +2,8 @@
 // Centre of mass, its Jacobian and acceleration bias, and the centroidal momentum.
 #include <Eigen/Core>
 
-#include <dbm/data.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/data.hpp>
+#include <dbm/dynamics/model.hpp>
 
 namespace dbm {
 

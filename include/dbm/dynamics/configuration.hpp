@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include <dbm/model.hpp>
+#include <dbm/dynamics/model.hpp>
 
 namespace dbm {
 

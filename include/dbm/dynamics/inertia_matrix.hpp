@@ -2,8 +2,8 @@
 // The joint-space inertia matrix H(q) by the composite rigid body algorithm.
 #include <Eigen/Core>
 
-#include <dbm/data.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/data.hpp>
+#include <dbm/dynamics/model.hpp>
 
 namespace dbm {
 

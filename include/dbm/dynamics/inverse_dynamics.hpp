@@ -2,8 +2,8 @@
 // Inverse dynamics by the recursive Newton-Euler algorithm, in world coordinates.
 #include <Eigen/Core>
 
-#include <dbm/data.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/data.hpp>
+#include <dbm/dynamics/model.hpp>
 
 namespace dbm {
 

@@ -3,8 +3,8 @@
 // acceleration bias J̇q̇ of any model frame.
 #include <Eigen/Core>
 
-#include <dbm/data.hpp>
-#include <dbm/model.hpp>
+#include <dbm/dynamics/data.hpp>
+#include <dbm/dynamics/model.hpp>
 
 namespace dbm {
 

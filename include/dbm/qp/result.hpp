@@ -1,5 +1,7 @@
 #pragma once
 // What dbm::QPSolver::solve returns.
+#include <dbm/spatial/types.hpp>
+
 #include <Eigen/Core>
 
 namespace dbm {

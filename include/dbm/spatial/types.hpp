@@ -1,6 +1,7 @@
 #pragma once
-// Fixed-size Eigen aliases used across the public API.
+// Fixed-size Eigen aliases and constants used across the public API.
 #include <Eigen/Core>
+#include <limits>
 
 namespace dbm {
 
@@ -10,5 +11,8 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using MatrixX6d = Eigen::Matrix<double, Eigen::Dynamic, 6>;
 /// Planar points, one per row, in a contact frame (z = 0 is the contact plane).
 using MatrixX2d = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+
+/// "No bound": the value of an absent lower (negated) or upper limit.
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace dbm

@@ -4,9 +4,9 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include <dbm/dynamics/transform.hpp>
-#include <dbm/model.hpp>
-#include <dbm/types.hpp>
+#include <dbm/spatial/transform.hpp>
+#include <dbm/dynamics/model.hpp>
+#include <dbm/spatial/types.hpp>
 
 namespace dbm {
 

@@ -1,6 +1,7 @@
 #pragma once
 // Many contacts placed in the world: the composite DBM (eq. 16) and the contact matrix G_C (eq. 17).
-#include <dbm/balance_matrix.hpp>
+#include <dbm/geometry/balance_matrix.hpp>
+#include <dbm/spatial/transform.hpp>
 
 #include <string>
 #include <vector>
@@ -19,6 +20,10 @@ struct PlacedContact {
   Eigen::Matrix<double, Eigen::Dynamic, 3> pyramid;
   int offset = 0;      ///< first index of this contact's wrench in F_ext
   int size = 0;        ///< 3 for a point contact (force only), 6 otherwise (force, moment)
+  int inequality_offset = 0;  ///< first row of this contact's block in Zbar
+  int inequality_count = 0;   ///< its rows in Zbar (the pyramid's faces for a point contact)
+  int equality_offset = 0;    ///< first row of its block in Ebar
+  int equality_count = 0;     ///< its rows in Ebar (0 for point and surface contacts)
 
   /// World point the contact's wrench in F_ext refers to: p + R * reference for line and
   /// surface contacts (their moment is taken about it); for a point contact, where its force
@@ -28,6 +33,13 @@ struct PlacedContact {
       return position + rotation * Eigen::Vector3d(contact.vertices()(0, 0), contact.vertices()(0, 1), 0.0);
     return position + rotation * contact.reference();
   }
+};
+
+/// Where one contact sits in F_ext, Zbar and Ebar (Stance::rowRange).
+struct StanceRows {
+  int wrench_offset = 0, wrench_size = 0;          ///< its entries of F_ext
+  int inequality_offset = 0, inequality_count = 0;  ///< its rows of Zbar
+  int equality_offset = 0, equality_count = 0;      ///< its rows of Ebar
 };
 
 /// Zbar F_ext >= 0 and Ebar F_ext = 0 for world-frame contact wrenches F_ext.
@@ -51,6 +63,10 @@ class Stance {
   /// Adds a contact whose DBM is already known (e.g. shared by both feet).
   int add(const std::string& name, const Contact& contact, const BalanceMatrix& dbm,
           const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position);
+  /// Moves contact `index` (or `name`) to a new placement; its DBM, rows and layout stay. The
+  /// rotation is checked as in add(). No heap allocation: meant for every control tick.
+  void setPlacement(int index, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position);
+  void setPlacement(const std::string& name, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position);
   /// A copy without the named contact (throws std::invalid_argument for an unknown name).
   Stance without(const std::string& name) const;
 
@@ -60,6 +76,9 @@ class Stance {
   int indexOf(const std::string& name) const;
   const std::vector<PlacedContact>& contacts() const { return contacts_; }
   HullBackend backend() const { return backend_; }
+
+  /// Where contact `index` sits in F_ext, Zbar and Ebar.
+  StanceRows rowRange(int index) const;
 
   /// Length of F_ext.
   int wrenchSize() const { return wrenchSize_; }
@@ -77,6 +96,7 @@ class Stance {
   void contactMatrix(const Eigen::Vector3d& com, Eigen::MatrixXd& G) const;
 
  private:
+  int indexInRange(int index) const;  // throws naming an index outside [0, contactCount())
   HullBackend backend_;
   std::vector<PlacedContact> contacts_;
   int wrenchSize_ = 0;

@@ -1,8 +1,9 @@
 #pragma once
 // Contacts between one robot segment and the environment, each described in its own frame
 // whose z axis is the contact normal and whose plane z = 0 holds the contact points.
-#include <dbm/friction_cone.hpp>
-#include <dbm/types.hpp>
+#include <dbm/geometry/contact_site.hpp>
+#include <dbm/geometry/friction_cone.hpp>
+#include <dbm/spatial/types.hpp>
 
 #include <vector>
 
@@ -27,6 +28,10 @@ class Contact {
   static Contact surface(const MatrixX2d& points, const FrictionCone& cone,
                          const Eigen::Vector3d& reference = Eigen::Vector3d::Zero());
 
+  /// The contact of a model's site, in the site's frame (reference point: the frame origin):
+  /// 1 vertex gives a point contact at it, 2 a line, 3 or more a surface.
+  static Contact fromSite(const ContactSite& site, const FrictionCone& cone);
+
   /// A contact made of some of this contact's vertices (e.g. the front edge or one corner of a
   /// sole), with the same cone and reference point: 1 index gives a point contact, 2 a line,
   /// 3 or more a surface.
@@ -40,6 +45,8 @@ class Contact {
   const Eigen::Vector3d& reference() const { return reference_; }
 
  private:
+  // 1 vertex: a point contact, 2: a line, more: a surface.
+  static Contact fromVertices(const MatrixX2d& vertices, const FrictionCone& cone, const Eigen::Vector3d& reference);
   Contact(ContactKind kind, MatrixX2d vertices, const FrictionCone& cone, const Eigen::Vector3d& reference);
   ContactKind kind_;
   MatrixX2d vertices_;

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include <dbm/types.hpp>
+#include <dbm/spatial/types.hpp>
 
 namespace dbm {
 
@@ -41,6 +41,11 @@ inline Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
   Eigen::Matrix3d s;
   s << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
   return s;
+}
+
+/// [a]x [a]x = a a' - |a|^2 I, the matrix of the parallel-axis theorem.
+inline Eigen::Matrix3d skewSquared(const Eigen::Vector3d& a) {
+  return a * a.transpose() - a.squaredNorm() * Eigen::Matrix3d::Identity();
 }
 
 /// Motion-on-motion cross product m1 x m2 (how a motion vector changes when carried by m1).

@@ -1,6 +1,6 @@
 #pragma once
 // The range of normal ("yaw") torque a contact allows at a given centre of pressure (paper Fig. 4).
-#include <dbm/balance_matrix.hpp>
+#include <dbm/geometry/balance_matrix.hpp>
 
 namespace dbm {
 

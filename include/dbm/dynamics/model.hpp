@@ -6,8 +6,9 @@
 #include <string>
 #include <vector>
 
-#include <dbm/dynamics/transform.hpp>
-#include <dbm/types.hpp>
+#include <dbm/geometry/contact_site.hpp>
+#include <dbm/spatial/transform.hpp>
+#include <dbm/spatial/types.hpp>
 
 namespace dbm {
 
@@ -37,15 +38,6 @@ struct Frame {
   int joint = 0;            ///< index of the supporting joint (0 = the world)
   Transform placement;      ///< placement in the joint frame
   FrameKind kind = FrameKind::Link;
-};
-
-/// A contact site declared with the model: a convex polygon in the x-y plane of `frame`
-/// (z = 0 is the contact plane, +z points from the environment into the robot). A single
-/// vertex is a point contact.
-struct ContactSite {
-  std::string name;
-  std::string frame;
-  MatrixX2d vertices;
 };
 
 /// Limits of a 1-DoF joint, as in URDF (infinite when the URDF gives none).

@@ -1,7 +1,7 @@
 #pragma once
 // The Dynamic Balance Matrix of one contact (paper section 2.2, eq. 7-15).
-#include <dbm/contact.hpp>
-#include <dbm/types.hpp>
+#include <dbm/geometry/contact.hpp>
+#include <dbm/spatial/types.hpp>
 
 #include <string>
 

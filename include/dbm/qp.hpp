@@ -1,0 +1,5 @@
+#pragma once
+// The dense active-set QP/LP solver.
+#include <dbm/qp/result.hpp>
+#include <dbm/qp/settings.hpp>
+#include <dbm/qp/solver.hpp>
