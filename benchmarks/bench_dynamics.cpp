@@ -54,9 +54,9 @@ void BM_Tick(benchmark::State& state) {
     const int s = i++ % kSamples;
     dbm::computeAllTerms(f.model, f.data, f.qs[s], f.vs[s]);
     for (int frame : f.frames) {
-      dbm::frameJacobian(f.model, f.data, frame, dbm::Reference::WorldAligned, f.J);
+      dbm::getFrameJacobian(f.model, f.data, frame, dbm::Reference::WorldAligned, f.J);
       benchmark::DoNotOptimize(f.J.data());
-      dbm::Vector6d bias = dbm::frameAccelerationBias(f.model, f.data, frame, dbm::Reference::WorldAligned);
+      dbm::Vector6d bias = dbm::getFrameAccelerationBias(f.model, f.data, frame, dbm::Reference::WorldAligned);
       benchmark::DoNotOptimize(bias);
     }
     benchmark::DoNotOptimize(f.data.H.data());
@@ -117,7 +117,7 @@ BENCHMARK(BM_ForwardKinematicsWithVelocity);
 void BM_CenterOfMassJacobian(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(dbm::centerOfMassJacobian(f.model, f.data, f.qs[i++ % kSamples]).data());
+  for (auto _ : state) benchmark::DoNotOptimize(dbm::computeCenterOfMassJacobian(f.model, f.data, f.qs[i++ % kSamples]).data());
 }
 BENCHMARK(BM_CenterOfMassJacobian);
 

@@ -3,15 +3,13 @@
 
 #include <dbm/dynamics/kinematics.hpp>
 
-#include "checks.hpp"
-#include "forward_pass.hpp"
 #include "mass_properties.hpp"
 
 namespace dbm {
 
 void computeAllTerms(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& v) {
-  forwardKinematics(model, data, q, v);  // checks the inputs, places joints, propagates velocities
+  forwardKinematics(model, data, q, v);  // the only kinematics pass (it checks the inputs)
   detail::placeBodyInertias(model, data);
   detail::accumulateComposites(model, data);
   detail::fillCompositeProducts(model, data, {true, true, true});

@@ -1,8 +1,10 @@
-// Centre of mass and centroidal momentum, from the per-body world inertias.
+// Centre of mass and centroidal momentum, from the per-body world inertias of the last
+// forwardKinematics pass (the forms taking q call forwardKinematics first).
 #include <dbm/dynamics/center_of_mass.hpp>
 
+#include <dbm/dynamics/kinematics.hpp>
+
 #include "checks.hpp"
-#include "forward_pass.hpp"
 #include "mass_properties.hpp"
 
 namespace dbm {
@@ -37,95 +39,95 @@ void comVelocityTermsFromBodies(const Model& model, Data& data, bool with_accele
 
 }  // namespace detail
 
-void computeCenterOfMassFromKinematics(const Model& model, Data& data) {
+// ---- from the last forward pass ----
+
+const Eigen::Vector3d& computeCenterOfMass(const Model& model, Data& data) {
   detail::checkData(model, data);
-  detail::requireLevel(data, KinematicsLevel::Positions, "computeCenterOfMassFromKinematics");
+  detail::requireLevel(data, KinematicsLevel::Positions, "computeCenterOfMass");
   detail::placeBodyInertias(model, data);
   if (data.level == KinematicsLevel::Velocities) {
-    detail::comVelocityTermsFromBodies(model, data, false);
-    return;
+    detail::comVelocityTermsFromBodies(model, data, false);  // the velocities come at no extra pass
+    return data.com;
   }
   const double inverse_mass = model.total_mass > 0.0 ? 1.0 / model.total_mass : 0.0;
   Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
   for (int i = 1; i < model.njoints; ++i) first_moment += data.oinertia[i].first_moment;
   data.com = inverse_mass * first_moment;
-}
-
-void computeComAccelerationBiasFromKinematics(const Model& model, Data& data) {
-  detail::checkData(model, data);
-  detail::requireLevel(data, KinematicsLevel::Velocities, "computeComAccelerationBiasFromKinematics");
-  detail::placeBodyInertias(model, data);
-  detail::comVelocityTermsFromBodies(model, data, true);
-}
-
-void computeCentroidalMomentumFromKinematics(const Model& model, Data& data) {
-  detail::checkData(model, data);
-  detail::requireLevel(data, KinematicsLevel::Velocities, "computeCentroidalMomentumFromKinematics");
-  detail::placeBodyInertias(model, data);
-  detail::comVelocityTermsFromBodies(model, data, false);
-}
-
-namespace {
-void positionsOnly(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  detail::checkData(model, data);
-  checkConfiguration(model, q);
-  data.level = KinematicsLevel::None;
-  detail::placeJoints(model, data, q);
-  data.level = KinematicsLevel::Positions;
-}
-void withVelocities(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-                    const Eigen::Ref<const Eigen::VectorXd>& v) {
-  positionsOnly(model, data, q);
-  detail::checkVelocity(model, v, "v");
-  detail::propagateVelocities(model, data, v);
-  data.level = KinematicsLevel::Velocities;
-}
-}  // namespace
-
-const Eigen::Vector3d& centerOfMass(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  positionsOnly(model, data, q);
-  computeCenterOfMassFromKinematics(model, data);
   return data.com;
 }
 
-const Eigen::Vector3d& centerOfMassVelocity(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                            const Eigen::Ref<const Eigen::VectorXd>& v) {
-  withVelocities(model, data, q, v);
-  computeCenterOfMassFromKinematics(model, data);
-  return data.com_velocity;
-}
-
-const Eigen::Matrix<double, 3, Eigen::Dynamic>& centerOfMassJacobian(const Model& model, Data& data,
-                                                                     const Eigen::Ref<const Eigen::VectorXd>& q) {
-  positionsOnly(model, data, q);
+const Eigen::Matrix<double, 3, Eigen::Dynamic>& computeCenterOfMassJacobian(const Model& model, Data& data) {
+  detail::checkData(model, data);
+  detail::requireLevel(data, KinematicsLevel::Positions, "computeCenterOfMassJacobian");
   detail::placeBodyInertias(model, data);
   detail::accumulateComposites(model, data);
   detail::fillCompositeProducts(model, data, {false, true, false});
   return data.Jcom;
 }
 
-const Eigen::Vector3d& centerOfMassAccelerationBias(const Model& model, Data& data,
-                                                    const Eigen::Ref<const Eigen::VectorXd>& q,
-                                                    const Eigen::Ref<const Eigen::VectorXd>& v) {
-  withVelocities(model, data, q, v);
-  computeComAccelerationBiasFromKinematics(model, data);
+const Eigen::Vector3d& computeCenterOfMassAccelerationBias(const Model& model, Data& data) {
+  detail::checkData(model, data);
+  detail::requireLevel(data, KinematicsLevel::Velocities, "computeCenterOfMassAccelerationBias");
+  detail::placeBodyInertias(model, data);
+  detail::comVelocityTermsFromBodies(model, data, true);
   return data.com_acceleration_bias;
 }
 
-const Vector6d& centroidalMomentum(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                   const Eigen::Ref<const Eigen::VectorXd>& v) {
-  withVelocities(model, data, q, v);
-  computeCentroidalMomentumFromKinematics(model, data);
+const Vector6d& computeCentroidalMomentum(const Model& model, Data& data) {
+  detail::checkData(model, data);
+  detail::requireLevel(data, KinematicsLevel::Velocities, "computeCentroidalMomentum");
+  detail::placeBodyInertias(model, data);
+  detail::comVelocityTermsFromBodies(model, data, false);
   return data.centroidal_momentum;
 }
 
-const Eigen::Matrix<double, 6, Eigen::Dynamic>& centroidalMomentumMatrix(const Model& model, Data& data,
-                                                                         const Eigen::Ref<const Eigen::VectorXd>& q) {
-  positionsOnly(model, data, q);
+const Eigen::Matrix<double, 6, Eigen::Dynamic>& computeCentroidalMomentumMatrix(const Model& model, Data& data) {
+  detail::checkData(model, data);
+  detail::requireLevel(data, KinematicsLevel::Positions, "computeCentroidalMomentumMatrix");
   detail::placeBodyInertias(model, data);
   detail::accumulateComposites(model, data);
   detail::fillCompositeProducts(model, data, {false, false, true});
   return data.Ag;
+}
+
+// ---- forwardKinematics first (it checks q and v), then the same ----
+
+const Eigen::Vector3d& computeCenterOfMass(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  forwardKinematics(model, data, q);
+  return computeCenterOfMass(model, data);
+}
+
+const Eigen::Vector3d& computeCenterOfMassVelocity(const Model& model, Data& data,
+                                                   const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                   const Eigen::Ref<const Eigen::VectorXd>& v) {
+  forwardKinematics(model, data, q, v);
+  computeCenterOfMass(model, data);
+  return data.com_velocity;
+}
+
+const Eigen::Matrix<double, 3, Eigen::Dynamic>& computeCenterOfMassJacobian(const Model& model, Data& data,
+                                                                            const Eigen::Ref<const Eigen::VectorXd>& q) {
+  forwardKinematics(model, data, q);
+  return computeCenterOfMassJacobian(model, data);
+}
+
+const Eigen::Vector3d& computeCenterOfMassAccelerationBias(const Model& model, Data& data,
+                                                           const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                           const Eigen::Ref<const Eigen::VectorXd>& v) {
+  forwardKinematics(model, data, q, v);
+  return computeCenterOfMassAccelerationBias(model, data);
+}
+
+const Vector6d& computeCentroidalMomentum(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                          const Eigen::Ref<const Eigen::VectorXd>& v) {
+  forwardKinematics(model, data, q, v);
+  return computeCentroidalMomentum(model, data);
+}
+
+const Eigen::Matrix<double, 6, Eigen::Dynamic>& computeCentroidalMomentumMatrix(
+    const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  forwardKinematics(model, data, q);
+  return computeCentroidalMomentumMatrix(model, data);
 }
 
 }  // namespace dbm

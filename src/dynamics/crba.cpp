@@ -1,8 +1,9 @@
 // Joint-space inertia by the composite rigid body algorithm (world-frame variant).
 #include <dbm/dynamics/inertia_matrix.hpp>
 
+#include <dbm/dynamics/kinematics.hpp>
+
 #include "checks.hpp"
-#include "forward_pass.hpp"
 #include "mass_properties.hpp"
 
 namespace dbm {
@@ -17,11 +18,7 @@ const Eigen::MatrixXd& computeInertiaMatrix(const Model& model, Data& data) {
 }
 
 const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  detail::checkData(model, data);
-  checkConfiguration(model, q);
-  data.level = KinematicsLevel::None;
-  detail::placeJoints(model, data, q);
-  data.level = KinematicsLevel::Positions;
+  forwardKinematics(model, data, q);
   return computeInertiaMatrix(model, data);
 }
 

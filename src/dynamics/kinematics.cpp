@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "checks.hpp"
-#include "forward_pass.hpp"
 
 namespace dbm {
 
@@ -29,9 +28,8 @@ void rotateAboutCoordinateAxis(const Eigen::Matrix3d& frame, int axis, double an
   out.col(b) = c * frame.col(b) - s * frame.col(a);
 }
 
-}  // namespace
-
-void detail::placeJoints(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
+// data.oMi and data.J at q.
+void placeJoints(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
   for (int i = 1; i < model.njoints; ++i) {
     const Transform& parent = data.oMi[model.parents[i]];
     const Transform& fixed = model.joint_placements[i];
@@ -75,7 +73,8 @@ void detail::placeJoints(const Model& model, Data& data, const Eigen::Ref<const 
   }
 }
 
-void detail::propagateVelocities(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& v) {
+// data.ov and data.oa (q̈ = 0, no gravity) from v; needs placeJoints first.
+void propagateVelocities(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& v) {
   for (int i = 1; i < model.njoints; ++i) {
     const int p = model.parents[i], iv = model.idx_v[i], n = model.nv_joint[i];
     const Vector6d joint_motion = data.J.middleCols(iv, n) * v.segment(iv, n);
@@ -85,11 +84,13 @@ void detail::propagateVelocities(const Model& model, Data& data, const Eigen::Re
   }
 }
 
+}  // namespace
+
 void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
   detail::checkData(model, data);
   checkConfiguration(model, q);
   data.level = KinematicsLevel::None;
-  detail::placeJoints(model, data, q);
+  placeJoints(model, data, q);
   data.level = KinematicsLevel::Positions;
 }
 
@@ -99,22 +100,22 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
   checkConfiguration(model, q);
   detail::checkVelocity(model, v, "v");
   data.level = KinematicsLevel::None;
-  detail::placeJoints(model, data, q);
-  detail::propagateVelocities(model, data, v);
+  placeJoints(model, data, q);
+  propagateVelocities(model, data, v);
   data.level = KinematicsLevel::Velocities;
 }
 
-Transform framePlacement(const Model& model, const Data& data, int frame) {
+Transform getFramePlacement(const Model& model, const Data& data, int frame) {
   detail::checkData(model, data);
   detail::checkFrame(model, frame);
-  detail::requireLevel(data, KinematicsLevel::Positions, "framePlacement");
+  detail::requireLevel(data, KinematicsLevel::Positions, "getFramePlacement");
   const Frame& f = model.frames[frame];
   return data.oMi[f.joint] * f.placement;
 }
 
-Vector6d frameVelocity(const Model& model, const Data& data, int frame, Reference reference) {
-  const Transform placement = framePlacement(model, data, frame);
-  detail::requireLevel(data, KinematicsLevel::Velocities, "frameVelocity");
+Vector6d getFrameVelocity(const Model& model, const Data& data, int frame, Reference reference) {
+  const Transform placement = getFramePlacement(model, data, frame);
+  detail::requireLevel(data, KinematicsLevel::Velocities, "getFrameVelocity");
   const Vector6d& body = data.ov[model.frames[frame].joint];
   Vector6d out;
   out.head<3>() = body.head<3>() + body.tail<3>().cross(placement.translation);
@@ -126,9 +127,9 @@ Vector6d frameVelocity(const Model& model, const Data& data, int frame, Referenc
   return out;
 }
 
-void frameJacobian(const Model& model, const Data& data, int frame, Reference reference,
+void getFrameJacobian(const Model& model, const Data& data, int frame, Reference reference,
                    Eigen::Ref<Eigen::MatrixXd> J) {
-  const Transform placement = framePlacement(model, data, frame);
+  const Transform placement = getFramePlacement(model, data, frame);
   detail::requireShape(J, 6, model.nv, "J");
   J.setZero();
   const Eigen::Vector3d& origin = placement.translation;
@@ -148,9 +149,9 @@ void frameJacobian(const Model& model, const Data& data, int frame, Reference re
   }
 }
 
-Vector6d frameAccelerationBias(const Model& model, const Data& data, int frame, Reference reference) {
-  const Transform placement = framePlacement(model, data, frame);
-  detail::requireLevel(data, KinematicsLevel::Velocities, "frameAccelerationBias");
+Vector6d getFrameAccelerationBias(const Model& model, const Data& data, int frame, Reference reference) {
+  const Transform placement = getFramePlacement(model, data, frame);
+  detail::requireLevel(data, KinematicsLevel::Velocities, "getFrameAccelerationBias");
   const int joint = model.frames[frame].joint;
   const Vector6d& vel = data.ov[joint];
   const Vector6d& acc = data.oa[joint];

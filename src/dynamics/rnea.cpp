@@ -5,21 +5,14 @@
 #include <dbm/dynamics/kinematics.hpp>
 
 #include "checks.hpp"
-#include "forward_pass.hpp"
 #include "mass_properties.hpp"
 
 namespace dbm {
 
 const Eigen::VectorXd& rnea(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& a) {
-  detail::checkData(model, data);
-  checkConfiguration(model, q);
-  detail::checkVelocity(model, v, "v");
-  detail::checkVelocity(model, a, "a");
-  data.level = KinematicsLevel::None;
-  detail::placeJoints(model, data, q);
-  detail::propagateVelocities(model, data, v);
-  data.level = KinematicsLevel::Velocities;
+  detail::checkVelocity(model, a, "a");  // before the pass, so that bad input leaves data as it was
+  forwardKinematics(model, data, q, v);    // checks data, q and v
   // The q̈ = 0 accelerations in data.oa plus what a adds: S a carried down the tree.
   data.oa_rnea[0].setZero();
   for (int i = 1; i < model.njoints; ++i) {
@@ -41,10 +34,7 @@ const Eigen::VectorXd& nonlinearEffects(const Model& model, Data& data, const Ei
 }
 
 const Eigen::VectorXd& gravityTorques(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  detail::checkData(model, data);
-  checkConfiguration(model, q);
-  data.level = KinematicsLevel::None;
-  detail::placeJoints(model, data, q);
+  forwardKinematics(model, data, q);  // checks data and q
   for (int i = 0; i < model.njoints; ++i) {
     data.ov[i].setZero();
     data.oa_rnea[i].setZero();

@@ -25,7 +25,7 @@ constexpr double kStep = 1e-6;
 
 Transform placementAt(const Model& model, Data& data, const Eigen::VectorXd& q, int frame) {
   forwardKinematics(model, data, q);
-  return framePlacement(model, data, frame);
+  return getFramePlacement(model, data, frame);
 }
 
 }  // namespace
@@ -40,9 +40,9 @@ TEST_CASE("frame Jacobians match finite differences of frame placements", "[dyna
       const int frame = model.frameId(name);
       forwardKinematics(model, data, q);
       Eigen::MatrixXd J(6, model.nv), J_local(6, model.nv);
-      frameJacobian(model, data, frame, Reference::WorldAligned, J);
-      frameJacobian(model, data, frame, Reference::Local, J_local);
-      const Transform at = framePlacement(model, data, frame);
+      getFrameJacobian(model, data, frame, Reference::WorldAligned, J);
+      getFrameJacobian(model, data, frame, Reference::Local, J_local);
+      const Transform at = getFramePlacement(model, data, frame);
       Eigen::MatrixXd numeric(6, model.nv);
       for (int k = 0; k < model.nv; ++k) {
         const Eigen::VectorXd step = Eigen::VectorXd::Unit(model.nv, k) * kStep;
@@ -68,17 +68,17 @@ TEST_CASE("frame velocity is J v and the acceleration bias is d/dt (J v)", "[dyn
   Eigen::MatrixXd J(6, model.nv);
   auto jacobianTimesV = [&](const Eigen::VectorXd& at, int frame) {
     forwardKinematics(model, data, at);
-    frameJacobian(model, data, frame, Reference::WorldAligned, J);
+    getFrameJacobian(model, data, frame, Reference::WorldAligned, J);
     return Eigen::VectorXd(J * v);
   };
   for (const auto& name : kContactFrames) {
     INFO(name);
     const int frame = model.frameId(name);
     forwardKinematics(model, data, q, v);
-    const Vector6d velocity = frameVelocity(model, data, frame, Reference::WorldAligned);
-    const Vector6d bias = frameAccelerationBias(model, data, frame, Reference::WorldAligned);
-    const Vector6d bias_local = frameAccelerationBias(model, data, frame, Reference::Local);
-    const Transform at = framePlacement(model, data, frame);
+    const Vector6d velocity = getFrameVelocity(model, data, frame, Reference::WorldAligned);
+    const Vector6d bias = getFrameAccelerationBias(model, data, frame, Reference::WorldAligned);
+    const Vector6d bias_local = getFrameAccelerationBias(model, data, frame, Reference::Local);
+    const Transform at = getFramePlacement(model, data, frame);
     CHECK(relativeError(velocity, jacobianTimesV(q, frame)) < 1e-12);
     // Along q(t) = q ⊕ t v the generalized velocity stays v, so d/dt (J v) = J̇ v.
     const Eigen::VectorXd numeric = (jacobianTimesV(integrate(model, q, kStep * v), frame) -
@@ -133,20 +133,20 @@ TEST_CASE("CoM Jacobian and J̇_C v match finite differences", "[dynamics][com]"
   Data data(model);
   const Eigen::VectorXd q = randomConfiguration(model, 11);
   const Eigen::VectorXd v = randomVelocity(model, 11);
-  const Eigen::MatrixXd Jc = centerOfMassJacobian(model, data, q);
+  const Eigen::MatrixXd Jc = computeCenterOfMassJacobian(model, data, q);
   Eigen::MatrixXd numeric(3, model.nv);
   for (int k = 0; k < model.nv; ++k) {
     const Eigen::VectorXd step = Eigen::VectorXd::Unit(model.nv, k) * kStep;
-    const Eigen::Vector3d plus = centerOfMass(model, data, integrate(model, q, step));
-    const Eigen::Vector3d minus = centerOfMass(model, data, integrate(model, q, -step));
+    const Eigen::Vector3d plus = computeCenterOfMass(model, data, integrate(model, q, step));
+    const Eigen::Vector3d minus = computeCenterOfMass(model, data, integrate(model, q, -step));
     numeric.col(k) = (plus - minus) / (2 * kStep);
   }
   CHECK(relativeError(Jc, numeric) < 1e-7);
-  CHECK(relativeError(centerOfMassVelocity(model, data, q, v), Jc * v) < 1e-12);
-  auto jcTimesV = [&](const Eigen::VectorXd& at) { return Eigen::Vector3d(centerOfMassJacobian(model, data, at) * v); };
+  CHECK(relativeError(computeCenterOfMassVelocity(model, data, q, v), Jc * v) < 1e-12);
+  auto jcTimesV = [&](const Eigen::VectorXd& at) { return Eigen::Vector3d(computeCenterOfMassJacobian(model, data, at) * v); };
   const Eigen::Vector3d numeric_bias =
       (jcTimesV(integrate(model, q, kStep * v)) - jcTimesV(integrate(model, q, -kStep * v))) / (2 * kStep);
-  CHECK(relativeError(centerOfMassAccelerationBias(model, data, q, v), numeric_bias) < 1e-6);
+  CHECK(relativeError(computeCenterOfMassAccelerationBias(model, data, q, v), numeric_bias) < 1e-6);
 }
 
 TEST_CASE("centroidal momentum", "[dynamics][com]") {
@@ -154,10 +154,10 @@ TEST_CASE("centroidal momentum", "[dynamics][com]") {
   Data data(model);
   const Eigen::VectorXd q = randomConfiguration(model, 5);
   const Eigen::VectorXd v = randomVelocity(model, 5);
-  const Eigen::MatrixXd Ag = centroidalMomentumMatrix(model, data, q);
-  const Vector6d h = centroidalMomentum(model, data, q, v);
+  const Eigen::MatrixXd Ag = computeCentroidalMomentumMatrix(model, data, q);
+  const Vector6d h = computeCentroidalMomentum(model, data, q, v);
   CHECK(relativeError(Ag * v, h) < 1e-12);
-  CHECK(relativeError(h.head<3>(), model.total_mass * centerOfMassVelocity(model, data, q, v)) < 1e-12);
+  CHECK(relativeError(h.head<3>(), model.total_mass * computeCenterOfMassVelocity(model, data, q, v)) < 1e-12);
 }
 
 TEST_CASE("computeAllTerms agrees with the separate algorithms", "[dynamics][all_terms]") {
@@ -168,14 +168,34 @@ TEST_CASE("computeAllTerms agrees with the separate algorithms", "[dynamics][all
   computeAllTerms(model, all, q, v);
   CHECK(relativeError(all.H, crba(model, single, q)) < 1e-14);
   CHECK(relativeError(all.nle, nonlinearEffects(model, single, q, v)) < 1e-14);
-  CHECK(relativeError(all.Jcom, centerOfMassJacobian(model, single, q)) < 1e-14);
-  CHECK(relativeError(all.com, centerOfMass(model, single, q)) < 1e-14);
-  CHECK(relativeError(all.com_acceleration_bias, centerOfMassAccelerationBias(model, single, q, v)) < 1e-14);
-  CHECK(relativeError(all.Ag, centroidalMomentumMatrix(model, single, q)) < 1e-14);
+  CHECK(relativeError(all.Jcom, computeCenterOfMassJacobian(model, single, q)) < 1e-14);
+  CHECK(relativeError(all.com, computeCenterOfMass(model, single, q)) < 1e-14);
+  CHECK(relativeError(all.com_acceleration_bias, computeCenterOfMassAccelerationBias(model, single, q, v)) < 1e-14);
+  CHECK(relativeError(all.Ag, computeCentroidalMomentumMatrix(model, single, q)) < 1e-14);
   forwardKinematics(model, single, q, v);
   const int frame = model.frameId("left_sole");
-  CHECK(relativeError(frameAccelerationBias(model, all, frame, Reference::Local),
-                      frameAccelerationBias(model, single, frame, Reference::Local)) < 1e-14);
+  CHECK(relativeError(getFrameAccelerationBias(model, all, frame, Reference::Local),
+                      getFrameAccelerationBias(model, single, frame, Reference::Local)) < 1e-14);
+}
+
+TEST_CASE("the compute* forms without q read the last forward pass", "[dynamics][com]") {
+  const Model& model = humanoidModel();
+  Data reused(model), fresh(model);
+  const Eigen::VectorXd q = randomConfiguration(model, 23);
+  const Eigen::VectorXd v = randomVelocity(model, 23);
+  forwardKinematics(model, reused, q, v);
+  CHECK(computeCenterOfMass(model, reused) == computeCenterOfMass(model, fresh, q));
+  CHECK(reused.com_velocity == computeCenterOfMassVelocity(model, fresh, q, v));
+  CHECK(computeCenterOfMassJacobian(model, reused) == computeCenterOfMassJacobian(model, fresh, q));
+  CHECK(computeCenterOfMassAccelerationBias(model, reused) == computeCenterOfMassAccelerationBias(model, fresh, q, v));
+  CHECK(computeCentroidalMomentum(model, reused) == computeCentroidalMomentum(model, fresh, q, v));
+  CHECK(computeCentroidalMomentumMatrix(model, reused) == computeCentroidalMomentumMatrix(model, fresh, q));
+  CHECK(computeInertiaMatrix(model, reused) == crba(model, fresh, q));
+  // None of them ran the kinematics again: the pass with v is still there to read.
+  CHECK(reused.level == KinematicsLevel::Velocities);
+  const int frame = model.frameId("right_sole");
+  forwardKinematics(model, fresh, q, v);
+  CHECK(getFrameVelocity(model, reused, frame, Reference::Local) == getFrameVelocity(model, fresh, frame, Reference::Local));
 }
 
 TEST_CASE("a pendulum built by hand matches its textbook equations", "[dynamics][model]") {
@@ -201,9 +221,9 @@ TEST_CASE("a pendulum built by hand matches its textbook equations", "[dynamics]
   CHECK(nonlinearEffects(model, data, q, v)[0] == Approx(m * g * l * std::sin(theta)));
   CHECK(rnea(model, data, q, v, a)[0] == Approx((m * l * l + inertia) * alpha + m * g * l * std::sin(theta)));
   forwardKinematics(model, data, q, v);
-  const Vector6d bias = frameAccelerationBias(model, data, 0, Reference::WorldAligned);
+  const Vector6d bias = getFrameAccelerationBias(model, data, 0, Reference::WorldAligned);
   CHECK(bias.head<3>().norm() == Approx(omega * omega * l));  // centripetal
-  CHECK(centerOfMass(model, data, q).z() == Approx(-l * std::cos(theta)));
+  CHECK(computeCenterOfMass(model, data, q).z() == Approx(-l * std::cos(theta)));
 }
 
 TEST_CASE("integrate and difference are inverse, neutral and random respect limits", "[dynamics][configuration]") {

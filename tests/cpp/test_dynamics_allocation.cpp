@@ -46,11 +46,11 @@ TEST_CASE("per-tick dynamics calls do not allocate", "[dynamics][allocation]") {
   auto tick = [&] {
     computeAllTerms(model, data, q, v);
     for (int frame : frames) {
-      frameJacobian(model, data, frame, Reference::WorldAligned, J);
-      frameJacobian(model, data, frame, Reference::Local, J);
-      sink += frameAccelerationBias(model, data, frame, Reference::WorldAligned);
-      sink += frameVelocity(model, data, frame, Reference::Local);
-      scalar_sink += framePlacement(model, data, frame).translation.x();
+      getFrameJacobian(model, data, frame, Reference::WorldAligned, J);
+      getFrameJacobian(model, data, frame, Reference::Local, J);
+      sink += getFrameAccelerationBias(model, data, frame, Reference::WorldAligned);
+      sink += getFrameVelocity(model, data, frame, Reference::Local);
+      scalar_sink += getFramePlacement(model, data, frame).translation.x();
     }
     forwardKinematics(model, data, q);
     forwardKinematics(model, data, q, v);
@@ -59,12 +59,18 @@ TEST_CASE("per-tick dynamics calls do not allocate", "[dynamics][allocation]") {
     scalar_sink += rnea(model, data, q, v, a)[0];
     scalar_sink += nonlinearEffects(model, data, q, v)[0];
     scalar_sink += gravityTorques(model, data, q)[0];
-    scalar_sink += centerOfMass(model, data, q).x();
-    scalar_sink += centerOfMassVelocity(model, data, q, v).x();
-    scalar_sink += centerOfMassJacobian(model, data, q)(0, 0);
-    scalar_sink += centerOfMassAccelerationBias(model, data, q, v).x();
-    scalar_sink += centroidalMomentum(model, data, q, v)[0];
-    scalar_sink += centroidalMomentumMatrix(model, data, q)(0, 0);
+    scalar_sink += computeCenterOfMass(model, data, q).x();
+    scalar_sink += computeCenterOfMassVelocity(model, data, q, v).x();
+    scalar_sink += computeCenterOfMassJacobian(model, data, q)(0, 0);
+    scalar_sink += computeCenterOfMassAccelerationBias(model, data, q, v).x();
+    scalar_sink += computeCentroidalMomentum(model, data, q, v)[0];
+    scalar_sink += computeCentroidalMomentumMatrix(model, data, q)(0, 0);
+    forwardKinematics(model, data, q, v);  // the forms that reuse the last pass
+    scalar_sink += computeCenterOfMass(model, data).x();
+    scalar_sink += computeCenterOfMassJacobian(model, data)(0, 0);
+    scalar_sink += computeCenterOfMassAccelerationBias(model, data).x();
+    scalar_sink += computeCentroidalMomentum(model, data)[0];
+    scalar_sink += computeCentroidalMomentumMatrix(model, data)(0, 0);
     integrate(model, q, v, q_next);
     difference(model, q, q_next, v_diff);
     scalar_sink += totalMass(model);

@@ -33,6 +33,12 @@ TEST_CASE("configurations and velocities are checked", "[dynamics][input]") {
   inf_v[0] = std::numeric_limits<double>::infinity();
   CHECK_THROWS_WITH(rnea(model, data, q, v, inf_v), Contains("a must be finite"));
   CHECK_THROWS_AS(computeAllTerms(model, data, q, inf_v), std::invalid_argument);
+  // Rejected input leaves the last pass in data: rnea checks a before it runs forwardKinematics.
+  forwardKinematics(model, data, q);
+  const Transform before = getFramePlacement(model, data, 0);
+  CHECK_THROWS_WITH(rnea(model, data, randomConfiguration(model, 3), v, inf_v), Contains("a must be finite"));
+  CHECK(getFramePlacement(model, data, 0).translation == before.translation);
+  CHECK(data.level == KinematicsLevel::Positions);
   Eigen::VectorXd out(3);
   CHECK_THROWS_WITH(integrate(model, q, v, out), Contains("q_out must have size"));
 }
@@ -42,12 +48,19 @@ TEST_CASE("frames, Jacobian shapes and data are checked", "[dynamics][input]") {
   Data data(model);
   const Eigen::VectorXd q = neutralConfiguration(model);
   Eigen::MatrixXd J(6, model.nv), wrong(3, model.nv);
-  CHECK_THROWS_WITH(framePlacement(model, data, 0), Contains("needs forwardKinematics"));
+  CHECK_THROWS_WITH(getFramePlacement(model, data, 0), Contains("needs forwardKinematics"));
   forwardKinematics(model, data, q);
-  CHECK_THROWS_WITH(frameAccelerationBias(model, data, 0, Reference::Local), Contains("forwardKinematics(model, data, q, v)"));
-  CHECK_THROWS_WITH(frameJacobian(model, data, 9999, Reference::Local, J), Contains("frame index 9999"));
-  CHECK_THROWS_WITH(frameJacobian(model, data, -1, Reference::Local, J), Contains("frame index -1"));
-  CHECK_THROWS_WITH(frameJacobian(model, data, 0, Reference::Local, wrong), Contains("J must be 6 x 33, got 3 x 33"));
+  CHECK_THROWS_WITH(getFrameAccelerationBias(model, data, 0, Reference::Local), Contains("forwardKinematics(model, data, q, v)"));
+  CHECK_THROWS_WITH(getFrameJacobian(model, data, 9999, Reference::Local, J), Contains("frame index 9999"));
+  CHECK_THROWS_WITH(getFrameJacobian(model, data, -1, Reference::Local, J), Contains("frame index -1"));
+  CHECK_THROWS_WITH(getFrameJacobian(model, data, 0, Reference::Local, wrong), Contains("J must be 6 x 33, got 3 x 33"));
+  CHECK_THROWS_WITH(computeCentroidalMomentum(model, data), Contains("forwardKinematics(model, data, q, v)"));
+  CHECK_THROWS_WITH(computeCenterOfMassAccelerationBias(model, data), Contains("forwardKinematics(model, data, q, v)"));
+  Data fresh(model);
+  CHECK_THROWS_WITH(computeCenterOfMass(model, fresh), Contains("computeCenterOfMass needs forwardKinematics"));
+  CHECK_THROWS_WITH(computeCenterOfMassJacobian(model, fresh), Contains("needs forwardKinematics"));
+  CHECK_THROWS_WITH(computeCentroidalMomentumMatrix(model, fresh), Contains("needs forwardKinematics"));
+  CHECK_THROWS_WITH(computeInertiaMatrix(model, fresh), Contains("needs forwardKinematics"));
 
   Model pendulum;
   pendulum.addJoint(0, JointType::Revolute, "swing", Transform());

@@ -7,9 +7,9 @@
 
 namespace dbm {
 
-/// Fills data with: placements, velocities and q̈ = 0 accelerations (so frameJacobian and
-/// frameAccelerationBias can be read for any frame afterwards), H, h0 (data.nle), the CoM,
-/// its velocity, Jacobian and acceleration bias, and the centroidal momentum and its matrix.
+/// One forwardKinematics(q, v) pass, then from it: H, h0 (data.nle), the CoM, its velocity,
+/// Jacobian and acceleration bias, and the centroidal momentum and its matrix. The pass stays in
+/// data, so getFrameJacobian, getFrameAccelerationBias, ... can read any frame afterwards.
 void computeAllTerms(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& v);
 

@@ -7,7 +7,7 @@
 
 namespace dbm {
 
-/// Full symmetric H(q) in data.H (also refreshes the forward kinematics of q).
+/// Full symmetric H(q) in data.H; runs forwardKinematics(q) first (left in data).
 const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q);
 
 /// H from the placements of the last forwardKinematics pass (no kinematics recomputed).
