@@ -117,7 +117,8 @@ BENCHMARK(BM_ForwardKinematicsWithVelocity);
 void BM_CenterOfMassJacobian(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(dbm::computeCenterOfMassJacobian(f.model, f.data, f.qs[i++ % kSamples]).data());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(dbm::computeCenterOfMassJacobian(f.model, f.data, f.qs[i++ % kSamples]).data());
 }
 BENCHMARK(BM_CenterOfMassJacobian);
 

@@ -1,6 +1,6 @@
-// Python bindings of the robot model and the rigid-body algorithms. Every function takes the
-// configuration (and velocity) explicitly and recomputes the kinematics it needs, so calls are
-// independent of each other; numpy arrays in, fresh numpy arrays out.
+// Python bindings of the robot model and the rigid-body algorithms, with the C++ naming rule
+// (dbm/dynamics.hpp): functions taking q run a pass and write data, get_* read the last pass,
+// data.* are read-only views of what the last pass wrote. Functions return fresh numpy arrays.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -15,6 +15,8 @@
 #include <dbm/dynamics/model.hpp>
 
 #include <stdexcept>
+#include <string>
+#include <variant>
 
 #include "bindings.hpp"
 
@@ -31,32 +33,48 @@ dbm::Reference parseReference(const std::string& reference) {
   throw std::invalid_argument("reference must be 'world_aligned' or 'local', got '" + reference + "'");
 }
 
-Eigen::MatrixXd jacobian(const dbm::Model& model, dbm::Data& data, const Vector& q, int frame,
-                         const std::string& reference) {
-  const dbm::Reference ref = parseReference(reference);
-  dbm::forwardKinematics(model, data, q);
-  Eigen::MatrixXd J(6, model.nv);
-  dbm::frameJacobian(model, data, frame, ref, J);
+// A frame is given by name or by index.
+using FrameArg = std::variant<int, std::string>;
+
+int frameIndex(const dbm::Model& model, const FrameArg& frame) {
+  if (const int* index = std::get_if<int>(&frame)) return *index;  // range checked by the C++ call
+  return model.frameId(std::get<std::string>(frame));
+}
+
+// The get_* readers; the compute_frame_* conveniences run forwardKinematics and then call them.
+Eigen::Matrix4d placement(const dbm::Model& model, const dbm::Data& data, const FrameArg& frame) {
+  return dbm::getFramePlacement(model, data, frameIndex(model, frame)).matrix();
+}
+
+dbm::Vector6d velocity(const dbm::Model& model, const dbm::Data& data, const FrameArg& frame,
+                       dbm::Reference reference) {
+  return dbm::getFrameVelocity(model, data, frameIndex(model, frame), reference);
+}
+
+Eigen::MatrixXd jacobian(const dbm::Model& model, const dbm::Data& data, const FrameArg& frame,
+                         dbm::Reference reference) {
+  Eigen::MatrixXd J(6, model.nv);  // every entry written by getFrameJacobian, returned without a copy
+  dbm::getFrameJacobian(model, data, frameIndex(model, frame), reference, J);
   return J;
 }
 
-dbm::Vector6d accelerationBias(const dbm::Model& model, dbm::Data& data, const Vector& q, const Vector& v, int frame,
-                               const std::string& reference) {
-  const dbm::Reference ref = parseReference(reference);
-  dbm::forwardKinematics(model, data, q, v);
-  return dbm::frameAccelerationBias(model, data, frame, ref);
+dbm::Vector6d accelerationBias(const dbm::Model& model, const dbm::Data& data, const FrameArg& frame,
+                               dbm::Reference reference) {
+  return dbm::getFrameAccelerationBias(model, data, frameIndex(model, frame), reference);
 }
 
-dbm::Vector6d velocity(const dbm::Model& model, dbm::Data& data, const Vector& q, const Vector& v, int frame,
-                       const std::string& reference) {
-  const dbm::Reference ref = parseReference(reference);
-  dbm::forwardKinematics(model, data, q, v);
-  return dbm::frameVelocity(model, data, frame, ref);
-}
-
-Eigen::Matrix4d placement(const dbm::Model& model, dbm::Data& data, const Vector& q, int frame) {
-  dbm::forwardKinematics(model, data, q);
-  return dbm::framePlacement(model, data, frame).matrix();
+// An old name kept working: calls `replacement` with the same arguments after a DeprecationWarning.
+void defineDeprecatedAlias(py::module_& m, const char* name, const char* replacement) {
+  const py::object target = m.attr(replacement);
+  const std::string message =
+      std::string("dynbal.") + name + " is deprecated, use dynbal." + replacement + " (same arguments)";
+  m.def(
+      name,
+      [target, message](py::args args, py::kwargs kwargs) {
+        if (PyErr_WarnEx(PyExc_DeprecationWarning, message.c_str(), 1) < 0) throw py::error_already_set();
+        return target(*args, **kwargs);
+      },
+      ("Deprecated alias of " + std::string(replacement) + ".").c_str());
 }
 
 dbm::Model humanoidModel() {
@@ -81,16 +99,32 @@ void bindDynamics(py::module_& m) {
                " vertices)";
       });
 
-  py::class_<dbm::Data>(m, "Data", "Preallocated workspace of the algorithms for one model (one per thread).")
-      .def_property_readonly("H", [](const dbm::Data& d) { return d.H; }, "Joint-space inertia of the last crba/compute_all_terms.")
-      .def_property_readonly("nle", [](const dbm::Data& d) { return d.nle; }, "h0 of the last nonlinear_effects/compute_all_terms.")
-      .def_property_readonly("tau", [](const dbm::Data& d) { return d.tau; }, "Result of the last rnea.")
-      .def_property_readonly("com", [](const dbm::Data& d) { return d.com; })
-      .def_property_readonly("com_velocity", [](const dbm::Data& d) { return d.com_velocity; })
-      .def_property_readonly("com_acceleration_bias", [](const dbm::Data& d) { return d.com_acceleration_bias; })
-      .def_property_readonly("com_jacobian", [](const dbm::Data& d) { return Eigen::MatrixXd(d.Jcom); })
-      .def_property_readonly("centroidal_momentum", [](const dbm::Data& d) { return d.centroidal_momentum; })
-      .def_property_readonly("centroidal_momentum_matrix", [](const dbm::Data& d) { return Eigen::MatrixXd(d.Ag); });
+  // Read-only views of Data's buffers (no copy; they keep data alive). Data never reallocates,
+  // so a view stays valid, and shows what the latest pass wrote: .copy() keeps a value.
+  py::class_<dbm::Data>(m, "Data",
+                        "Preallocated workspace of the algorithms for one model (one per thread). Its array "
+                        "properties are read-only views of what the last pass wrote (the next pass overwrites them).")
+      .def_property_readonly("H", [](const dbm::Data& d) -> const Eigen::MatrixXd& { return d.H; },
+                             "Joint-space inertia of the last crba / compute_inertia_matrix / compute_all_terms.")
+      .def_property_readonly("nle", [](const dbm::Data& d) -> const Eigen::VectorXd& { return d.nle; },
+                             "h0 of the last nonlinear_effects / compute_all_terms.")
+      .def_property_readonly("tau", [](const dbm::Data& d) -> const Eigen::VectorXd& { return d.tau; },
+                             "Result of the last rnea / gravity_torques.")
+      .def_property_readonly("com", [](const dbm::Data& d) -> const Eigen::Vector3d& { return d.com; })
+      .def_property_readonly("com_velocity",
+                             [](const dbm::Data& d) -> const Eigen::Vector3d& { return d.com_velocity; })
+      .def_property_readonly("com_acceleration_bias",
+                             [](const dbm::Data& d) -> const Eigen::Vector3d& { return d.com_acceleration_bias; })
+      .def_property_readonly("com_jacobian",
+                             [](const dbm::Data& d) -> const Eigen::Matrix<double, 3, Eigen::Dynamic>& {
+                               return d.Jcom;
+                             })
+      .def_property_readonly("centroidal_momentum",
+                             [](const dbm::Data& d) -> const dbm::Vector6d& { return d.centroidal_momentum; })
+      .def_property_readonly("centroidal_momentum_matrix",
+                             [](const dbm::Data& d) -> const Eigen::Matrix<double, 6, Eigen::Dynamic>& {
+                               return d.Ag;
+                             });
 
   py::class_<dbm::Model>(m, "Model",
                          "Robot model: kinematic tree, inertias, limits and frames (Pinocchio conventions: "
@@ -147,8 +181,23 @@ void bindDynamics(py::module_& m) {
         return "Model('" + mo.name + "', nq=" + std::to_string(mo.nq) + ", nv=" + std::to_string(mo.nv) + ")";
       });
 
+  // ---- passes over the whole model: they take q (and v) and write data ----
+  m.def("forward_kinematics", py::overload_cast<const dbm::Model&, dbm::Data&, const Vector&>(&dbm::forwardKinematics),
+        py::arg("model"), py::arg("data"), py::arg("q"),
+        "Joint placements and motion subspaces at q, for get_frame_placement / get_frame_jacobian.");
+  m.def("forward_kinematics",
+        py::overload_cast<const dbm::Model&, dbm::Data&, const Vector&, const Vector&>(&dbm::forwardKinematics),
+        py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
+        "As forward_kinematics(model, data, q), plus velocities and q̈ = 0 accelerations, for get_frame_velocity "
+        "and get_frame_acceleration_bias.");
+  m.def("compute_all_terms", &dbm::computeAllTerms, py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
+        "One tick: forward_kinematics(q, v), then data.H, data.nle, data.com*, data.centroidal_* from it; the "
+        "get_* functions read any frame afterwards.");
   m.def("crba", [](const dbm::Model& mo, dbm::Data& d, const Vector& q) { return Eigen::MatrixXd(dbm::crba(mo, d, q)); },
         py::arg("model"), py::arg("data"), py::arg("q"), "Joint-space inertia H(q), full and symmetric.");
+  m.def("compute_inertia_matrix",
+        [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeInertiaMatrix(mo, d)); },
+        py::arg("model"), py::arg("data"), "H from the last forward_kinematics pass (crba without the pass).");
   m.def("nonlinear_effects",
         [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
           return Eigen::VectorXd(dbm::nonlinearEffects(mo, d, q, v));
@@ -163,72 +212,137 @@ void bindDynamics(py::module_& m) {
         [](const dbm::Model& mo, dbm::Data& d, const Vector& q) { return Eigen::VectorXd(dbm::gravityTorques(mo, d, q)); },
         py::arg("model"), py::arg("data"), py::arg("q"), "g(q).");
 
-  const char* reference_doc = "reference: 'world_aligned' (world axes at the frame origin) or 'local' (frame axes).";
-  m.def("frame_jacobian", &jacobian, py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"),
-        py::arg("reference") = "world_aligned", reference_doc);
+  // ---- frames: get_* read the last pass; compute_frame_* run forward_kinematics first ----
+  // reference: 'world_aligned' (world axes at the frame origin) or 'local' (the frame's axes).
+  m.def("get_frame_placement", &placement, py::arg("model"), py::arg("data"), py::arg("frame"),
+        "4 x 4 placement of the frame (name or index) in the world, from the last pass.");
   m.def(
-      "frame_jacobian",
-      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const std::string& frame, const std::string& reference) {
-        return jacobian(mo, d, q, mo.frameId(frame), reference);
+      "get_frame_velocity",
+      [](const dbm::Model& mo, const dbm::Data& d, const FrameArg& frame, const std::string& reference) {
+        return velocity(mo, d, frame, parseReference(reference));
+      },
+      py::arg("model"), py::arg("data"), py::arg("frame"), py::arg("reference") = "world_aligned",
+      "Spatial velocity [linear; angular] of the frame, from the last pass with v; reference 'world_aligned' "
+      "(world axes at the frame origin) or 'local' (the frame's axes).");
+  m.def(
+      "get_frame_jacobian",
+      [](const dbm::Model& mo, const dbm::Data& d, const FrameArg& frame, const std::string& reference) {
+        return jacobian(mo, d, frame, parseReference(reference));
+      },
+      py::arg("model"), py::arg("data"), py::arg("frame"), py::arg("reference") = "world_aligned",
+      "6 x nv frame Jacobian, rows [linear; angular], from the last pass; reference 'world_aligned' or 'local'.");
+  m.def(
+      "get_frame_acceleration_bias",
+      [](const dbm::Model& mo, const dbm::Data& d, const FrameArg& frame, const std::string& reference) {
+        return accelerationBias(mo, d, frame, parseReference(reference));
+      },
+      py::arg("model"), py::arg("data"), py::arg("frame"), py::arg("reference") = "world_aligned",
+      "J̇ v: classical acceleration [linear; angular] of the frame when q̈ = 0, from the last pass with v; "
+      "reference 'world_aligned' or 'local'.");
+  m.def(
+      "compute_frame_placement",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const FrameArg& frame) {
+        dbm::forwardKinematics(mo, d, q);
+        return placement(mo, d, frame);
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"),
+      "forward_kinematics(q), then get_frame_placement.");
+  m.def(
+      "compute_frame_velocity",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v, const FrameArg& frame,
+         const std::string& reference) {
+        const dbm::Reference ref = parseReference(reference);  // before the pass: bad input leaves data alone
+        dbm::forwardKinematics(mo, d, q, v);
+        return velocity(mo, d, frame, ref);
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("frame"),
+      py::arg("reference") = "world_aligned", "forward_kinematics(q, v), then get_frame_velocity.");
+  m.def(
+      "compute_frame_jacobian",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const FrameArg& frame, const std::string& reference) {
+        const dbm::Reference ref = parseReference(reference);
+        dbm::forwardKinematics(mo, d, q);
+        return jacobian(mo, d, frame, ref);
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"), py::arg("reference") = "world_aligned",
-      "6 x nv frame Jacobian, rows [linear; angular].");
-  m.def("frame_acceleration_bias", &accelerationBias, py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
-        py::arg("frame"), py::arg("reference") = "world_aligned", reference_doc);
+      "forward_kinematics(q), then get_frame_jacobian: one pass per call, so for several frames run one pass "
+      "and call get_frame_jacobian.");
   m.def(
-      "frame_acceleration_bias",
-      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v, const std::string& frame,
-         const std::string& reference) { return accelerationBias(mo, d, q, v, mo.frameId(frame), reference); },
-      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("frame"),
-      py::arg("reference") = "world_aligned",
-      "J̇ v: classical acceleration [linear; angular] of the frame when the joint accelerations are 0.");
-  m.def("frame_velocity", &velocity, py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("frame"),
-        py::arg("reference") = "world_aligned", reference_doc);
-  m.def(
-      "frame_velocity",
-      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v, const std::string& frame,
-         const std::string& reference) { return velocity(mo, d, q, v, mo.frameId(frame), reference); },
-      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("frame"),
-      py::arg("reference") = "world_aligned", "Spatial velocity [linear; angular] of the frame.");
-  m.def("frame_placement", &placement, py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"));
-  m.def(
-      "frame_placement",
-      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const std::string& frame) {
-        return placement(mo, d, q, mo.frameId(frame));
+      "compute_frame_acceleration_bias",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v, const FrameArg& frame,
+         const std::string& reference) {
+        const dbm::Reference ref = parseReference(reference);
+        dbm::forwardKinematics(mo, d, q, v);
+        return accelerationBias(mo, d, frame, ref);
       },
-      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"), "4 x 4 placement of the frame in the world.");
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("frame"),
+      py::arg("reference") = "world_aligned", "forward_kinematics(q, v), then get_frame_acceleration_bias.");
 
+  // ---- centre of mass and centroidal momentum: with q (and v) they run forward_kinematics
+  // first, without they start from the last pass ----
   m.def("total_mass", &dbm::totalMass, py::arg("model"));
-  m.def("com", [](const dbm::Model& mo, dbm::Data& d, const Vector& q) { return Eigen::Vector3d(dbm::centerOfMass(mo, d, q)); },
-        py::arg("model"), py::arg("data"), py::arg("q"), "Centre of mass in the world.");
-  m.def("com_velocity",
-        [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-          return Eigen::Vector3d(dbm::centerOfMassVelocity(mo, d, q, v));
-        },
-        py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"));
-  m.def("com_jacobian",
+  m.def("compute_center_of_mass",
+        [](const dbm::Model& mo, dbm::Data& d) { return Eigen::Vector3d(dbm::computeCenterOfMass(mo, d)); },
+        py::arg("model"), py::arg("data"),
+        "Centre of mass in the world from the last pass (with v, also data.com_velocity).");
+  m.def("compute_center_of_mass",
         [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
-          return Eigen::MatrixXd(dbm::centerOfMassJacobian(mo, d, q));
+          return Eigen::Vector3d(dbm::computeCenterOfMass(mo, d, q));
+        },
+        py::arg("model"), py::arg("data"), py::arg("q"), "Centre of mass in the world.");
+  m.def("compute_center_of_mass_velocity",
+        [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
+          return Eigen::Vector3d(dbm::computeCenterOfMassVelocity(mo, d, q, v));
+        },
+        py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "Velocity of the centre of mass.");
+  m.def("compute_center_of_mass_jacobian",
+        [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeCenterOfMassJacobian(mo, d)); },
+        py::arg("model"), py::arg("data"), "3 x nv Jacobian of the centre of mass, from the last pass.");
+  m.def("compute_center_of_mass_jacobian",
+        [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
+          return Eigen::MatrixXd(dbm::computeCenterOfMassJacobian(mo, d, q));
         },
         py::arg("model"), py::arg("data"), py::arg("q"), "3 x nv Jacobian of the centre of mass.");
-  m.def("com_acceleration_bias",
+  m.def("compute_center_of_mass_acceleration_bias",
+        [](const dbm::Model& mo, dbm::Data& d) {
+          return Eigen::Vector3d(dbm::computeCenterOfMassAccelerationBias(mo, d));
+        },
+        py::arg("model"), py::arg("data"), "J̇_C v from the last pass with v.");
+  m.def("compute_center_of_mass_acceleration_bias",
         [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-          return Eigen::Vector3d(dbm::centerOfMassAccelerationBias(mo, d, q, v));
+          return Eigen::Vector3d(dbm::computeCenterOfMassAccelerationBias(mo, d, q, v));
         },
         py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "J̇_C v: CoM acceleration when q̈ = 0.");
-  m.def("centroidal_momentum",
+  m.def("compute_centroidal_momentum",
+        [](const dbm::Model& mo, dbm::Data& d) { return dbm::Vector6d(dbm::computeCentroidalMomentum(mo, d)); },
+        py::arg("model"), py::arg("data"), "Centroidal momentum from the last pass with v.");
+  m.def("compute_centroidal_momentum",
         [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-          return dbm::Vector6d(dbm::centroidalMomentum(mo, d, q, v));
+          return dbm::Vector6d(dbm::computeCentroidalMomentum(mo, d, q, v));
         },
         py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
         "[linear; angular about the CoM] momentum in world axes.");
-  m.def("centroidal_momentum_matrix",
+  m.def("compute_centroidal_momentum_matrix",
+        [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeCentroidalMomentumMatrix(mo, d)); },
+        py::arg("model"), py::arg("data"), "6 x nv A_G from the last pass.");
+  m.def("compute_centroidal_momentum_matrix",
         [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
-          return Eigen::MatrixXd(dbm::centroidalMomentumMatrix(mo, d, q));
+          return Eigen::MatrixXd(dbm::computeCentroidalMomentumMatrix(mo, d, q));
         },
         py::arg("model"), py::arg("data"), py::arg("q"), "6 x nv A_G with centroidal momentum = A_G v.");
-  m.def("compute_all_terms", &dbm::computeAllTerms, py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
-        "One tick: fills data.H, data.nle, data.com*, data.centroidal_* from one forward pass.");
+
+  // The names before the compute/get rule: each ran a pass without saying so.
+  for (const auto& [old_name, new_name] : {std::pair{"frame_placement", "compute_frame_placement"},
+                                           {"frame_velocity", "compute_frame_velocity"},
+                                           {"frame_jacobian", "compute_frame_jacobian"},
+                                           {"frame_acceleration_bias", "compute_frame_acceleration_bias"},
+                                           {"com", "compute_center_of_mass"},
+                                           {"com_velocity", "compute_center_of_mass_velocity"},
+                                           {"com_jacobian", "compute_center_of_mass_jacobian"},
+                                           {"com_acceleration_bias", "compute_center_of_mass_acceleration_bias"},
+                                           {"centroidal_momentum", "compute_centroidal_momentum"},
+                                           {"centroidal_momentum_matrix", "compute_centroidal_momentum_matrix"}})
+    defineDeprecatedAlias(m, old_name, new_name);
   m.def("integrate", py::overload_cast<const dbm::Model&, const Vector&, const Vector&>(&dbm::integrate),
         py::arg("model"), py::arg("q"), py::arg("v"), "q ⊕ v (the base moves on SE(3)).");
   m.def("difference", py::overload_cast<const dbm::Model&, const Vector&, const Vector&>(&dbm::difference),

@@ -105,8 +105,8 @@ const Eigen::Vector3d& computeCenterOfMassVelocity(const Model& model, Data& dat
   return data.com_velocity;
 }
 
-const Eigen::Matrix<double, 3, Eigen::Dynamic>& computeCenterOfMassJacobian(const Model& model, Data& data,
-                                                                            const Eigen::Ref<const Eigen::VectorXd>& q) {
+const Eigen::Matrix<double, 3, Eigen::Dynamic>& computeCenterOfMassJacobian(
+    const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
   forwardKinematics(model, data, q);
   return computeCenterOfMassJacobian(model, data);
 }

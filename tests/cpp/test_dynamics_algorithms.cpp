@@ -143,7 +143,9 @@ TEST_CASE("CoM Jacobian and J̇_C v match finite differences", "[dynamics][com]"
   }
   CHECK(relativeError(Jc, numeric) < 1e-7);
   CHECK(relativeError(computeCenterOfMassVelocity(model, data, q, v), Jc * v) < 1e-12);
-  auto jcTimesV = [&](const Eigen::VectorXd& at) { return Eigen::Vector3d(computeCenterOfMassJacobian(model, data, at) * v); };
+  auto jcTimesV = [&](const Eigen::VectorXd& at) {
+    return Eigen::Vector3d(computeCenterOfMassJacobian(model, data, at) * v);
+  };
   const Eigen::Vector3d numeric_bias =
       (jcTimesV(integrate(model, q, kStep * v)) - jcTimesV(integrate(model, q, -kStep * v))) / (2 * kStep);
   CHECK(relativeError(computeCenterOfMassAccelerationBias(model, data, q, v), numeric_bias) < 1e-6);
@@ -195,7 +197,8 @@ TEST_CASE("the compute* forms without q read the last forward pass", "[dynamics]
   CHECK(reused.level == KinematicsLevel::Velocities);
   const int frame = model.frameId("right_sole");
   forwardKinematics(model, fresh, q, v);
-  CHECK(getFrameVelocity(model, reused, frame, Reference::Local) == getFrameVelocity(model, fresh, frame, Reference::Local));
+  CHECK(getFrameVelocity(model, reused, frame, Reference::Local) ==
+        getFrameVelocity(model, fresh, frame, Reference::Local));
 }
 
 TEST_CASE("a pendulum built by hand matches its textbook equations", "[dynamics][model]") {

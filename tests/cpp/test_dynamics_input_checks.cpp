@@ -50,10 +50,12 @@ TEST_CASE("frames, Jacobian shapes and data are checked", "[dynamics][input]") {
   Eigen::MatrixXd J(6, model.nv), wrong(3, model.nv);
   CHECK_THROWS_WITH(getFramePlacement(model, data, 0), Contains("needs forwardKinematics"));
   forwardKinematics(model, data, q);
-  CHECK_THROWS_WITH(getFrameAccelerationBias(model, data, 0, Reference::Local), Contains("forwardKinematics(model, data, q, v)"));
+  CHECK_THROWS_WITH(getFrameAccelerationBias(model, data, 0, Reference::Local),
+                    Contains("forwardKinematics(model, data, q, v)"));
   CHECK_THROWS_WITH(getFrameJacobian(model, data, 9999, Reference::Local, J), Contains("frame index 9999"));
   CHECK_THROWS_WITH(getFrameJacobian(model, data, -1, Reference::Local, J), Contains("frame index -1"));
-  CHECK_THROWS_WITH(getFrameJacobian(model, data, 0, Reference::Local, wrong), Contains("J must be 6 x 33, got 3 x 33"));
+  CHECK_THROWS_WITH(getFrameJacobian(model, data, 0, Reference::Local, wrong),
+                    Contains("J must be 6 x 33, got 3 x 33"));
   CHECK_THROWS_WITH(computeCentroidalMomentum(model, data), Contains("forwardKinematics(model, data, q, v)"));
   CHECK_THROWS_WITH(computeCenterOfMassAccelerationBias(model, data), Contains("forwardKinematics(model, data, q, v)"));
   Data fresh(model);

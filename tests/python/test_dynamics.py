@@ -131,14 +131,57 @@ def test_frames(pair):
         pin.computeJointJacobians(pm, pd, pq)
         for name in m.frame_names:
             fid = pm.getFrameId(name)
-            close(dynbal.frame_placement(m, d, q, name), pd.oMf[fid].homogeneous, f"placement {name}")
+            close(dynbal.compute_frame_placement(m, d, q, name), pd.oMf[fid].homogeneous, f"placement {name}")
             for ours, theirs in refs:
-                close(dynbal.frame_jacobian(m, d, q, name, reference=ours),
+                close(dynbal.compute_frame_jacobian(m, d, q, name, reference=ours),
                       pair.cols(pin.getFrameJacobian(pm, pd, fid, theirs)), f"J {name} {ours}")
-                close(dynbal.frame_velocity(m, d, q, v, name, reference=ours),
+                close(dynbal.compute_frame_velocity(m, d, q, v, name, reference=ours),
                       pin.getFrameVelocity(pm, pd, fid, theirs).vector, f"velocity {name} {ours}")
-                close(dynbal.frame_acceleration_bias(m, d, q, v, name, reference=ours),
+                close(dynbal.compute_frame_acceleration_bias(m, d, q, v, name, reference=ours),
                       pin.getFrameClassicalAcceleration(pm, pd, fid, theirs).vector, f"dJ v {name} {ours}")
+
+
+@pytest.mark.parametrize("run_pass", ["forward_kinematics", "compute_all_terms"])
+def test_get_frame_functions_read_the_pass(pair, run_pass):
+    m, d, pm, pd = pair.model, pair.data, pair.pmodel, pair.pdata
+    refs = (("world_aligned", pin.LOCAL_WORLD_ALIGNED), ("local", pin.LOCAL))
+    for q, v, _ in states(pair, 2):
+        pq, pv = pair.pin_q(q), pair.pin_v(v)
+        pin.forwardKinematics(pm, pd, pq, pv, np.zeros(pm.nv))
+        pin.updateFramePlacements(pm, pd)
+        pin.computeJointJacobians(pm, pd, pq)
+        getattr(dynbal, run_pass)(m, d, q, v)  # one pass; every frame below is read from it
+        for name in m.frame_names:
+            fid = pm.getFrameId(name)
+            close(dynbal.get_frame_placement(m, d, name), pd.oMf[fid].homogeneous, f"placement {name}")
+            for ours, theirs in refs:
+                close(dynbal.get_frame_jacobian(m, d, name, reference=ours),
+                      pair.cols(pin.getFrameJacobian(pm, pd, fid, theirs)), f"J {name} {ours}")
+                close(dynbal.get_frame_velocity(m, d, name, reference=ours),
+                      pin.getFrameVelocity(pm, pd, fid, theirs).vector, f"velocity {name} {ours}")
+                close(dynbal.get_frame_acceleration_bias(m, d, name, reference=ours),
+                      pin.getFrameClassicalAcceleration(pm, pd, fid, theirs).vector, f"dJ v {name} {ours}")
+
+
+def test_compute_without_q_reads_the_pass(pair):
+    m, d, pm, pd = pair.model, pair.data, pair.pmodel, pair.pdata
+    for q, v, _ in states(pair, 2):
+        pq, pv = pair.pin_q(q), pair.pin_v(v)
+        pin.centerOfMass(pm, pd, pq, pv, np.zeros(pm.nv))
+        dynbal.forward_kinematics(m, d, q, v)
+        close(dynbal.compute_center_of_mass(m, d), pd.com[0], "com")
+        close(d.com_velocity, pd.vcom[0], "com velocity")
+        close(dynbal.compute_center_of_mass_acceleration_bias(m, d), pd.acom[0], "J̇_C v")
+        close(dynbal.compute_center_of_mass_jacobian(m, d), pair.cols(pin.jacobianCenterOfMass(pm, pd, pq)), "J_C")
+        close(dynbal.compute_centroidal_momentum_matrix(m, d), pair.cols(pin.computeCentroidalMap(pm, pd, pq)), "A_G")
+        pin.computeCentroidalMomentum(pm, pd, pq, pv)
+        close(dynbal.compute_centroidal_momentum(m, d), pd.hg.vector, "h_G")
+        M = pin.crba(pm, pd, pq)
+        M = np.triu(M) + np.triu(M, 1).T
+        close(dynbal.compute_inertia_matrix(m, d), M[np.ix_(pair.v_map, pair.v_map)], "H")
+        # The pass with v is still there: none of the above ran the kinematics again.
+        close(dynbal.get_frame_velocity(m, d, m.frame_names[-1]),
+              dynbal.compute_frame_velocity(m, m.data(), q, v, m.frame_names[-1]), "velocity after compute_*")
 
 
 def test_center_of_mass_and_centroidal(pair):
@@ -146,13 +189,14 @@ def test_center_of_mass_and_centroidal(pair):
     for q, v, _ in states(pair):
         pq, pv = pair.pin_q(q), pair.pin_v(v)
         pin.centerOfMass(pm, pd, pq, pv, np.zeros(pm.nv))
-        close(dynbal.com(m, d, q), pd.com[0], "com")
-        close(dynbal.com_velocity(m, d, q, v), pd.vcom[0], "com velocity")
-        close(dynbal.com_acceleration_bias(m, d, q, v), pd.acom[0], "J̇_C v")
-        close(dynbal.com_jacobian(m, d, q), pair.cols(pin.jacobianCenterOfMass(pm, pd, pq)), "J_C")
-        close(dynbal.centroidal_momentum_matrix(m, d, q), pair.cols(pin.computeCentroidalMap(pm, pd, pq)), "A_G")
+        close(dynbal.compute_center_of_mass(m, d, q), pd.com[0], "com")
+        close(dynbal.compute_center_of_mass_velocity(m, d, q, v), pd.vcom[0], "com velocity")
+        close(dynbal.compute_center_of_mass_acceleration_bias(m, d, q, v), pd.acom[0], "J̇_C v")
+        close(dynbal.compute_center_of_mass_jacobian(m, d, q), pair.cols(pin.jacobianCenterOfMass(pm, pd, pq)), "J_C")
+        close(dynbal.compute_centroidal_momentum_matrix(m, d, q), pair.cols(pin.computeCentroidalMap(pm, pd, pq)),
+              "A_G")
         pin.computeCentroidalMomentum(pm, pd, pq, pv)
-        close(dynbal.centroidal_momentum(m, d, q, v), pd.hg.vector, "h_G")
+        close(dynbal.compute_centroidal_momentum(m, d, q, v), pd.hg.vector, "h_G")
 
 
 def test_compute_all_terms_matches_pinocchio(pair):
@@ -213,16 +257,106 @@ def test_issue_example(humanoid):
     H = dynbal.crba(model, data, q)
     h0 = dynbal.nonlinear_effects(model, data, q, v)
     tau = dynbal.rnea(model, data, q, v, a)
-    J = dynbal.frame_jacobian(model, data, q, "left_sole", reference="world_aligned")
-    J_local = dynbal.frame_jacobian(model, data, q, "left_sole", reference="local")
-    dJv = dynbal.frame_acceleration_bias(model, data, q, v, "left_sole", reference="world_aligned")
-    c, Jc = dynbal.com(model, data, q), dynbal.com_jacobian(model, data, q)
+    J = dynbal.compute_frame_jacobian(model, data, q, "left_sole", reference="world_aligned")
+    J_local = dynbal.compute_frame_jacobian(model, data, q, "left_sole", reference="local")
+    dJv = dynbal.compute_frame_acceleration_bias(model, data, q, v, "left_sole", reference="world_aligned")
+    c, Jc = dynbal.compute_center_of_mass(model, data, q), dynbal.compute_center_of_mass_jacobian(model, data, q)
     assert H.shape == (33, 33) and np.allclose(H, H.T)
     assert h0.shape == tau.shape == (33,) and np.allclose(h0, tau)
     assert J.shape == J_local.shape == (6, 33) and dJv.shape == (6,) and np.allclose(dJv, 0)
     assert c.shape == (3,) and Jc.shape == (3, 33)
     assert dynbal.total_mass(model) == pytest.approx(75.0)
     assert model.effort_limit[model.joint_v_index("left_knee")] == pytest.approx(130.0)
+
+
+def test_get_after_compute_all_terms_equals_the_one_shot_functions(humanoid):
+    model, data, other = humanoid, humanoid.data(), humanoid.data()
+    q = model.random_configuration(8)
+    v = np.random.default_rng(8).normal(size=model.nv)
+    dynbal.compute_all_terms(model, data, q, v)
+    for name in CONTACT_FRAMES:
+        index = model.frame_id(name)
+        for reference in ("world_aligned", "local"):
+            J = dynbal.get_frame_jacobian(model, data, name, reference=reference)
+            assert np.array_equal(J, dynbal.compute_frame_jacobian(model, other, q, name, reference=reference))
+            assert np.array_equal(J, dynbal.get_frame_jacobian(model, data, index, reference))
+            assert np.array_equal(dynbal.get_frame_acceleration_bias(model, data, name, reference),
+                                  dynbal.compute_frame_acceleration_bias(model, other, q, v, name, reference))
+            assert np.array_equal(dynbal.get_frame_velocity(model, data, name, reference),
+                                  dynbal.compute_frame_velocity(model, other, q, v, name, reference))
+        assert np.array_equal(dynbal.get_frame_placement(model, data, name),
+                              dynbal.compute_frame_placement(model, other, q, name))
+    assert np.array_equal(data.com_jacobian, dynbal.compute_center_of_mass_jacobian(model, other, q))
+
+
+def test_data_properties_are_read_only_views(humanoid):
+    model, data = humanoid, humanoid.data()
+    q0, q1 = model.random_configuration(1), model.random_configuration(2)
+    v = np.zeros(model.nv)
+    dynbal.compute_all_terms(model, data, q0, v)
+    H = data.H
+    kept = H.copy()
+    for name in ("H", "nle", "tau", "com", "com_velocity", "com_acceleration_bias", "com_jacobian",
+                 "centroidal_momentum", "centroidal_momentum_matrix"):
+        view = getattr(data, name)
+        assert not view.flags.writeable, name
+        assert np.shares_memory(view, getattr(data, name)), f"{name} is copied"
+    with pytest.raises(ValueError, match="read-only"):
+        H[0, 0] = 1.0
+    assert data.com_jacobian.shape == (3, model.nv) and data.centroidal_momentum_matrix.shape == (6, model.nv)
+    dynbal.compute_all_terms(model, data, q1, v)  # a view shows the latest pass; a copy keeps its value
+    close(H, dynbal.crba(model, model.data(), q1), "view after the next pass")
+    close(kept, dynbal.crba(model, model.data(), q0), "copy")
+    del data  # the view keeps its Data alive
+    assert np.isfinite(H).all()
+
+
+def test_old_names_are_deprecated_aliases(humanoid):
+    model, data = humanoid, humanoid.data()
+    q = model.random_configuration(3)
+    v = np.random.default_rng(3).normal(size=model.nv)
+    calls = {  # old name: (new name, arguments after model and data)
+        "frame_placement": ("compute_frame_placement", (q, "left_sole")),
+        "frame_velocity": ("compute_frame_velocity", (q, v, "left_sole")),
+        "frame_jacobian": ("compute_frame_jacobian", (q, "left_sole")),
+        "frame_acceleration_bias": ("compute_frame_acceleration_bias", (q, v, "left_sole")),
+        "com": ("compute_center_of_mass", (q,)),
+        "com_velocity": ("compute_center_of_mass_velocity", (q, v)),
+        "com_jacobian": ("compute_center_of_mass_jacobian", (q,)),
+        "com_acceleration_bias": ("compute_center_of_mass_acceleration_bias", (q, v)),
+        "centroidal_momentum": ("compute_centroidal_momentum", (q, v)),
+        "centroidal_momentum_matrix": ("compute_centroidal_momentum_matrix", (q,)),
+    }
+    for old, (new, args) in calls.items():
+        with pytest.warns(DeprecationWarning, match=f"use dynbal.{new} "):
+            ours = getattr(dynbal, old)(model, data, *args)
+        assert np.array_equal(ours, getattr(dynbal, new)(model, data, *args)), old
+    with pytest.warns(DeprecationWarning):
+        J = dynbal.frame_jacobian(model, data, q, frame="left_sole", reference="local")
+    assert np.array_equal(J, dynbal.compute_frame_jacobian(model, data, q, "left_sole", "local"))
+
+
+def test_get_needs_a_pass(humanoid):
+    model, data = humanoid, humanoid.data()
+    with pytest.raises(ValueError, match="needs forwardKinematics"):
+        dynbal.get_frame_jacobian(model, data, "left_sole")
+    with pytest.raises(ValueError, match="needs forwardKinematics"):
+        dynbal.compute_center_of_mass(model, data)
+    dynbal.forward_kinematics(model, data, model.neutral())
+    assert dynbal.get_frame_jacobian(model, data, "left_sole").shape == (6, model.nv)
+    with pytest.raises(ValueError, match=r"forwardKinematics\(model, data, q, v\)"):
+        dynbal.get_frame_velocity(model, data, "left_sole")
+    with pytest.raises(ValueError, match=r"forwardKinematics\(model, data, q, v\)"):
+        dynbal.compute_centroidal_momentum(model, data)
+    with pytest.raises(ValueError, match="frame index 9999"):
+        dynbal.get_frame_placement(model, data, 9999)
+    with pytest.raises(ValueError, match="unknown frame 'nose'"):
+        dynbal.get_frame_placement(model, data, "nose")
+    with pytest.raises(ValueError, match="reference must be"):
+        dynbal.get_frame_jacobian(model, data, "left_sole", reference="global")
+    with pytest.raises(ValueError, match="another model"):
+        other = dynbal.Model.from_urdf(humanoid_urdf_path(), floating_base=False)
+        dynbal.get_frame_jacobian(model, other.data(), "left_sole")
 
 
 def test_contact_sites(humanoid):
@@ -240,8 +374,8 @@ def test_add_frame(humanoid):
     model.add_frame("toe_tip", "left_sole", translation=[0.2, 0.0, 0.0])
     data = model.data()
     q = model.random_configuration(2)
-    T = dynbal.frame_placement(model, data, q, "toe_tip")
-    S = dynbal.frame_placement(model, data, q, "left_sole")
+    T = dynbal.compute_frame_placement(model, data, q, "toe_tip")
+    S = dynbal.compute_frame_placement(model, data, q, "left_sole")
     close(T[:3, 3], S[:3, 3] + 0.2 * S[:3, 0], "toe tip")
 
 
@@ -255,11 +389,11 @@ def test_bad_input_raises(humanoid):
     bad = q.copy()
     bad[3:7] = [0.5, 0.5, 0.5, 0.6]
     with pytest.raises(ValueError, match="unit norm"):
-        dynbal.com(model, data, bad)
+        dynbal.compute_center_of_mass(model, data, bad)
     with pytest.raises(ValueError, match="unknown frame 'nose'"):
-        dynbal.frame_jacobian(model, data, q, "nose")
+        dynbal.compute_frame_jacobian(model, data, q, "nose")
     with pytest.raises(ValueError, match="reference must be"):
-        dynbal.frame_jacobian(model, data, q, "left_sole", reference="global")
+        dynbal.compute_frame_jacobian(model, data, q, "left_sole", reference="global")
     with pytest.raises(ValueError, match="unknown joint"):
         model.joint_q_index("tail")
     with pytest.raises(ValueError, match="another model"):
@@ -300,12 +434,12 @@ def test_humanoid_urdf_is_what_the_generator_writes(tmp_path):
 def test_humanoid_looks_human(humanoid):
     model, data = humanoid, humanoid.data()
     q = model.neutral()
-    sole = dynbal.frame_placement(model, data, q, "left_sole")[:3, 3]
-    head_top = dynbal.frame_placement(model, data, q, "head")[:3, 3]
-    com_height = dynbal.com(model, data, q)[2] - sole[2]
+    sole = dynbal.compute_frame_placement(model, data, q, "left_sole")[:3, 3]
+    head_top = dynbal.compute_frame_placement(model, data, q, "head")[:3, 3]
+    com_height = dynbal.compute_center_of_mass(model, data, q)[2] - sole[2]
     assert 0.53 * 1.75 < com_height < 0.60 * 1.75  # adult CoM sits a little above mid-height
     assert 1.3 < head_top[2] - sole[2] < 1.75
-    hand = dynbal.frame_placement(model, data, q, "left_hand_contact")[:3, 3]
+    hand = dynbal.compute_frame_placement(model, data, q, "left_hand_contact")[:3, 3]
     assert 0.6 < hand[2] - sole[2] < 0.9  # hanging hands reach mid-thigh
     knee = model.joint_q_index("left_knee")
     assert model.lower_position_limit[knee] == 0.0 and model.upper_position_limit[knee] > 2.0
