@@ -1,45 +1,40 @@
 // What one control tick needs from the model of the built-in 33-DoF humanoid with four contact
-// frames: H, h0, the 4 frame Jacobians with their J̇v, the CoM Jacobian and J̇_C v. Compare
-// with benchmarks/compare_dynamics_pinocchio.py, which times Pinocchio on the same inputs.
+// frames (H, h0, the 4 frame Jacobians with their J̇v, the CoM Jacobian and J̇_C v), and the
+// algorithms it is made of. bench_dynamics_pinocchio.cpp times Pinocchio on the same operations
+// and inputs under the same names; benchmarks/compare_dynamics_pinocchio.py runs both.
 #include <benchmark/benchmark.h>
 
 #include <dbm/dynamics/all_terms.hpp>
 #include <dbm/dynamics/center_of_mass.hpp>
-#include <dbm/dynamics/configuration.hpp>
 #include <dbm/dynamics/inertia_matrix.hpp>
 #include <dbm/dynamics/inverse_dynamics.hpp>
 #include <dbm/dynamics/kinematics.hpp>
 #include <dbm/dynamics/model.hpp>
 
-#include <random>
 #include <vector>
+
+#include "dynamics_samples.hpp"
 
 namespace {
 
-constexpr int kSamples = 64;  // configurations cycled through, so no single one stays in cache
+using dbm::bench::kDynamicsSamples;
 
 struct Fixture {
   dbm::Model model = dbm::Model::humanoid();
   dbm::Data data{model};
-  std::vector<Eigen::VectorXd> qs, vs, as;
+  dbm::bench::DynamicsSamples samples =
+      dbm::bench::drawDynamicsSamples(model.lower_position_limit, model.upper_position_limit, model.nv);
   std::vector<int> frames;
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, model.nv);
+  std::vector<Eigen::MatrixXd> J;  // one per frame, as the controller keeps them
   Fixture() {
-    std::mt19937 engine(42);
-    std::normal_distribution<double> gaussian;
-    for (int i = 0; i < kSamples; ++i) {
-      qs.push_back(dbm::randomConfiguration(model, i));
-      Eigen::VectorXd v(model.nv), a(model.nv);
-      for (int k = 0; k < model.nv; ++k) {
-        v[k] = gaussian(engine);
-        a[k] = gaussian(engine);
-      }
-      vs.push_back(v);
-      as.push_back(a);
-    }
-    for (const char* name : {"left_sole", "right_sole", "left_hand_contact", "right_hand_contact"})
+    for (const char* name : dbm::bench::kContactFrames) {
       frames.push_back(model.frameId(name));
+      J.push_back(Eigen::MatrixXd::Zero(6, model.nv));
+    }
   }
+  const Eigen::VectorXd& q(int i) const { return samples.qs[i % kDynamicsSamples]; }
+  const Eigen::VectorXd& v(int i) const { return samples.vs[i % kDynamicsSamples]; }
+  const Eigen::VectorXd& a(int i) const { return samples.as[i % kDynamicsSamples]; }
 };
 
 Fixture& fixture() {
@@ -47,16 +42,17 @@ Fixture& fixture() {
   return f;
 }
 
+// computeAllTerms has H, h0, J_C and J̇_C v; the frames are read from its pass.
 void BM_Tick(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
   for (auto _ : state) {
-    const int s = i++ % kSamples;
-    dbm::computeAllTerms(f.model, f.data, f.qs[s], f.vs[s]);
-    for (int frame : f.frames) {
-      dbm::getFrameJacobian(f.model, f.data, frame, dbm::Reference::WorldAligned, f.J);
-      benchmark::DoNotOptimize(f.J.data());
-      dbm::Vector6d bias = dbm::getFrameAccelerationBias(f.model, f.data, frame, dbm::Reference::WorldAligned);
+    dbm::computeAllTerms(f.model, f.data, f.q(i), f.v(i));
+    ++i;
+    for (std::size_t k = 0; k < f.frames.size(); ++k) {
+      dbm::getFrameJacobian(f.model, f.data, f.frames[k], dbm::Reference::WorldAligned, f.J[k]);
+      benchmark::DoNotOptimize(f.J[k].data());
+      dbm::Vector6d bias = dbm::getFrameAccelerationBias(f.model, f.data, f.frames[k], dbm::Reference::WorldAligned);
       benchmark::DoNotOptimize(bias);
     }
     benchmark::DoNotOptimize(f.data.H.data());
@@ -69,8 +65,8 @@ void BM_ComputeAllTerms(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
   for (auto _ : state) {
-    const int s = i++ % kSamples;
-    dbm::computeAllTerms(f.model, f.data, f.qs[s], f.vs[s]);
+    dbm::computeAllTerms(f.model, f.data, f.q(i), f.v(i));
+    ++i;
     benchmark::DoNotOptimize(f.data.H.data());
   }
 }
@@ -79,7 +75,7 @@ BENCHMARK(BM_ComputeAllTerms);
 void BM_Crba(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(dbm::crba(f.model, f.data, f.qs[i++ % kSamples]).data());
+  for (auto _ : state) benchmark::DoNotOptimize(dbm::crba(f.model, f.data, f.q(i++)).data());
 }
 BENCHMARK(BM_Crba);
 
@@ -87,8 +83,8 @@ void BM_NonlinearEffects(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
   for (auto _ : state) {
-    const int s = i++ % kSamples;
-    benchmark::DoNotOptimize(dbm::nonlinearEffects(f.model, f.data, f.qs[s], f.vs[s]).data());
+    benchmark::DoNotOptimize(dbm::nonlinearEffects(f.model, f.data, f.q(i), f.v(i)).data());
+    ++i;
   }
 }
 BENCHMARK(BM_NonlinearEffects);
@@ -97,8 +93,8 @@ void BM_Rnea(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
   for (auto _ : state) {
-    const int s = i++ % kSamples;
-    benchmark::DoNotOptimize(dbm::rnea(f.model, f.data, f.qs[s], f.vs[s], f.as[s]).data());
+    benchmark::DoNotOptimize(dbm::rnea(f.model, f.data, f.q(i), f.v(i), f.a(i)).data());
+    ++i;
   }
 }
 BENCHMARK(BM_Rnea);
@@ -107,18 +103,32 @@ void BM_ForwardKinematicsWithVelocity(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
   for (auto _ : state) {
-    const int s = i++ % kSamples;
-    dbm::forwardKinematics(f.model, f.data, f.qs[s], f.vs[s]);
+    dbm::forwardKinematics(f.model, f.data, f.q(i), f.v(i));
+    ++i;
     benchmark::DoNotOptimize(f.data.oMi.data());
   }
 }
 BENCHMARK(BM_ForwardKinematicsWithVelocity);
 
+// One pass at q, then the 4 contact-frame Jacobians read from it.
+void BM_FrameJacobians(benchmark::State& state) {
+  Fixture& f = fixture();
+  int i = 0;
+  for (auto _ : state) {
+    dbm::forwardKinematics(f.model, f.data, f.q(i++));
+    for (std::size_t k = 0; k < f.frames.size(); ++k) {
+      dbm::getFrameJacobian(f.model, f.data, f.frames[k], dbm::Reference::WorldAligned, f.J[k]);
+      benchmark::DoNotOptimize(f.J[k].data());
+    }
+  }
+}
+BENCHMARK(BM_FrameJacobians);
+
 void BM_CenterOfMassJacobian(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
   for (auto _ : state)
-    benchmark::DoNotOptimize(dbm::computeCenterOfMassJacobian(f.model, f.data, f.qs[i++ % kSamples]).data());
+    benchmark::DoNotOptimize(dbm::computeCenterOfMassJacobian(f.model, f.data, f.q(i++)).data());
 }
 BENCHMARK(BM_CenterOfMassJacobian);
 
