@@ -19,7 +19,8 @@ bench() { "build/release/benchmarks/$1" --benchmark_repetitions=9 --benchmark_re
 
 echo "## DBM construction (C++) and composite assembly"; bench bench_dbm "Qhull|Composite" | tee "$out/bench_dbm.txt"
 echo "## DBM: dynbal vs pycddlib";                        $py benchmarks/compare_dbm_cdd.py --repeats 11 | tee "$out/compare_dbm_cdd.md"
-echo "## Dynamics: dbm vs Pinocchio";                     $py benchmarks/compare_dynamics_pinocchio.py --bench build/release/benchmarks/bench_dynamics | tee "$out/compare_dynamics.md"
+# C++ against C++ (bench_dynamics_pinocchio is built when the pin wheel is found), Python against Python.
+echo "## Dynamics: dbm vs Pinocchio";                     $py benchmarks/compare_dynamics_pinocchio.py --bench-dir build/release/benchmarks | tee "$out/compare_dynamics.md"
 echo "## QP solver (C++)";                                bench bench_qp | tee "$out/bench_qp.txt"
 if [ -x build/release/benchmarks/bench_qpoases ]; then  # built only when qpOASES (cmeel-qpoases) is found
   echo "## QP solver vs qpOASES (C++)";                   bench bench_qpoases | tee "$out/bench_qpoases.txt"
