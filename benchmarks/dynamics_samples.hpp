@@ -10,6 +10,7 @@
 
 namespace dbm::bench {
 
+constexpr double kPi = 3.14159265358979323846;
 constexpr int kDynamicsSamples = 64;  // cycled through, so that no single configuration stays in cache
 constexpr const char* kContactFrames[] = {"left_sole", "right_sole", "left_hand_contact", "right_hand_contact"};
 
@@ -34,7 +35,7 @@ inline DynamicsSamples drawDynamicsSamples(const Eigen::VectorXd& lower, const E
     q.segment<4>(3) = quaternion.normalized();
     for (int k = 7; k < nq; ++k) {
       const bool bounded = std::isfinite(lower[k]) && std::isfinite(upper[k]);
-      const double lo = bounded ? lower[k] : -M_PI, hi = bounded ? upper[k] : M_PI;
+      const double lo = bounded ? lower[k] : -kPi, hi = bounded ? upper[k] : kPi;
       q[k] = lo + (hi - lo) * unit(engine);
     }
     for (int k = 0; k < nv; ++k) {
