@@ -6,6 +6,7 @@ foreach(src ${DBM_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE dbm::dbm benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)  # the tests' random QPs
 endforeach()
 
 # bench_qpoases: dbm's QP solver against qpOASES, optional. qpOASES comes from PyPI's
@@ -32,6 +33,7 @@ if(DBM_QPOASES_INCLUDE_DIR AND DBM_QPOASES_LIBRARY)
   message(STATUS "bench_qpoases: qpOASES ${DBM_QPOASES_LIBRARY}")
   add_executable(bench_qpoases bench_qpoases.cpp)
   # Its include/ also holds other wheels' headers (Boost, Qhull, ...): searched after dbm's own.
+  target_include_directories(bench_qpoases PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)  # the tests' random QPs
   target_include_directories(bench_qpoases SYSTEM PRIVATE ${DBM_QPOASES_INCLUDE_DIR})
   # Linked through a copy in the build tree, found at run time through the build RPATH: an RPATH
   # to the wheel's lib/ would also offer its own Qhull and console_bridge ahead of the system's,

@@ -15,7 +15,7 @@ namespace {
 
 using dbm::bench::kControllerSizes;
 using dbm::bench::kSequenceLength;
-using dbm::bench::Problem;
+using Problem = dbm::QPProblem;
 
 // qpOASES's form: lb <= x <= ub, lbA <= A x <= ubA, dense matrices row-major; dbm's equalities
 // A x = b become the first rows of A, with lbA = ubA.
@@ -106,7 +106,7 @@ bool sameOptima() {
     for (int k = 0; k < 2 * kSequenceLength; ++k) {
       const Problem& p = seq[k % kSequenceLength];
       const OasesProblem& q = oseq[k % kSequenceLength];
-      const dbm::QPResult& r = ours.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub);
+      const dbm::QPResult& r = ours.solve(p, dbm::QPChange::All);
       const double scale = std::max(1.0, std::abs(r.objective));
       const bool solved = r.status == dbm::QPStatus::Optimal && cold.solve(q, false) >= 0 && hot.solve(q, true) >= 0;
       coldGap = solved ? std::max(coldGap, std::abs(cold.objective() - r.objective) / scale) : INFINITY;

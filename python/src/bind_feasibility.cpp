@@ -8,6 +8,9 @@
 
 #include <cstring>
 #include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace py = pybind11;
 
@@ -74,6 +77,17 @@ namespace dynbal_bindings {
 namespace {
 using Vec3 = Eigen::Vector3d;
 
+// A C++ message with MotionDemand's field names turned into this module's argument names.
+std::string withArgumentNames(std::string message) {
+  const std::pair<const char*, const char*> names[] = {{"comAcceleration", "com_acc"},
+                                                       {"angularMomentumRate", "angmom_rate"}};
+  for (const auto& [field, argument] : names)
+    for (std::size_t at = message.find(field); at != std::string::npos; at = message.find(field, at))
+      message.replace(at, std::strlen(field), argument);
+  return message;
+}
+
+// The demand, checked here so that a bad one is named by its Python argument.
 dbm::MotionDemand demandFrom(double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
                              const Vec3Arg& gravity) {
   dbm::MotionDemand d;
@@ -82,6 +96,11 @@ dbm::MotionDemand demandFrom(double mass, const Vec3Arg& com, const Vec3Arg& acc
   d.comAcceleration = acc.v;
   d.angularMomentumRate = ldot.v;
   d.gravity = gravity.v;
+  try {
+    d.validate();
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(withArgumentNames(e.what()));
+  }
   return d;
 }
 

@@ -1,8 +1,10 @@
 // The feasibility programs of paper section 3 on the dense active-set solver (the margin LP in
-// the reduced form described in feasibility.hpp).
+// the reduced form described in motion_checker.hpp).
 #include <dbm/feasibility/motion_checker.hpp>
+#include <dbm/spatial/transform.hpp>
 
 #include "../common/validate.hpp"
+#include "motion_programs.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/QR>
@@ -10,7 +12,7 @@
 #include <cmath>
 #include <vector>
 
-namespace dbm {
+namespace dbm::feasibility_detail {
 
 namespace {
 
@@ -28,7 +30,7 @@ double forceScale(const Vector6d& wrench) { return std::max(1.0, wrench.head<3>(
 constexpr double kEqualityTolerance = 1e-9;
 }  // namespace
 
-MotionChecker::MotionChecker(const Stance& stance, double tolerance, Lazy)
+MotionPrograms::MotionPrograms(const Stance& stance, double tolerance)
     : stance_(stance),
       tolerance_(tolerance),
       w_(stance.wrenchSize()),
@@ -39,28 +41,26 @@ MotionChecker::MotionChecker(const Stance& stance, double tolerance, Lazy)
   if (stance.contactCount() == 0) detail::fail("the stance has no contacts");
   stance_.compositeMatrix(Z_, E_);
   G_.setZero(6, w_);
-  zRowBegin_.setZero(stance.contactCount());
-  zRowCount_.setZero(stance.contactCount());
-  int row = 0;
-  for (int k = 0; k < stance.contactCount(); ++k) {
-    const PlacedContact& c = stance.contact(k);
-    const int rows = c.size == 3 ? c.contact.cone().faces() : static_cast<int>(c.dbm.Z.rows());
-    zRowBegin_(k) = row;
-    zRowCount_(k) = rows;
-    row += rows;
-  }
   margin_.resize(static_cast<std::size_t>(stance.contactCount()) + 1);
   check_.wrenches.setZero(w_);
   offsetResult_.wrenches.setZero(w_);
 }
 
-MotionChecker::MotionChecker(const Stance& stance, double tolerance) : MotionChecker(stance, tolerance, Lazy{}) {
-  // Every program up front, so that no call allocates.
-  for (int broken = -1; broken < stance.contactCount(); ++broken) marginVariant(broken);
+void MotionPrograms::buildAll() {
+  for (int broken = -1; broken < stance_.contactCount(); ++broken) marginVariant(broken);
   offsetProgram();
 }
 
-MotionChecker::MarginVariant& MotionChecker::marginVariant(int broken) {
+void MotionPrograms::resetWarmStart() {
+  for (auto& v : margin_)
+    if (v) v->warm = false;
+  if (offset_) offset_->warm = false;
+}
+
+MarginVariant::MarginVariant(int k, int m, const QPSettings& settings)
+    : k(k), m(m), solver(k + 1, 0, m, settings), lp(k + 1, 0, m) {}
+
+MarginVariant& MotionPrograms::marginVariant(int broken) {
   std::unique_ptr<MarginVariant>& slot = margin_[static_cast<std::size_t>(broken + 1)];
   if (slot) return *slot;
   // The contacts in use: their columns of F_ext and their rows of Zbar.
@@ -69,20 +69,23 @@ MotionChecker::MarginVariant& MotionChecker::marginVariant(int broken) {
   int ws = 0, m = 0;
   for (int c = 0; c < stance_.contactCount(); ++c)
     if (c != broken) {
-      ws += stance_.contact(c).size;
-      m += zRowCount_(c);
+      const StanceRows rows = stance_.rowRange(c);
+      ws += rows.wrench_size;
+      m += rows.inequality_count;
     }
   // The equalities on those columns, with moments about the world origin (A F_s = [b; 0]), and
   // the rows of Zbar on them.
   Eigen::MatrixXd A(ne, ws), Zs = Eigen::MatrixXd::Zero(m, ws);
   for (int c = 0, col = 0, row = 0; c < stance_.contactCount(); ++c) {
     if (c == broken) continue;
-    const PlacedContact& pc = stance_.contact(c);
-    A.block(0, col, 6, pc.size) = G0.middleCols(pc.offset, pc.size);
-    if (nE_ > 0) A.block(6, col, nE_, pc.size) = E_.middleCols(pc.offset, pc.size);
-    Zs.block(row, col, zRowCount_(c), pc.size) = Z_.block(zRowBegin_(c), pc.offset, zRowCount_(c), pc.size);
-    col += pc.size;
-    row += zRowCount_(c);
+    const StanceRows rows = stance_.rowRange(c);
+    const int size = rows.wrench_size;
+    A.block(0, col, 6, size) = G0.middleCols(rows.wrench_offset, size);
+    if (nE_ > 0) A.block(6, col, nE_, size) = E_.middleCols(rows.wrench_offset, size);
+    Zs.block(row, col, rows.inequality_count, size) =
+        Z_.block(rows.inequality_offset, rows.wrench_offset, rows.inequality_count, size);
+    col += size;
+    row += rows.inequality_count;
   }
   // A' Pi = Q R (rank r): Q's first r columns span A's rows, the others its null space, and
   // F_s = Q_1 R_11^-T (Pi' [b; 0])_{1..r} is the smallest solution when [b; 0] is in range.
@@ -108,23 +111,20 @@ MotionChecker::MarginVariant& MotionChecker::marginVariant(int broken) {
   v.N.setZero(w_, k);
   for (int c = 0, col = 0; c < stance_.contactCount(); ++c) {
     if (c == broken) continue;
-    const PlacedContact& pc = stance_.contact(c);
-    v.P.middleRows(pc.offset, pc.size) = Ps.middleRows(col, pc.size);
-    v.N.middleRows(pc.offset, pc.size) = Ns.middleRows(col, pc.size);
-    col += pc.size;
+    const StanceRows rows = stance_.rowRange(c);
+    v.P.middleRows(rows.wrench_offset, rows.wrench_size) = Ps.middleRows(col, rows.wrench_size);
+    v.N.middleRows(rows.wrench_offset, rows.wrench_size) = Ns.middleRows(col, rows.wrench_size);
+    col += rows.wrench_size;
   }
   v.residual = A * Ps;
   v.residual.topRows<6>() -= Eigen::Matrix<double, 6, 6>::Identity();
   v.checkResidual = r < ne;
   v.ZP = Zs * Ps;
-  v.C.resize(m, k + 1);
-  v.C.leftCols(k) = Zs * Ns;
-  v.C.col(k).setConstant(-1.0);  // Zbar (F0 + N z) - t >= 0
-  v.H.setZero(k + 1, k + 1);
-  v.g.setZero(k + 1);
-  v.g(k) = -1.0;
-  v.lower.setZero(m);
-  v.ub.setConstant(k + 1, kInf);
+  QPProblem& lp = v.lp;  // H = 0; no upper side on C, no lower bounds on y
+  lp.C.leftCols(k) = Zs * Ns;
+  lp.C.col(k).setConstant(-1.0);  // Zbar (F0 + N z) - t >= 0
+  lp.g(k) = -1.0;
+  lp.lower.setZero();
   v.b.setZero(6);
   v.res.setZero(ne);
   v.active.setZero(k + 1);
@@ -133,21 +133,23 @@ MotionChecker::MarginVariant& MotionChecker::marginVariant(int broken) {
   v.y.setZero(k + 1);
   v.step.setZero(k + 1);
   v.next.setZero(k + 1);
-  v.rowNorm = v.C.rowwise().norm();
+  v.rowNorm = lp.C.rowwise().norm();
   v.cy.setZero(m);
   v.cNext.setZero(m);
   return v;
 }
 
-void MotionChecker::MarginVariant::keepActiveSet(const QPResult& r) {
+void MarginVariant::keepActiveSet(const QPResult& r) {
   q = -1;
   if (r.status != QPStatus::Optimal) return;
+  const Eigen::MatrixXd& C = lp.C;
   y = r.x;
   cy.noalias() = C * y;
   // Gram-Schmidt (twice) on the active rows: C_A' = Q R.
   int count = 0;
   for (int i = 0; i <= m; ++i) {
-    const bool at = i < m ? r.active_set(i) == kAtLower : r.active_set(m + k) == kAtUpper;
+    const bool at = i < m ? r.active_set(i) == toInt(ActiveBound::AtLower)
+                          : r.active_set(m + k) == toInt(ActiveBound::AtUpper);
     if (!at) continue;
     if (count == k + 1) return;  // more than n active rows: not from an independent set
     Eigen::Ref<Eigen::VectorXd> v = Q.col(count);
@@ -174,8 +176,9 @@ void MotionChecker::MarginVariant::keepActiveSet(const QPResult& r) {
   q = count;
 }
 
-bool MotionChecker::MarginVariant::resolveOnActiveSet(double cap) {
+bool MarginVariant::resolveOnActiveSet(double cap) {
   if (q < 0) return false;
+  const Eigen::VectorXd& lower = lp.lower;
   // step = R^-T (rhs_A - C_A y) by forward substitution on R'; the new point is y + Q step.
   for (int j = 0; j < q; ++j) {
     const int i = active(j);
@@ -188,34 +191,26 @@ bool MotionChecker::MarginVariant::resolveOnActiveSet(double cap) {
   // Every constraint must hold as the solver would require it (see QPSettings).
   const double tol = solver.settings().feasibility_tolerance;
   if (next(k) > cap + tol * (1.0 + cap)) return false;
-  cNext.noalias() = C * next;
+  cNext.noalias() = lp.C * next;
   if (((cNext - lower).array() < -tol * (rowNorm + lower.cwiseAbs()).array()).any()) return false;
   y.swap(next);
   cy.swap(cNext);
   return true;
 }
 
-MotionChecker::OffsetProgram& MotionChecker::offsetProgram() {
+OffsetProgram& MotionPrograms::offsetProgram() {
   if (offset_) return *offset_;
   const int no = w_ + 3;
   offset_ = std::make_unique<OffsetProgram>(no, 6 + nE_, nZ_, checkerSettings());
-  OffsetProgram& o = *offset_;
-  o.H.setZero(no, no);
-  o.H.bottomRightCorner<3, 3>().setIdentity();
-  o.g.setZero(no);
-  o.A.setZero(6 + nE_, no);
-  if (nE_ > 0) o.A.block(6, 0, nE_, w_) = E_;
-  o.b.setZero(6 + nE_);
-  o.C.setZero(nZ_, no);
-  o.C.leftCols(w_) = Z_;  // Zbar F >= 0
-  o.lower.setZero(nZ_);
-  o.upper.setConstant(nZ_, kInf);
-  o.lb.setConstant(no, -kInf);
-  o.ub.setConstant(no, kInf);
-  return o;
+  QPProblem& qp = offset_->qp;  // lb, ub: free but for the box on Delta, set per call
+  qp.H.bottomRightCorner<3, 3>().setIdentity();
+  if (nE_ > 0) qp.A.block(6, 0, nE_, w_) = E_;
+  qp.C.leftCols(w_) = Z_;  // Zbar F >= 0
+  qp.lower.setZero();
+  return *offset_;
 }
 
-const MotionCheck& MotionChecker::runMargin(const MotionDemand& demand, int broken) {
+const MotionCheck& MotionPrograms::check(const MotionDemand& demand, int broken) {
   demand.validate();
   const Vector6d wrench = demand.requiredWrench();
   const double scale = forceScale(wrench);
@@ -236,21 +231,21 @@ const MotionCheck& MotionChecker::runMargin(const MotionDemand& demand, int brok
     }
   }
   check_.status = QPStatus::Optimal;
-  v.lower.noalias() = v.ZP * v.b;  // Zbar F0
+  Eigen::VectorXd& lower = v.lp.lower;
+  lower.noalias() = v.ZP * v.b;  // Zbar F0
   if (v.k == 0) {
     // F_ext is fixed by the equalities: t* is its smallest row value (capped).
-    check_.margin = v.m > 0 ? std::min(scale, v.lower.minCoeff()) : scale;
+    check_.margin = v.m > 0 ? std::min(scale, lower.minCoeff()) : scale;
   } else {
-    v.lower = -v.lower;
-    v.ub(v.k) = scale;  // t <= t_cap
+    lower = -lower;
+    v.lp.ub(v.k) = scale;  // t <= t_cap
     if (!(v.warm && v.resolveOnActiveSet(scale))) {
       // The previous active set no longer fits this demand. After a small change of the demand
       // (as between control ticks) a warm solve from that set is the faster; after a jump a
       // cold one is (fewer proximal restarts: 5.3 against 7.4 us for 2 feet and 15 against
       // 24 us for 2 feet + 2 hands on random demands, bench_feasibility's Jumps cases).
       const bool small = (v.b - v.lastB).lpNorm<Eigen::Infinity>() <= 0.05 * std::max(1.0, v.b.lpNorm<Eigen::Infinity>());
-      const QPResult& r = v.solver.solve(v.H, v.g, v.noEqualities, v.none, v.C, v.lower, v.none, v.none, v.ub,
-                                         v.warm && small ? QPStart::Warm : QPStart::Cold);
+      const QPResult& r = v.solver.solve(v.lp, QPChange::Bounds, v.warm && small ? QPStart::Warm : QPStart::Cold);
       v.lastB = v.b;
       v.warm = true;
       v.keepActiveSet(r);
@@ -264,38 +259,23 @@ const MotionCheck& MotionChecker::runMargin(const MotionDemand& demand, int brok
   return check_;
 }
 
-const MotionCheck& MotionChecker::check(const MotionDemand& demand) { return runMargin(demand, -1); }
-
-const MotionCheck& MotionChecker::checkWithout(int index, const MotionDemand& demand) {
-  stance_.contact(index);  // throws for an index out of range
-  return runMargin(demand, index);
-}
-
-bool MotionChecker::canBreak(int index, const MotionDemand& demand) { return checkWithout(index, demand).feasible; }
-
-bool MotionChecker::canBreak(const std::string& name, const MotionDemand& demand) {
-  return canBreak(stance_.indexOf(name), demand);
-}
-
-const ComOffset& MotionChecker::comOffset(const MotionDemand& demand, const Eigen::Vector3d& box) {
+const ComOffset& MotionPrograms::comOffset(const MotionDemand& demand, const Eigen::Vector3d& box) {
   demand.validate();
   for (int i = 0; i < 3; ++i)
     if (std::isnan(box(i)) || box(i) < 0)
       detail::fail("bound on the CoM offset must be >= 0 (or inf), got " + detail::show(box(i)) + " on axis " +
                    detail::show(i));
   OffsetProgram& o = offsetProgram();
+  QPProblem& qp = o.qp;
   const Vector6d wrench = demand.requiredWrench();
   stance_.contactMatrix(demand.com, G_);
-  o.A.topLeftCorner(6, w_) = G_;
+  qp.A.topLeftCorner(6, w_) = G_;
   // Eq. 21: moving the CoM by Delta adds W x Delta to the moment the contacts must supply.
-  const Eigen::Vector3d W = wrench.head<3>();
-  Eigen::Matrix3d cross;
-  cross << 0.0, -W.z(), W.y(), W.z(), 0.0, -W.x(), -W.y(), W.x(), 0.0;
-  o.A.block<3, 3>(3, w_) = cross;
-  o.b.head<6>() = wrench;
-  o.lb.tail<3>() = -box;
-  o.ub.tail<3>() = box;
-  const QPResult& r = o.solver.solve(o.H, o.g, o.A, o.b, o.C, o.lower, o.upper, o.lb, o.ub,
+  qp.A.block<3, 3>(3, w_) = spatial::skew(wrench.head<3>());
+  qp.b.head<6>() = wrench;
+  qp.lb.tail<3>() = -box;
+  qp.ub.tail<3>() = box;
+  const QPResult& r = o.solver.solve(qp, QPChange::A | QPChange::B | QPChange::Bounds,
                                      o.warm ? QPStart::Warm : QPStart::Cold);
   o.warm = true;
   ComOffset& out = offsetResult_;
@@ -310,20 +290,54 @@ const ComOffset& MotionChecker::comOffset(const MotionDemand& demand, const Eige
   return out;
 }
 
+}  // namespace dbm::feasibility_detail
+
+namespace dbm {
+
+MotionChecker::MotionChecker(const Stance& stance, double tolerance)
+    : programs_(std::make_unique<feasibility_detail::MotionPrograms>(stance, tolerance)) {
+  programs_->buildAll();
+}
+
+MotionChecker::~MotionChecker() = default;
+MotionChecker::MotionChecker(MotionChecker&&) noexcept = default;
+MotionChecker& MotionChecker::operator=(MotionChecker&&) noexcept = default;
+
+const Stance& MotionChecker::stance() const { return programs_->stance(); }
+
+void MotionChecker::resetWarmStart() { programs_->resetWarmStart(); }
+
+const MotionCheck& MotionChecker::check(const MotionDemand& demand) { return programs_->check(demand, -1); }
+
+const MotionCheck& MotionChecker::checkWithout(int index, const MotionDemand& demand) {
+  programs_->stance().contact(index);  // throws for an index out of range
+  return programs_->check(demand, index);
+}
+
+bool MotionChecker::canBreak(int index, const MotionDemand& demand) { return checkWithout(index, demand).feasible; }
+
+bool MotionChecker::canBreak(const std::string& name, const MotionDemand& demand) {
+  return canBreak(programs_->stance().indexOf(name), demand);
+}
+
+const ComOffset& MotionChecker::comOffset(const MotionDemand& demand, const Eigen::Vector3d& box) {
+  return programs_->comOffset(demand, box);
+}
+
 // The one-shot helpers build only the program they solve (1e-9: the constructor's default tolerance).
 MotionCheck checkMotion(const Stance& stance, const MotionDemand& demand) {
-  MotionChecker checker(stance, 1e-9, MotionChecker::Lazy{});
-  return checker.check(demand);
+  feasibility_detail::MotionPrograms programs(stance, 1e-9);
+  return programs.check(demand, -1);
 }
 
 bool canBreak(const Stance& stance, const std::string& name, const MotionDemand& demand) {
-  MotionChecker checker(stance, 1e-9, MotionChecker::Lazy{});
-  return checker.canBreak(name, demand);
+  feasibility_detail::MotionPrograms programs(stance, 1e-9);
+  return programs.check(demand, stance.indexOf(name)).feasible;
 }
 
 ComOffset comOffset(const Stance& stance, const MotionDemand& demand, const Eigen::Vector3d& box) {
-  MotionChecker checker(stance, 1e-9, MotionChecker::Lazy{});
-  return checker.comOffset(demand, box);
+  feasibility_detail::MotionPrograms programs(stance, 1e-9);
+  return programs.comOffset(demand, box);
 }
 
 }  // namespace dbm

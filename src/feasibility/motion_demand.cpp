@@ -1,4 +1,4 @@
-#include <dbm/feasibility/motion_checker.hpp>
+#include <dbm/feasibility/motion_demand.hpp>
 
 #include "../common/validate.hpp"
 
@@ -14,8 +14,8 @@ Vector6d MotionDemand::requiredWrench() const {
 void MotionDemand::validate() const {
   if (!std::isfinite(mass) || mass <= 0) detail::fail("mass must be finite and > 0, got " + detail::show(mass));
   detail::requireFinite(com, "com");
-  detail::requireFinite(comAcceleration, "com_acc");
-  detail::requireFinite(angularMomentumRate, "angmom_rate");
+  detail::requireFinite(comAcceleration, "comAcceleration");
+  detail::requireFinite(angularMomentumRate, "angularMomentumRate");
   detail::requireFinite(gravity, "gravity");
 }
 

@@ -1,11 +1,18 @@
 #pragma once
 // A QP copied into solver-owned storage, so the solver can relax or extend it (least-violation
 // phases) without allocating. Only the first ne rows of A and m rows of C are in use.
+#include <dbm/qp/result.hpp>
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 
 namespace dbm::qp_detail {
+
+// The entries of QPResult::active_set (and of the warm sets), as the ints the workspace stores.
+constexpr int kInactive = toInt(ActiveBound::Inactive);
+constexpr int kAtLower = toInt(ActiveBound::AtLower);
+constexpr int kAtUpper = toInt(ActiveBound::AtUpper);
 
 struct DenseProblem {
   int n = 0;
@@ -13,11 +20,8 @@ struct DenseProblem {
   int m = 0;
   int neCap = 0;
   int mCap = 0;
-  /// Bumped whenever H, A or C change (the solver's caches key on it).
-  unsigned long version = 0;
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
-  Eigen::MatrixXd A;   ///< neCap x n, A as given (to recognise an unchanged A)
   Eigen::MatrixXd At;  ///< n x neCap: column k is row k of A
   Eigen::VectorXd b;
   Eigen::VectorXd lower, upper;  ///< size mCap, +-inf for a missing side
@@ -36,10 +40,8 @@ struct DenseProblem {
     neCap = equalityCapacity;
     mCap = inequalityCapacity;
     ne = m = 0;
-    ++version;
     H.setZero(n, n);
     g.setZero(n);
-    A.setZero(neCap, n);
     At.setZero(n, neCap);
     b.setZero(neCap);
     lower.setZero(mCap);
@@ -54,7 +56,6 @@ struct DenseProblem {
     upperThreshold.setZero(mCap);
     lbThreshold.setZero(n);
     ubThreshold.setZero(n);
-    hValid = aValid = cValid = false;
   }
 
   /// Recomputes the scan thresholds for the rows in use, and first the row norms unless they
@@ -92,14 +93,11 @@ struct DenseProblem {
   // Copy a matrix in and gather what its checks and the scans need, in the same pass (A's row
   // norms by computeEqualityNorms, C's squared ones during the copy, both finished as
   // computeRowNorms finishes them). Each returns false when an entry is not finite (or so large
-  // that its square overflows: the caller then checks entry by entry), and leaves the copy marked
-  // invalid until it has been checked.
-  bool hValid = false, aValid = false, cValid = false;  ///< the copies hold checked input
+  // that its square overflows: the caller then checks entry by entry).
   double hScale = 1.0;      ///< max(1, max |H_ij|) of the copy
   double hAsymmetry = 0.0;  ///< max |H_ij - H_ji| of the copy
 
   bool copyH(const Eigen::Ref<const Eigen::MatrixXd>& given) {
-    hValid = false;
     // One pass: the copy, the largest |entry| and the sum of (v - v), which is 0 unless an entry
     // is inf or NaN; in Eigen's packets, as the compiler would not vectorise these reductions.
     // The symmetry over the copy afterwards.
@@ -163,15 +161,12 @@ struct DenseProblem {
 #pragma GCC diagnostic pop
 
   bool copyA(const Eigen::Ref<const Eigen::MatrixXd>& given) {
-    aValid = false;
     if (ne == 0) return true;
-    A.topRows(ne) = given;
     At.leftCols(ne) = given.transpose();
     return computeEqualityNorms();
   }
 
   bool copyC(const Eigen::Ref<const Eigen::MatrixXd>& given) {
-    cValid = false;
     if (m == 0) return true;
     // The copy and the squared row norms in one pass, four columns at a time, in Eigen's packets
     // (C is the largest input: a second pass over it costs as much as the copy).

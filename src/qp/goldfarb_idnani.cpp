@@ -10,10 +10,8 @@
 
 namespace dbm::qp_detail {
 
-namespace {
-}  // namespace
-
-void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
+void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
+  cache_ = &cache;
   n_ = n;
   neCap_ = neCap;
   mCap_ = mCap;
@@ -21,8 +19,6 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   eliminated_ = false;
   llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
   factorInput_.setZero(n, n);
-  cachedH_.setZero(n, n);
-  cacheValid_ = false;
   J0_.setZero(n, n);
   J_.setZero(n, n);
   R_.setZero(n, n);
@@ -44,8 +40,6 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
   Hr_.setZero(n, n);
   Lr_.setZero(n, n);
   CZ_.setZero(mCap, n);
-  czValid_ = false;
-  solvedBefore_ = false;
   xp_.setZero(n);
   hxp_.setZero(n);
   w_.setZero(n);
@@ -62,8 +56,7 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap) {
 }
 
 bool GoldfarbIdnani::holdsFactorOf(const DenseProblem& p, double& reg) const {
-  if (!cacheValid_ || !cachedOk_ || eliminates(p) != eliminated_) return false;
-  if (eliminated_ ? (p.version != cachedVersion_ || p.ne != cachedNe_) : !(p.H == cachedH_)) return false;
+  if (!cache_->factor || !cachedOk_ || eliminates(p) != eliminated_) return false;
   reg = cachedReg_;
   return true;
 }
@@ -71,26 +64,27 @@ bool GoldfarbIdnani::holdsFactorOf(const DenseProblem& p, double& reg) const {
 bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double dependencyTolerance,
                                double& smallestPivotRatio) {
   const bool eliminate = eliminates(p);
-  const bool sameMatrices = cacheValid_ && eliminate == eliminated_ &&
-                            (eliminate ? p.version == cachedVersion_ && p.ne == cachedNe_ : p.H == cachedH_);
+  const bool sameMatrices = cache_->factor && eliminate == eliminated_;
   if (sameMatrices && reg == cachedReg_) {
     smallestPivotRatio = cachedRatio_;
     return cachedOk_;
   }
   eliminated_ = eliminate;
-  cacheValid_ = true;
+  cache_->factor = true;
   cachedReg_ = reg;
   cachedRatio_ = 0;
   if (eliminate) {
     if (!sameMatrices) {
-      // Z, H Z and Z' H Z depend on H and A only: a new proximal weight reuses them.
-      basis_.compute(p.At, p.ne, dependencyTolerance);
+      // Z depends on A only; H Z and Z' H Z on H and A only: a new proximal weight reuses them.
+      if (!cache_->nullSpace) {
+        basis_.compute(p.At, p.ne, dependencyTolerance);
+        cachedNe_ = p.ne;
+        cache_->nullSpace = true;
+        cache_->nullSpaceRows = false;
+      }
       dim_ = basis_.nullity();
       basis_.multiplyByZ(p.H, n_, scratch_, HZ_);
       basis_.multiplyZt(HZ_, dim_, scratch_, Hr_);
-      cachedVersion_ = p.version;
-      cachedNe_ = p.ne;
-      czValid_ = false;
     }
     const int nr = dim_;
     // Z'(H + reg I)Z = Z'HZ + reg Z'Z.
@@ -107,7 +101,6 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> inPlace(block);  // factorises Lr_ in place, no heap
     cachedOk_ = nr == 0 || inPlace.info() == Eigen::Success;
   } else {
-    cachedH_ = p.H;
     dim_ = n_;
     factorInput_ = p.H;
     factorInput_.diagonal().array() += reg;
@@ -163,7 +156,7 @@ void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
     if (isRow(id)) {
       const int i = id - neCap_;
       rowNorm = p.rowNorm(i);
-      if (czValid_) {
+      if (cache_->nullSpaceRows) {
         znormal_.head(dim) = CZ_.row(i).head(dim).transpose();
       } else {
         rowCopy_ = p.C.row(i).transpose();  // contiguous copy of the row
@@ -333,19 +326,18 @@ bool GoldfarbIdnani::placeEqualities(const DenseProblem& p) {
 
 void GoldfarbIdnani::startEliminated(const DenseProblem& p, bool warm) {
   J_.topLeftCorner(dim_, dim_) = J0_.topLeftCorner(dim_, dim_);
-  if (czValid_ || p.m == 0) return;
+  if (cache_->nullSpaceRows || p.m == 0) return;
   // Forming C Z costs m n dim once; each scan then costs m dim instead of m n (C x), so it pays
   // after n dim / (n - dim) scans. A cold solve of controller-sized problems takes about 1.5 n
   // scans, a warm one a few; matrices that stay the same between solves amortise C Z over all
   // of them.
-  const bool sameAsLastSolve = solvedBefore_ && lastSolveVersion_ == p.version;
-  const long expectedScans = sameAsLastSolve ? 1000L * n_ : (warm ? 10 : (3L * n_) / 2);
+  const long expectedScans = cache_->repeatedMatrices ? 1000L * n_ : (warm ? 10 : (3L * n_) / 2);
   if (expectedScans * (n_ - dim_) > static_cast<long>(n_) * dim_) formCZ(p);
 }
 
 void GoldfarbIdnani::formCZ(const DenseProblem& p) {
   basis_.multiplyByZ(p.C, p.m, scratch_, CZ_);
-  czValid_ = true;
+  cache_->nullSpaceRows = true;
 }
 
 CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g, const Eigen::VectorXi* warm,
@@ -365,8 +357,7 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   } else {
     J_ = J0_;
   }
-  solvedBefore_ = true;
-  lastSolveVersion_ = p.version;
+  cache_->repeatedMatrices = true;
   // Adding the warm set needs only the normals (not the iterate): one iterate afterwards.
   bool added = false;
   if (warm != nullptr) {
@@ -430,12 +421,12 @@ double GoldfarbIdnani::score(const DenseProblem& p, int index, double v, int& si
 
 bool GoldfarbIdnani::chooseViolated(const DenseProblem& p, int& id, int& sign, double& slack) {
   // Shortlisted rows are evaluated from C Z and c0 = C xp, so a stale c0 needs the full scan.
-  if (shortCount_ > 0 && !(eliminated_ && czValid_ && c0Dirty_) && fromShortlist(p, id, sign, slack)) return true;
+  if (shortCount_ > 0 && !(eliminated_ && cache_->nullSpaceRows && c0Dirty_) && fromShortlist(p, id, sign, slack)) return true;
   return fullScan(p, id, sign, slack);
 }
 
 bool GoldfarbIdnani::fromShortlist(const DenseProblem& p, int& id, int& sign, double& slack) {
-  const bool fromCZ = eliminated_ && czValid_;
+  const bool fromCZ = eliminated_ && cache_->nullSpaceRows;
   if (!fromCZ) syncX();
   int bestK = -1;
   double best = 0;
@@ -476,7 +467,7 @@ bool GoldfarbIdnani::fullScan(const DenseProblem& p, int& id, int& sign, double&
   const int m = p.m;
   syncX();
   if (m > 0) {
-    if (eliminated_ && czValid_) {
+    if (eliminated_ && cache_->nullSpaceRows) {
       if (c0Dirty_) {
         c0_.head(m).noalias() = p.C.topRows(m) * xp_;
         c0Dirty_ = false;

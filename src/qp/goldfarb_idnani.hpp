@@ -17,6 +17,7 @@
 // Every inequality is held in the form  sign * row' x >= rhs: constraint ids
 // neCap..neCap+mCap-1 are the rows of C (sign +1 for the lower side, -1 for the upper side),
 // and neCap+mCap+j the bound of x_j.
+#include "cache_state.hpp"
 #include "dense_problem.hpp"
 #include "equality_basis.hpp"
 
@@ -49,13 +50,16 @@ struct CoreLimits {
 
 class GoldfarbIdnani {
  public:
-  void allocate(int n, int neCap, int mCap);
+  /// Sizes the storage; `cache` (which outlives the core) records which of its factorisations
+  /// and products belong to the current problem (nullSpace, factor, nullSpaceRows,
+  /// repeatedMatrices), so that the solver invalidates them in one place.
+  void allocate(int n, int neCap, int mCap, CacheState& cache);
 
   /// Prepares the factorisation for p's H, A (and reg): with equalities, A is eliminated first
   /// (EqualityBasis) and only the reduced Hessian Z'(H + reg I)Z is factorised; without, H +
   /// reg I is. Forms J0 = L^-T of that factor.
   /// Returns false when the factorised matrix is not positive definite; sets
-  /// smallestPivotRatio to min(L_ii^2) / max(diagonal). Skips the work when nothing changed.
+  /// smallestPivotRatio to min(L_ii^2) / max(diagonal). Skips the work the cache says is done.
   bool factorize(const DenseProblem& p, double reg, double dependencyTolerance, double& smallestPivotRatio);
   /// True when the factorisation is that of p's matrices; sets reg to its regularisation (0 for
   /// a definite H).
@@ -140,13 +144,12 @@ class GoldfarbIdnani {
   bool eliminated_ = false;   // the mode of the current factorisation
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::MatrixXd factorInput_;   // H + reg I, or Z'(H + reg I)Z in its top-left corner
-  Eigen::MatrixXd cachedH_;
+  CacheState* cache_ = nullptr;   // what of the below is current (see allocate)
+  // The factorisation's regularisation, pivot ratio and verdict (positive definite or not).
   double cachedReg_ = -1;
   double cachedRatio_ = 0;
   bool cachedOk_ = false;
-  bool cacheValid_ = false;
-  unsigned long cachedVersion_ = 0;  // p.version of an eliminated factorisation
-  int cachedNe_ = -1;
+  int cachedNe_ = -1;  // rows of A that basis_ eliminates
   double feasibilityTolerance_ = 1e-9;
   double dependencyTolerance_ = 1e-10;
   Eigen::MatrixXd J0_, J_, R_;
@@ -162,9 +165,6 @@ class GoldfarbIdnani {
   Eigen::MatrixXd HZ_, Hr_, Lr_;  // H Z, Z' H Z, and the factor of Z'(H + reg I)Z
   Eigen::MatrixXd CZ_;            // mCap x n storage, top-left m x dim_ in use
   Eigen::MatrixXd scratch_;       // max(n, mCap) x n, for EqualityBasis::multiplyByZ
-  bool czValid_ = false;          // CZ_ holds C Z for the current basis
-  unsigned long lastSolveVersion_ = 0;
-  bool solvedBefore_ = false;
   Eigen::VectorXd xp_, hxp_, w_, gw_, c0_, znormal_, yElim_;
   bool c0Dirty_ = true;
 

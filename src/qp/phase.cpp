@@ -27,7 +27,7 @@ QPStatus fromCore(CoreStatus s) {
 
 void Phase::allocate(int n, int neCap, int mCap) {
   problem.allocate(n, neCap, mCap);
-  core.allocate(n, neCap, mCap);
+  core.allocate(n, neCap, mCap, cache);
   gProx.setZero(n);
   centre.setZero(n);
   step.setZero(n);

@@ -6,9 +6,9 @@
 #include "../common/validate.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 namespace dbm {
@@ -17,57 +17,47 @@ namespace {
 using detail::fail;
 using detail::show;
 
-void requireNoNaN(const Eigen::Ref<const Eigen::VectorXd>& v, const char* name) {
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (std::isnan(v(i))) fail(std::string(name) + "[" + show(i) + "] is NaN");
-}
-
-// lower/upper (or lb/ub): no NaN, lower < +inf, upper > -inf, lower <= upper.
-void requireInterval(const Eigen::Ref<const Eigen::VectorXd>& lo, const Eigen::Ref<const Eigen::VectorXd>& hi,
-                     const char* loName, const char* hiName) {
-  requireNoNaN(lo, loName);
-  requireNoNaN(hi, hiName);
-  for (Eigen::Index i = 0; i < lo.size(); ++i) {
-    const double l = lo.size() ? lo(i) : -kInf;
-    const double u = hi.size() ? hi(i) : kInf;
-    if (l == kInf) fail(std::string(loName) + "[" + show(i) + "] must be below +inf");
-    if (u == -kInf) fail(std::string(hiName) + "[" + show(i) + "] must be above -inf");
-    if (l > u)
-      fail(std::string(loName) + "[" + show(i) + "] = " + show(l) + " exceeds " + hiName + "[" + show(i) +
-           "] = " + show(u));
-  }
-}
-
 template <class Derived>
 bool sumIsFinite(const Eigen::MatrixBase<Derived>& m) {
   return m.size() == 0 || std::isfinite(m.sum());
 }
 
-// Bitwise equality of the first `rows` rows of stored and given (column by column; both are
-// column-major with contiguous columns). Equal bits imply equal values.
-bool sameBits(const Eigen::MatrixXd& stored, const Eigen::Ref<const Eigen::MatrixXd>& given, Eigen::Index rows) {
-  if (rows == 0) return true;
-  for (Eigen::Index j = 0; j < given.cols(); ++j)
-    if (std::memcmp(stored.col(j).data(), given.col(j).data(), static_cast<std::size_t>(rows) * sizeof(double)) != 0)
-      return false;
-  return true;
+void requireSize(const Eigen::VectorXd& v, Eigen::Index size, const char* name, const char* what) {
+  if (v.size() != size) fail(std::string(name) + " must have " + show(size) + " entries (" + what + "), got " + show(v.size()));
 }
 
-void requireOptionalSize(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index size, const char* name) {
-  if (v.size() != 0 && v.size() != size)
-    fail(std::string(name) + " must have " + show(size) + " entries (or none), got " + show(v.size()));
+// A problem for n variables with at most nEq equalities and nIneq inequalities.
+void requireProblemShape(int n, int nEq, int nIneq, const QPProblem& q) {
+  detail::requireShape(q.H, n, n, "H");
+  detail::requireShape(q.g, n, 1, "g");
+  if (q.A.rows() > nEq) fail("A has " + show(q.A.rows()) + " rows, more than n_eq = " + show(nEq));
+  if (q.A.rows() > 0) detail::requireShape(q.A, -1, n, "A");
+  if (q.b.size() != q.A.rows())
+    fail("b must have as many entries as A has rows (" + show(q.A.rows()) + "), got " + show(q.b.size()));
+  if (q.C.rows() > nIneq) fail("C has " + show(q.C.rows()) + " rows, more than n_ineq = " + show(nIneq));
+  if (q.C.rows() > 0) detail::requireShape(q.C, -1, n, "C");
+  requireSize(q.lower, q.C.rows(), "lower", "one per row of C");
+  requireSize(q.upper, q.C.rows(), "upper", "one per row of C");
+  requireSize(q.lb, n, "lb", "one per variable");
+  requireSize(q.ub, n, "ub", "one per variable");
 }
-// The shapes of the inequalities' data (C with at most nIneq rows of n columns, lower/upper
-// empty or one entry per row of C, lb/ub empty or n entries), shared by solve and setInitialPoint.
-void requireInequalityShapes(int n, int nIneq, const Eigen::Ref<const Eigen::MatrixXd>& C,
-                             const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper,
-                             const Eigen::Ref<const Eigen::VectorXd>& lb, const Eigen::Ref<const Eigen::VectorXd>& ub) {
-  if (C.rows() > nIneq) fail("C has " + show(C.rows()) + " rows, more than n_ineq = " + show(nIneq));
-  if (C.rows() > 0) detail::requireShape(C, -1, n, "C");
-  requireOptionalSize(lower, C.rows(), "lower");
-  requireOptionalSize(upper, C.rows(), "upper");
-  requireOptionalSize(lb, n, "lb");
-  requireOptionalSize(ub, n, "ub");
+
+// Debug builds: the parts the caller said are unchanged are the workspace's copies.
+void assertUnchanged(const qp_detail::DenseProblem& p, const QPProblem& q, QPChange kept) {
+#ifdef NDEBUG
+  (void)p, (void)q, (void)kept;
+#else
+  const int ne = p.ne, m = p.m;
+  assert((!hasAny(kept, QPChange::H) || p.H == q.H) && "QPChange says H is unchanged, but it changed");
+  assert((!hasAny(kept, QPChange::G) || p.g == q.g) && "QPChange says g is unchanged, but it changed");
+  assert((!hasAny(kept, QPChange::A) || p.At.leftCols(ne) == q.A.transpose()) &&
+         "QPChange says A is unchanged, but it changed");
+  assert((!hasAny(kept, QPChange::B) || p.b.head(ne) == q.b) && "QPChange says b is unchanged, but it changed");
+  assert((!hasAny(kept, QPChange::C) || p.C.topRows(m) == q.C) && "QPChange says C is unchanged, but it changed");
+  assert((!hasAny(kept, QPChange::Bounds) || (p.lower.head(m) == q.lower && p.upper.head(m) == q.upper &&
+                                              p.lb == q.lb && p.ub == q.ub)) &&
+         "QPChange says the bounds are unchanged, but they changed");
+#endif
 }
 }  // namespace
 
@@ -106,7 +96,10 @@ void QPSolver::setSettings(const QPSettings& s) {
   if (work_ && s.least_violation && !work_->hasElastic && nIneq_ > 0)
     fail("QPSettings::least_violation cannot be switched on after construction");
   settings_ = s;
-  if (work_) work_->shortcut.invalidate();  // its cached verdicts used the old tolerances
+  if (work_) {  // the copies' checks and the factorisations' verdicts used the old tolerances
+    work_->main.cache.invalidateTolerances();
+    work_->elastic.cache.invalidateTolerances();
+  }
 }
 
 void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) {
@@ -116,134 +109,127 @@ void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) 
     if (activeSet(i) < -1 || activeSet(i) > 1)
       fail("active set entries must be -1, 0 or 1, got " + show(activeSet(i)) + " at " + show(i));
   work_->main.warm = activeSet;
-  work_->haveWarm = true;
-  work_->haveInitialPoint = false;
-  work_->haveLastX = false;  // an explicit active set comes without a matching point
-  work_->coreHoldsProblem = false;
+  qp_detail::CacheState& cache = work_->main.cache;
+  cache.warmSet = true;
+  cache.initialPoint = false;
+  cache.lastX = false;       // an explicit active set comes without a matching point
+  cache.activeSet = false;   // and replaces the core's own
 }
 
-void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::MatrixXd>& C,
-                               const Eigen::Ref<const Eigen::VectorXd>& lower,
-                               const Eigen::Ref<const Eigen::VectorXd>& upper,
-                               const Eigen::Ref<const Eigen::VectorXd>& lb, const Eigen::Ref<const Eigen::VectorXd>& ub) {
+void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const QPProblem& problem) {
   detail::requireShape(x, n_, 1, "x");
   detail::requireFinite(x, "x");
-  requireInequalityShapes(n_, nIneq_, C, lower, upper, lb, ub);
+  requireProblemShape(n_, nEq_, nIneq_, problem);
+  const Eigen::MatrixXd& C = problem.C;
+  const Eigen::VectorXd &lower = problem.lower, &upper = problem.upper, &lb = problem.lb, &ub = problem.ub;
   Eigen::VectorXi& w = work_->main.warm;
   w.setZero();
   const double tol = settings_.feasibility_tolerance;
+  const int atLower = toInt(ActiveBound::AtLower), atUpper = toInt(ActiveBound::AtUpper);
   for (Eigen::Index i = 0; i < C.rows(); ++i) {
     const double v = C.row(i).dot(x), norm = std::max(C.row(i).norm(), 1e-300);
-    if (lower.size() && std::isfinite(lower(i)) && std::abs(v - lower(i)) / norm <= tol * (1 + std::abs(lower(i))))
-      w(i) = kAtLower;
-    else if (upper.size() && std::isfinite(upper(i)) && std::abs(v - upper(i)) / norm <= tol * (1 + std::abs(upper(i))))
-      w(i) = kAtUpper;
+    if (std::isfinite(lower(i)) && std::abs(v - lower(i)) / norm <= tol * (1 + std::abs(lower(i))))
+      w(i) = atLower;
+    else if (std::isfinite(upper(i)) && std::abs(v - upper(i)) / norm <= tol * (1 + std::abs(upper(i))))
+      w(i) = atUpper;
   }
   for (int j = 0; j < n_; ++j) {
-    if (lb.size() && std::isfinite(lb(j)) && std::abs(x(j) - lb(j)) <= tol * (1 + std::abs(lb(j))))
-      w(nIneq_ + j) = kAtLower;
-    else if (ub.size() && std::isfinite(ub(j)) && std::abs(x(j) - ub(j)) <= tol * (1 + std::abs(ub(j))))
-      w(nIneq_ + j) = kAtUpper;
+    if (std::isfinite(lb(j)) && std::abs(x(j) - lb(j)) <= tol * (1 + std::abs(lb(j))))
+      w(nIneq_ + j) = atLower;
+    else if (std::isfinite(ub(j)) && std::abs(x(j) - ub(j)) <= tol * (1 + std::abs(ub(j))))
+      w(nIneq_ + j) = atUpper;
   }
   work_->initialPoint = x;
-  work_->haveInitialPoint = true;
-  work_->coreHoldsProblem = false;
-  work_->haveWarm = true;
+  qp_detail::CacheState& cache = work_->main.cache;
+  cache.warmSet = true;
+  cache.initialPoint = true;
+  cache.activeSet = false;
 }
 
-const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
-                                const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
-                                const Eigen::Ref<const Eigen::MatrixXd>& C,
-                                const Eigen::Ref<const Eigen::VectorXd>& lower,
-                                const Eigen::Ref<const Eigen::VectorXd>& upper,
-                                const Eigen::Ref<const Eigen::VectorXd>& lb, const Eigen::Ref<const Eigen::VectorXd>& ub,
-                                QPStart start) {
+const QPResult& QPSolver::solve(const QPProblem& problem, QPChange changed, QPStart start) {
   const auto t0 = std::chrono::steady_clock::now();
-  // ---- checks (sizes first, then values) ----
-  detail::requireShape(H, n_, n_, "H");
-  detail::requireShape(g, n_, 1, "g");
-  if (A.rows() > nEq_) fail("A has " + show(A.rows()) + " rows, more than n_eq = " + show(nEq_));
-  if (A.rows() > 0) detail::requireShape(A, -1, n_, "A");
-  if (b.size() != A.rows()) fail("b must have as many entries as A has rows (" + show(A.rows()) + "), got " + show(b.size()));
-  requireInequalityShapes(n_, nIneq_, C, lower, upper, lb, ub);
+  requireProblemShape(n_, nEq_, nIneq_, problem);
+  qp_detail::CacheState& cache = work_->main.cache;
+  // Parts no earlier call holds checked copies of are read whatever the caller says.
+  const QPChange read = changed | ~cache.stored;
+  try {
+    readProblem(problem, read);
+    solveStored(start, t0);
+  } catch (...) {
+    cache.stored &= ~read;  // nothing a call that threw has read counts as checked
+    throw;
+  }
+  return result_;
+}
+
+void QPSolver::readProblem(const QPProblem& problem, QPChange read) {
   qp_detail::Workspace& w = *work_;
   qp_detail::DenseProblem& p = w.main.problem;
-  const int ne = static_cast<int>(A.rows()), m = static_cast<int>(C.rows());
-  // Matrices bit-for-bit equal to the previous solve's checked copies were checked then: skip
-  // their checks and their copies, and keep what the solver derived from them.
-  const bool sameH = p.hValid && sameBits(p.H, H, n_);
-  const bool sameA = p.aValid && p.ne == ne && (ne == 0 || sameBits(p.A, A, ne));
-  const bool sameC = p.cValid && p.m == m && (m == 0 || sameBits(p.C, C, m));
+  qp_detail::CacheState& cache = w.main.cache;
+  const int ne = problem.equalities(), m = problem.inequalities();
+  // A part with another number of rows has changed, whatever the mask says.
+  if (ne != p.ne && !(hasAny(read, QPChange::A) && hasAny(read, QPChange::B)))
+    fail("A has " + show(ne) + " rows, the last solve's had " + show(p.ne) + ": QPChange must include A and B");
+  if (m != p.m && !(hasAny(read, QPChange::C) && hasAny(read, QPChange::Bounds)))
+    fail("C has " + show(m) + " rows, the last solve's had " + show(p.m) + ": QPChange must include C and Bounds");
+  assertUnchanged(p, problem, ~read);
   // The vectors first, so that a bad one leaves the stored problem untouched. A NaN or
   // infinite entry makes the (vectorised) sum non-finite; the element-wise check then names it.
-  if (!sumIsFinite(g)) detail::requireFinite(g, "g");
-  if (!sumIsFinite(b)) detail::requireFinite(b, "b");
-  if (lower.size() || upper.size()) {
-    // Compare side by side with missing sides as infinities.
-    requireNoNaN(lower, "lower");
-    requireNoNaN(upper, "upper");
-    for (Eigen::Index i = 0; i < C.rows(); ++i) {
-      const double l = lower.size() ? lower(i) : -kInf, u = upper.size() ? upper(i) : kInf;
-      if (l == kInf) fail("lower[" + show(i) + "] must be below +inf");
-      if (u == -kInf) fail("upper[" + show(i) + "] must be above -inf");
-      if (l > u) fail("lower[" + show(i) + "] = " + show(l) + " exceeds upper[" + show(i) + "] = " + show(u));
-    }
-  }
-  if (lb.size() && ub.size()) {
-    requireInterval(lb, ub, "lb", "ub");
-  } else {
-    requireNoNaN(lb, "lb");
-    requireNoNaN(ub, "ub");
-    for (Eigen::Index j = 0; j < lb.size(); ++j)
-      if (lb(j) == kInf) fail("lb[" + show(j) + "] must be below +inf");
-    for (Eigen::Index j = 0; j < ub.size(); ++j)
-      if (ub(j) == -kInf) fail("ub[" + show(j) + "] must be above -inf");
+  if (hasAny(read, QPChange::G) && !sumIsFinite(problem.g)) detail::requireFinite(problem.g, "g");
+  if (hasAny(read, QPChange::B) && !sumIsFinite(problem.b)) detail::requireFinite(problem.b, "b");
+  if (hasAny(read, QPChange::Bounds)) {
+    detail::requireInterval(problem.lower, problem.upper, "lower", "upper");
+    detail::requireInterval(problem.lb, problem.ub, "lb", "ub");
   }
 
   // ---- copy into the workspace ----
+  // The matrices are checked as they are copied (one pass each); from here on nothing derived
+  // from the parts being read may be reused, even if a check throws.
+  cache.invalidate(read);
+  const QPProblem& q = problem;
+  if (hasAny(read, QPChange::H)) {
+    if (!p.copyH(q.H)) detail::requireFinite(q.H, "H");  // throws, naming the entry
+    if (p.hAsymmetry > settings_.symmetry_tolerance * p.hScale) {
+      for (int j = 0; j < n_; ++j)
+        for (int i = j + 1; i < n_; ++i)
+          if (std::abs(q.H(i, j) - q.H(j, i)) > settings_.symmetry_tolerance * p.hScale)
+            fail("H must be symmetric: H(" + show(i) + ", " + show(j) + ") = " + show(q.H(i, j)) + " but H(" +
+                 show(j) + ", " + show(i) + ") = " + show(q.H(j, i)));
+    }
+    // Symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle.
+  }
+  if (hasAny(read, QPChange::A)) {
+    p.ne = ne;
+    if (!p.copyA(q.A)) detail::requireFinite(q.A, "A");
+  }
+  if (hasAny(read, QPChange::C)) {
+    p.m = m;
+    if (!p.copyC(q.C)) detail::requireFinite(q.C, "C");
+  }
+  if (hasAny(read, QPChange::G)) p.g = q.g;
+  if (hasAny(read, QPChange::B) && ne > 0) p.b.head(ne) = q.b;
+  if (hasAny(read, QPChange::Bounds)) {
+    if (m > 0) {
+      p.lower.head(m) = q.lower;
+      p.upper.head(m) = q.upper;
+    }
+    p.lb = q.lb;
+    p.ub = q.ub;
+  }
+  // The scan thresholds follow the bounds and the row norms (which the copies computed).
+  if (hasAny(read, QPChange::C | QPChange::Bounds)) p.prepare(settings_.feasibility_tolerance, false);
+  cache.stored |= read;
+}
+
+void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point t0) {
+  qp_detail::Workspace& w = *work_;
+  qp_detail::DenseProblem& p = w.main.problem;
+  qp_detail::CacheState& cache = w.main.cache;
+  const int ne = p.ne, m = p.m;
   // A warm start on the same H, A and C as the previous solve is hot: the core keeps the
   // factorisation of the previous active set instead of rebuilding it.
-  const bool warm = start == QPStart::Warm && w.haveWarm;
-  const bool sameMatrices = sameH && sameA && sameC;
-  const bool hot = warm && w.coreHoldsProblem && sameMatrices;
-  if (!sameMatrices) {
-    // The copies below are checked as they are made (one pass each); from here on nothing the
-    // core derived from the previous matrices may be reused, even if a check throws.
-    w.coreHoldsProblem = false;
-    ++p.version;
-    if (!sameH) {
-      if (!p.copyH(H)) detail::requireFinite(H, "H");  // throws, naming the entry
-      if (p.hAsymmetry > settings_.symmetry_tolerance * p.hScale) {
-        p.hValid = false;
-        for (int j = 0; j < n_; ++j)
-          for (int i = j + 1; i < n_; ++i)
-            if (std::abs(H(i, j) - H(j, i)) > settings_.symmetry_tolerance * p.hScale)
-              fail("H must be symmetric: H(" + show(i) + ", " + show(j) + ") = " + show(H(i, j)) + " but H(" +
-                   show(j) + ", " + show(i) + ") = " + show(H(j, i)));
-      }
-      p.hValid = true;  // symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle
-    }
-    if (!sameA) {
-      p.ne = ne;
-      if (!p.copyA(A)) detail::requireFinite(A, "A");
-      p.aValid = true;
-    }
-    if (!sameC) {
-      p.m = m;
-      if (!p.copyC(C)) detail::requireFinite(C, "C");
-      p.cValid = true;
-    }
-  }
-  p.g = g;
-  if (ne > 0) p.b.head(ne) = b;
-  if (m > 0) {
-    if (lower.size()) p.lower.head(m) = lower; else p.lower.head(m).setConstant(-kInf);
-    if (upper.size()) p.upper.head(m) = upper; else p.upper.head(m).setConstant(kInf);
-  }
-  if (lb.size()) p.lb = lb; else p.lb.setConstant(-kInf);
-  if (ub.size()) p.ub = ub; else p.ub.setConstant(kInf);
-  p.prepare(settings_.feasibility_tolerance, false);  // the copies computed the row norms
-
+  const bool warm = start == QPStart::Warm && cache.warmSet;
+  const bool hot = warm && cache.activeSet;
   qp_detail::CoreLimits limits;
   limits.feasibilityTolerance = settings_.feasibility_tolerance;
   limits.dependencyTolerance = settings_.dependency_tolerance;
@@ -266,7 +252,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
       if (w.shortcut.tryWarmSet(p, w.main.warm, settings_.dependency_tolerance, settings_.definiteness_tolerance,
                                 settings_.max_iterations)) {
         w.shortcutFailures = 0;
-        w.coreHoldsProblem = false;  // the core's factorisation is of an earlier problem, if any
+        cache.activeSet = false;  // the core's factorisation is of an earlier problem, if any
         QPResult& r = result_;
         r.status = QPStatus::Optimal;
         r.x = w.shortcut.x();
@@ -274,8 +260,8 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
         r.active_set = w.shortcut.activeSet();
         w.lastSetChanges = static_cast<int>((r.active_set.array() != w.main.warm.array()).count());
         w.shortcut.multipliers(r.y, r.z, r.z_box);
-        finishResult(H, g, b, &w.shortcut.rowValues(), &w.shortcut.hx(), t0);
-        return r;
+        finishResult(&w.shortcut.rowValues(), &w.shortcut.hx(), t0);
+        return;
       }
       w.shortcutFailures = std::min(w.shortcutFailures + 1, qp_detail::Workspace::kMaxShortcutBackoff);
       w.shortcutWait = (1 << w.shortcutFailures) - 1;
@@ -283,11 +269,11 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   }
 
   const Eigen::VectorXd* centre0 = nullptr;
-  if (warm) centre0 = w.haveInitialPoint ? &w.initialPoint : (w.haveLastX ? &w.lastX : nullptr);
+  if (warm) centre0 = cache.initialPoint ? &w.initialPoint : (cache.lastX ? &w.lastX : nullptr);
   int iterations = 0;
-  w.coreHoldsProblem = false;  // until main.run returns
+  cache.activeSet = false;  // until main.run returns
   QPStatus status = w.main.run(settings_, limits, warm, centre0, iterations, hot);
-  w.coreHoldsProblem = true;
+  cache.activeSet = true;
   const qp_detail::GoldfarbIdnani* answer = &w.main.core;
 
   if (status == QPStatus::Infeasible && w.hasElastic && m > 0) {
@@ -301,7 +287,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
       e.At.bottomLeftCorner(nIneq_, ne).setZero();
       e.b.head(ne) = p.b.head(ne);
     }
-    ++e.version;
+    w.elastic.cache.invalidate(~QPChange::H);  // its H, [0 0; 0 I], never changes
     e.C.setZero();
     e.C.topLeftCorner(m, n_) = p.C.topRows(m);
     e.C.block(m, 0, m, n_) = p.C.topRows(m);
@@ -339,7 +325,7 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
       p.upper.head(m) = w.originalUpper.head(m);
       p.prepare(settings_.feasibility_tolerance, false);
       if (bStatus == QPStatus::Optimal) {
-        status = QPStatus::Infeasible;
+        status = QPStatus::LeastViolation;
       } else if (bStatus == QPStatus::MaxIterations || bStatus == QPStatus::TimeLimit) {
         status = bStatus;
       }
@@ -359,34 +345,33 @@ const QPResult& QPSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, cons
   w.lastSetChanges = warm ? static_cast<int>((r.active_set.array() != w.main.warm.array()).count()) : 0;
   answer->multipliers(r.y, r.z, r.z_box);
   // An optimal solve's last scan already evaluated C x at the answer.
-  finishResult(H, g, b, status == QPStatus::Optimal ? answer->rowValuesAtX() : nullptr, nullptr, t0);
-  return r;
+  finishResult(status == QPStatus::Optimal ? answer->rowValuesAtX() : nullptr, nullptr, t0);
 }
 
-void QPSolver::finishResult(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
-                            const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::VectorXd* rowValuesAtX,
-                            const Eigen::VectorXd* hxAtX, std::chrono::steady_clock::time_point start) {
+void QPSolver::finishResult(const Eigen::VectorXd* rowValuesAtX, const Eigen::VectorXd* hxAtX,
+                            std::chrono::steady_clock::time_point start) {
   qp_detail::Workspace& w = *work_;
   const qp_detail::DenseProblem& p = w.main.problem;
+  qp_detail::CacheState& cache = w.main.cache;
   QPResult& r = result_;
   const int ne = p.ne, m = p.m;
   const Eigen::VectorXd* hx = hxAtX;
   if (hx == nullptr) {
-    w.Hx.noalias() = H * r.x;
+    w.Hx.noalias() = p.H * r.x;
     hx = &w.Hx;
   }
-  r.objective = 0.5 * r.x.dot(*hx) + g.dot(r.x);
-  if (r.status == QPStatus::Optimal || r.status == QPStatus::Infeasible) {
+  r.objective = 0.5 * r.x.dot(*hx) + p.g.dot(r.x);
+  if (r.status == QPStatus::Optimal || r.status == QPStatus::LeastViolation || r.status == QPStatus::Infeasible) {
     w.main.warm = r.active_set;
-    w.haveWarm = true;
-    w.haveInitialPoint = false;
+    cache.warmSet = true;
+    cache.initialPoint = false;
   }
   if (r.status == QPStatus::Optimal) {
     w.lastX = r.x;
-    w.haveLastX = true;
+    cache.lastX = true;
   }
   double violation = 0;
-  for (int k = 0; k < ne; ++k) violation = std::max(violation, std::abs(p.At.col(k).dot(r.x) - b(k)) / p.eqNorm(k));
+  for (int k = 0; k < ne; ++k) violation = std::max(violation, std::abs(p.At.col(k).dot(r.x) - p.b(k)) / p.eqNorm(k));
   if (m > 0) {
     if (rowValuesAtX == nullptr) {
       w.cx.head(m).noalias() = p.C.topRows(m) * r.x;

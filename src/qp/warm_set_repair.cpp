@@ -67,7 +67,7 @@ void WarmSetShortcut::solveK0(const DenseProblem& p, const Eigen::VectorXd& a, c
 }
 
 void WarmSetShortcut::loadNormal(const DenseProblem& p, int index, int side, Eigen::VectorXd& out) const {
-  const double sign = side == kAtLowerSide ? 1.0 : -1.0;
+  const double sign = side == kAtLower ? 1.0 : -1.0;
   if (index < mCap_) {
     out = sign * p.C.row(index).transpose();
   } else {
@@ -77,9 +77,9 @@ void WarmSetShortcut::loadNormal(const DenseProblem& p, int index, int side, Eig
 }
 
 double WarmSetShortcut::rhsOf(const DenseProblem& p, int index, int side) const {
-  if (index < mCap_) return side == kAtLowerSide ? p.lower(index) : -p.upper(index);
+  if (index < mCap_) return side == kAtLower ? p.lower(index) : -p.upper(index);
   const int j = index - mCap_;
-  return side == kAtLowerSide ? p.lb(j) : -p.ub(j);
+  return side == kAtLower ? p.lb(j) : -p.ub(j);
 }
 
 bool WarmSetShortcut::factorBorder() {
@@ -268,7 +268,7 @@ bool WarmSetShortcut::chooseViolated(const DenseProblem& p, int& index, int& sid
       if (value > bestScore) {
         bestScore = value;
         best = k;
-        side = lowerSide ? kAtLowerSide : -kAtLowerSide;
+        side = lowerSide ? kAtLower : kAtUpper;
         slack = (lowerSide ? v : -v) - rhsOf(p, i, side);
       }
     }
@@ -374,7 +374,7 @@ bool WarmSetShortcut::repair(const DenseProblem& p, int maxSteps) {
       int leavingRow = -1, leavingChange = -1;
       for (int k = ne_; k < held_; ++k) {
         if (removed_(k)) continue;
-        const double sign = side_(k - ne_) == kAtLowerSide ? 1.0 : -1.0;
+        const double sign = side_(k - ne_) == kAtLower ? 1.0 : -1.0;
         const double rate = -sign * ru_(k);
         if (rate <= kRatioThreshold) continue;
         const double value = std::max(0.0, sign * u_(k));
@@ -444,10 +444,10 @@ bool WarmSetShortcut::certify(const DenseProblem& p) {
     const int side = active_(i);
     if (side == kInactive) continue;
     const double v = i < mCap_ ? cx_(i) : x_(i - mCap_);
-    const double value = i < mCap_ ? (side == kAtLowerSide ? p.lower(i) : p.upper(i))
-                                   : (side == kAtLowerSide ? p.lb(i - mCap_) : p.ub(i - mCap_));
-    const double threshold = i < mCap_ ? (side == kAtLowerSide ? p.lowerThreshold(i) : p.upperThreshold(i))
-                                       : (side == kAtLowerSide ? p.lbThreshold(i - mCap_) : p.ubThreshold(i - mCap_));
+    const double value = i < mCap_ ? (side == kAtLower ? p.lower(i) : p.upper(i))
+                                   : (side == kAtLower ? p.lb(i - mCap_) : p.ub(i - mCap_));
+    const double threshold = i < mCap_ ? (side == kAtLower ? p.lowerThreshold(i) : p.upperThreshold(i))
+                                       : (side == kAtLower ? p.lbThreshold(i - mCap_) : p.ubThreshold(i - mCap_));
     if (!(std::abs(v - value) <= threshold)) return false;
   }
   // Stationarity: H x + g = W' u + N pi.

@@ -11,7 +11,8 @@
 
 namespace dbm::qp_detail {
 
-void WarmSetShortcut::allocate(int n, int mCap) {
+void WarmSetShortcut::allocate(int n, int mCap, CacheState& cache) {
+  cache_ = &cache;
   n_ = n;
   mCap_ = mCap;
   basis_.allocate(n, n);
@@ -21,7 +22,6 @@ void WarmSetShortcut::allocate(int n, int mCap) {
   side_.setZero(n);
   L_.setZero(n, n);
   Href_.setZero(n, n);
-  referenceValid_ = false;
   shift_ = 0.0;
   HZ_.setZero(n, n);
   Hr_.setZero(n, n);
@@ -49,25 +49,23 @@ void WarmSetShortcut::allocate(int n, int mCap) {
   candidateValues_.setZero(kMaxCandidates);
   factoredIndex_.setZero(n);
   factoredSide_.setZero(n);
-  factorValid_ = false;
 }
 
 bool WarmSetShortcut::tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& warm, double dependencyTolerance,
                                  double definitenessTolerance, int maxSteps) {
   // The cheap refusals first: the rows, then H's definiteness, then the candidate itself. The
-  // factorisations depend on H, A, C (p.version) and the held set only, so a later call on the
-  // same matrices and set (only g, b and the bounds changed) reuses them.
+  // factorisations depend on H, A, C and the held set only, so a later call on the same
+  // matrices and set (only g, b and the bounds changed) reuses them.
   if (!gatherRows(p, warm)) return false;
-  const bool reuse = factorValid_ && factoredVersion_ == p.version && sameHeldSet();
+  const bool reuse = cache_->shortcutFactor && sameHeldSet();
   if (!reuse) {
-    factorValid_ = false;
+    cache_->shortcutFactor = false;
     if (!hIsDefinite(p, definitenessTolerance)) return false;
     loadRows(p);
     basis_.compute(Wt_, held_, dependencyTolerance);
     if (basis_.rank() < held_) return false;  // dependent rows: the dual method sorts them out
     if (!factorReducedHessian(p)) return false;
-    factorValid_ = true;
-    factoredVersion_ = p.version;
+    cache_->shortcutFactor = true;
     factoredNe_ = ne_;
     factoredHeld_ = held_;
     factoredIndex_.head(held_ - ne_) = index_.head(held_ - ne_);
@@ -137,21 +135,22 @@ bool WarmSetShortcut::hIsDefinite(const DenseProblem& p, double definitenessTole
   const double maxDiag = p.H.diagonal().maxCoeff();
   if (!(maxDiag > 0)) return false;
   const double required = definitenessTolerance * maxDiag;
-  if (referenceValid_) {
+  bool& referenceValid = cache_->definiteReference;
+  if (referenceValid) {
     double distance2 = 0;
     for (int j = 0; j < n; ++j) distance2 += (p.H.col(j) - Href_.col(j)).squaredNorm();
     const double distance = std::sqrt(distance2);
     if (referenceMargin_ - distance >= required) return true;
   }
-  referenceValid_ = false;
+  referenceValid = false;
   if (!(shift_ > 0) || !std::isfinite(shift_)) shift_ = 1e-3 * maxDiag;
   if (shift_ > required && choleskySucceeds(p.H, shift_, 0.0)) {
     // Rounding: the factor is exact for H - mu I + E with |E| of order n eps max|H_ij|.
     referenceMargin_ = shift_ - 4.0 * n * n * std::numeric_limits<double>::epsilon() * p.hScale;
-    referenceValid_ = referenceMargin_ >= required;
-    if (referenceValid_) Href_ = p.H;
+    referenceValid = referenceMargin_ >= required;
+    if (referenceValid) Href_ = p.H;
     shift_ *= 2.0;
-    if (referenceValid_) return true;
+    if (referenceValid) return true;
   } else {
     shift_ /= 8.0;
   }
@@ -216,7 +215,7 @@ void WarmSetShortcut::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen:
   for (int k = 0; k < held_ - ne_; ++k) assign(index_(k), -u_(ne_ + k));
   for (int j = 0; j < changes_; ++j)
     if (type_(j) == static_cast<int>(Change::Add))
-      assign(cIndex_(j), -(cSide_(j) == kAtLowerSide ? 1.0 : -1.0) * pi_(j));
+      assign(cIndex_(j), -(cSide_(j) == kAtLower ? 1.0 : -1.0) * pi_(j));
 }
 
 }  // namespace dbm::qp_detail

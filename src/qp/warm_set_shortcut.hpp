@@ -29,6 +29,7 @@
 // variables, an active side that became infinite, a try that ended early, a failed
 // certificate) returns false, and the caller runs the dual method warm as before. All storage
 // is sized by allocate(); tryWarmSet() allocates nothing.
+#include "cache_state.hpp"
 #include "dense_problem.hpp"
 #include "equality_basis.hpp"
 
@@ -38,8 +39,10 @@ namespace dbm::qp_detail {
 
 class WarmSetShortcut {
  public:
-  /// n variables, at most mCap rows of C (W has at most n rows, A's included).
-  void allocate(int n, int mCap);
+  /// n variables, at most mCap rows of C (W has at most n rows, A's included); `cache` (which
+  /// outlives the shortcut) records whether its factorisations and its definiteness reference
+  /// are current (shortcutFactor, definiteReference).
+  void allocate(int n, int mCap, CacheState& cache);
 
   /// Most rows added to or removed from the warm set in one try (the size of the border).
   static constexpr int kMaxChanges = 16;
@@ -51,12 +54,6 @@ class WarmSetShortcut {
   /// it. At most maxSteps dual steps.
   bool tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& warm, double dependencyTolerance,
                   double definitenessTolerance, int maxSteps);
-
-  /// Forgets the cached factorisations (the tolerances they were checked with changed).
-  void invalidate() {
-    factorValid_ = false;
-    referenceValid_ = false;
-  }
 
   const Eigen::VectorXd& x() const { return x_; }
   /// C x at x() for the rows in use.
@@ -98,8 +95,7 @@ class WarmSetShortcut {
   bool fullScan(const DenseProblem& p);
   bool dropNegativeMultipliers(const DenseProblem& p, int limit, int& steps);
   bool certify(const DenseProblem& p);
-  double multiplierOfRow(int k) const { return (side_(k - ne_) == kAtLowerSide ? 1.0 : -1.0) * u_(k); }
-  static constexpr int kAtLowerSide = -1;  // QPResult's kAtLower
+  double multiplierOfRow(int k) const { return (side_(k - ne_) == kAtLower ? 1.0 : -1.0) * u_(k); }
 
   int n_ = 0, mCap_ = 0;
   int ne_ = 0, held_ = 0;  // rows of A in use; rows of W (A's included)
@@ -109,11 +105,10 @@ class WarmSetShortcut {
   Eigen::VectorXi index_;  // per row of W beyond A's: its QPResult::active_set position
   Eigen::VectorXi side_;   // ... and its side (kAtLower or kAtUpper)
   Eigen::MatrixXd L_, HZ_, Hr_, scratch_;
-  // hIsDefinite's reference: lambda_min(Href_) >= referenceMargin_ is proven; shift_ is the next
-  // shift to try.
+  // hIsDefinite's reference (when cache_->definiteReference): lambda_min(Href_) >=
+  // referenceMargin_ is proven; shift_ is the next shift to try.
   Eigen::MatrixXd Href_;
   double referenceMargin_ = 0, shift_ = 0;
-  bool referenceValid_ = false;
   Eigen::VectorXd x_, s_, u_, rw_, w_, cx_, hx_;
   // The repair: the first candidate (x0_, u0_); the border of changes_ entries, each an added
   // constraint (status index, side, signed normal in N_) or a removed row of W; its columns of
@@ -133,9 +128,8 @@ class WarmSetShortcut {
   int changes_ = 0, candidateCount_ = 0, steps_ = 0;
   double hScale_ = 1.0;
   static constexpr int kMaxCandidates = 16;
-  // What basis_ and Hr_ factorise: W for p.version and the held set below.
-  bool factorValid_ = false;
-  unsigned long factoredVersion_ = 0;
+  // What basis_ and Hr_ factorise (when cache_->shortcutFactor): W for the held set below.
+  CacheState* cache_ = nullptr;
   int factoredNe_ = -1, factoredHeld_ = -1;
   Eigen::VectorXi factoredIndex_, factoredSide_;
 };

@@ -4,7 +4,7 @@ namespace dbm::qp_detail {
 
 Workspace::Workspace(int n, int neCap, int mCap, bool leastViolation) {
   main.allocate(n, neCap, mCap);
-  shortcut.allocate(n, mCap);
+  shortcut.allocate(n, mCap, main.cache);
   hasElastic = leastViolation && mCap > 0;
   if (hasElastic) {
     // Variables (x, s), one slack per row of C; rows [C  I] >= lower and [C -I] <= upper.

@@ -1,5 +1,6 @@
 #pragma once
 // Everything QPSolver::solve touches, allocated once at construction.
+#include "cache_state.hpp"
 #include "dense_problem.hpp"
 #include "goldfarb_idnani.hpp"
 #include "warm_set_shortcut.hpp"
@@ -12,7 +13,13 @@ namespace dbm::qp_detail {
 /// One QP solved to the end: pure Goldfarb-Idnani when H is definite, proximal-point iterations
 /// around it otherwise.
 struct Phase {
+  Phase() = default;
+  Phase(const Phase&) = delete;  // core points at cache
+  Phase& operator=(const Phase&) = delete;
+
   DenseProblem problem;
+  /// What of the below (and, for the main phase, of the shortcut and the warm start) is current.
+  CacheState cache;
   GoldfarbIdnani core;
   Eigen::VectorXd gProx, centre, step, scratch;
   Eigen::VectorXi warm;  // starting active set (QPResult::active_set encoding)
@@ -21,7 +28,8 @@ struct Phase {
   /// Runs to a final status; the answer is core.x(). centre0 (size n) is the first proximal
   /// centre when not null. Throws std::invalid_argument when H is not positive semi-definite.
   /// hot: the core still holds the factorisation of this problem's H, A, C and of the previous
-  /// solve's active set (only g, b and the bounds changed), so it need not re-add constraints.
+  /// solve's active set (cache.activeSet: only g, b and the bounds changed), so it need not
+  /// re-add constraints.
   QPStatus run(const QPSettings& settings, const CoreLimits& limits, bool useWarm, const Eigen::VectorXd* centre0,
                int& iterations, bool hot = false);
 
@@ -46,14 +54,10 @@ class Workspace {
   /// Entries of the active set that changed in the last warm solve (0 after a cold one).
   int lastSetChanges = 0;
   Eigen::VectorXd originalLower, originalUpper, Hx, cx;
-  Eigen::VectorXd initialPoint;
-  bool haveInitialPoint = false;
-  // The last optimal x: the first proximal centre of a warm start (consecutive problems are close).
+  Eigen::VectorXd initialPoint;  // valid when main.cache.initialPoint
+  // The last optimal x (main.cache.lastX): the first proximal centre of a warm start
+  // (consecutive problems are close).
   Eigen::VectorXd lastX;
-  bool haveLastX = false;
-  bool haveWarm = false;
-  /// main.core holds the factorisation of main.problem's H, A, C and its own active set.
-  bool coreHoldsProblem = false;
 };
 
 }  // namespace dbm::qp_detail

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <dbm/feasibility/motion_checker.hpp>
+#include <dbm/qp/solver.hpp>
 
 #include "alloc_counter.hpp"
 #include "random_contacts.hpp"
@@ -164,7 +165,7 @@ TEST_CASE("feasibility: bad input throws std::invalid_argument", "[feasibility]"
   REQUIRE_THROWS_WITH(checker.check(d), Catch::Contains("com must be finite"));
   d = standing(Eigen::Vector3d(0, 0, 0.9));
   d.comAcceleration.x() = std::nan("");
-  REQUIRE_THROWS_WITH(checker.comOffset(d), Catch::Contains("com_acc must be finite"));
+  REQUIRE_THROWS_WITH(checker.comOffset(d), Catch::Contains("comAcceleration must be finite"));
   d = standing(Eigen::Vector3d(0, 0, 0.9));
   REQUIRE_THROWS_WITH(checker.comOffset(d, Eigen::Vector3d(0.1, -1, 0.1)), Catch::Contains("must be >= 0"));
   REQUIRE_THROWS_AS(checker.checkWithout(7, d), std::invalid_argument);
@@ -206,32 +207,24 @@ dbm::MotionCheck fullMarginLp(const dbm::Stance& stance, const dbm::MotionDemand
   const double inf = std::numeric_limits<double>::infinity();
   const dbm::Vector6d wrench = d.requiredWrench();
   const double cap = std::max(1.0, wrench.head<3>().norm());
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 + nE, w + 1), C(nZ, w + 1);
-  A.topLeftCorner(6, w) = stance.contactMatrix(d.com);
-  if (nE > 0) A.block(6, 0, nE, w) = cm.E;
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(6 + nE);
-  b.head<6>() = wrench;
-  C << cm.Z, -Eigen::VectorXd::Ones(nZ);
-  Eigen::VectorXd lower = Eigen::VectorXd::Zero(nZ), upper = Eigen::VectorXd::Constant(nZ, inf);
-  Eigen::VectorXd lb = Eigen::VectorXd::Constant(w + 1, -inf), ub = Eigen::VectorXd::Constant(w + 1, inf);
-  ub(w) = cap;
+  dbm::QPProblem lp(w + 1, 6 + nE, nZ);  // H = 0; no upper sides, no bounds but t's
+  lp.g(w) = -1.0;
+  lp.A.topLeftCorner(6, w) = stance.contactMatrix(d.com);
+  if (nE > 0) lp.A.block(6, 0, nE, w) = cm.E;
+  lp.b.head<6>() = wrench;
+  lp.C << cm.Z, -Eigen::VectorXd::Ones(nZ);
+  lp.lower.setZero();
+  lp.ub(w) = cap;
   if (broken >= 0) {
-    int row = 0;
-    for (int k = 0; k < broken; ++k) {
-      const dbm::PlacedContact& c = stance.contact(k);
-      row += c.size == 3 ? c.contact.cone().faces() : static_cast<int>(c.dbm.Z.rows());
-    }
-    const dbm::PlacedContact& c = stance.contact(broken);
-    const int rows = c.size == 3 ? c.contact.cone().faces() : static_cast<int>(c.dbm.Z.rows());
-    lower.segment(row, rows).setConstant(-inf);
-    lb.segment(c.offset, c.size).setZero();
-    ub.segment(c.offset, c.size).setZero();
+    const dbm::StanceRows rows = stance.rowRange(broken);
+    lp.lower.segment(rows.inequality_offset, rows.inequality_count).setConstant(-inf);
+    lp.lb.segment(rows.wrench_offset, rows.wrench_size).setZero();
+    lp.ub.segment(rows.wrench_offset, rows.wrench_size).setZero();
   }
   dbm::QPSettings settings;
   settings.least_violation = false;
   dbm::QPSolver solver(w + 1, 6 + nE, nZ, settings);
-  const dbm::QPResult& r = solver.solve(Eigen::MatrixXd::Zero(w + 1, w + 1), -Eigen::VectorXd::Unit(w + 1, w), A, b,
-                                        C, lower, upper, lb, ub);
+  const dbm::QPResult& r = solver.solve(lp, dbm::QPChange::All);
   dbm::MotionCheck out;
   out.status = r.status;
   out.wrenches = r.x.head(w);
@@ -280,16 +273,13 @@ void requireSameCheck(const dbm::MotionCheck& got, const dbm::MotionCheck& ref, 
   const Eigen::VectorXd& F = got.wrenches;
   CHECK((stance.contactMatrix(d.com) * F - d.requiredWrench()).lpNorm<Eigen::Infinity>() <= 1e-6 * scale);
   if (cm.E.rows() > 0) CHECK((cm.E * F).lpNorm<Eigen::Infinity>() <= 1e-6 * scale);
-  int row = 0;
   for (int k = 0; k < stance.contactCount(); ++k) {
-    const dbm::PlacedContact& c = stance.contact(k);
-    const int rows = c.size == 3 ? c.contact.cone().faces() : static_cast<int>(c.dbm.Z.rows());
+    const dbm::StanceRows rows = stance.rowRange(k);
     if (k == broken) {
-      CHECK(F.segment(c.offset, c.size).isZero());
+      CHECK(F.segment(rows.wrench_offset, rows.wrench_size).isZero());
     } else {
-      CHECK((cm.Z.middleRows(row, rows) * F).minCoeff() >= got.margin - 1e-6 * scale);
+      CHECK((cm.Z.middleRows(rows.inequality_offset, rows.inequality_count) * F).minCoeff() >= got.margin - 1e-6 * scale);
     }
-    row += rows;
   }
 }
 

@@ -52,7 +52,7 @@ TEST_CASE("QPSolver::solve allocates no heap memory", "[qp][alloc]") {
   const Case cases[] = {{"definite", 40, false, dbm::QPStatus::Optimal},
                         {"semi-definite", 20, false, dbm::QPStatus::Optimal},
                         {"linear program", 0, false, dbm::QPStatus::Optimal},
-                        {"infeasible (least violation)", 40, true, dbm::QPStatus::Infeasible}};
+                        {"infeasible (least violation)", 40, true, dbm::QPStatus::LeastViolation}};
   // 10 equalities are added to the factorisation of H; 20 (>= n / 3) are eliminated by a QR of
   // A' first, also when the problem uses fewer rows than the solver holds (16 of 20).
   struct Shape {
@@ -73,12 +73,12 @@ TEST_CASE("QPSolver::solve allocates no heap memory", "[qp][alloc]") {
         dbm::QPStatus cold, hot, warm, coldAgain;
         {
           dbm::test::AllocationScope scope;
-          cold = solver.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub).status;
+          cold = solver.solve(p, dbm::QPChange::All).status;
           // Warm on the same matrices (hot: the factorisation is kept), then on changed ones,
           // then cold on the same ones (cached factorisation).
-          hot = solver.solve(q.H, q.g, q.A, q.b, q.C, q.lower, q.upper, q.lb, q.ub, dbm::QPStart::Warm).status;
-          warm = solver.solve(r.H, r.g, r.A, r.b, r.C, r.lower, r.upper, r.lb, r.ub, dbm::QPStart::Warm).status;
-          coldAgain = solver.solve(r.H, r.g, r.A, r.b, r.C, r.lower, r.upper, r.lb, r.ub).status;
+          hot = solver.solve(q, dbm::QPChange::G, dbm::QPStart::Warm).status;
+          warm = solver.solve(r, dbm::QPChange::H | dbm::QPChange::A | dbm::QPChange::C, dbm::QPStart::Warm).status;
+          coldAgain = solver.solve(r, dbm::QPChange::None).status;
           allocations = scope.count();
         }
         REQUIRE(cold == c.expected);

@@ -15,7 +15,7 @@ namespace {
 
 double solveObjective(const QPData& p) {
   dbm::QPSolver solver(p.n(), static_cast<int>(p.A.rows()), static_cast<int>(p.C.rows()));
-  const dbm::QPResult& r = solver.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub);
+  const dbm::QPResult& r = solver.solve(p, dbm::QPChange::All);
   REQUIRE(r.status == dbm::QPStatus::Optimal);
   CHECK(r.violation <= 1e-8);
   return r.objective + p.constant;

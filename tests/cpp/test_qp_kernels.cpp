@@ -122,7 +122,7 @@ TEST_CASE("every entry of H, A and C is checked", "[qp][kernels]") {
     dbm::test::QPData p = dbm::test::randomProblem(rng, n, ne, m, n);
     dbm::QPSolver s(n, ne, m);
     auto solve = [&](const dbm::test::QPData& q) {
-      s.solve(q.H, q.g, q.A, q.b, q.C, q.lower, q.upper, q.lb, q.ub);
+      s.solve(q, dbm::QPChange::All);
     };
     REQUIRE_NOTHROW(solve(p));
     for (int i = 0; i < n; ++i)

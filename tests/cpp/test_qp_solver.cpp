@@ -10,18 +10,13 @@
 #include <random>
 #include <stdexcept>
 
+using dbm::ActiveBound;
+using dbm::QPChange;
 using dbm::QPStatus;
 using dbm::kInf;
 using dbm::test::QPData;
 using dbm::test::randomProblem;
-
-namespace {
-
-const dbm::QPResult& run(dbm::QPSolver& s, const QPData& p, dbm::QPStart start = dbm::QPStart::Cold) {
-  return s.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, start);
-}
-
-}  // namespace
+using dbm::test::run;
 
 TEST_CASE("linear program: optimal vertex, and unbounded when a direction is free", "[qp]") {
   QPData p(2);
@@ -53,7 +48,7 @@ TEST_CASE("infeasible inequalities: the least-violation point", "[qp]") {
   p.upper = Eigen::Vector3d(kInf, 0, 5);
   dbm::QPSolver s(2, 0, 3);
   const auto& r = run(s, p);
-  REQUIRE(r.status == QPStatus::Infeasible);
+  REQUIRE(r.status == QPStatus::LeastViolation);
   CHECK(r.x(0) == Approx(0.5).margin(1e-7));
   CHECK(r.x(1) == Approx(0.0).margin(1e-7));
   CHECK(r.violation == Approx(0.5).margin(1e-7));
@@ -112,9 +107,9 @@ TEST_CASE("multipliers satisfy the KKT conditions", "[qp]") {
     const Eigen::VectorXd stationarity = p.H * r.x + p.g + p.A.transpose() * r.y + p.C.transpose() * r.z + r.z_box;
     CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-8);
     for (int i = 0; i < 30; ++i) {
-      if (r.active_set(i) == dbm::kAtLower) CHECK(r.z(i) <= 1e-12);
-      if (r.active_set(i) == dbm::kAtUpper) CHECK(r.z(i) >= -1e-12);
-      if (r.active_set(i) == dbm::kInactive) CHECK(r.z(i) == 0.0);
+      if (r.active_set(i) == toInt(ActiveBound::AtLower)) CHECK(r.z(i) <= 1e-12);
+      if (r.active_set(i) == toInt(ActiveBound::AtUpper)) CHECK(r.z(i) >= -1e-12);
+      if (r.active_set(i) == toInt(ActiveBound::Inactive)) CHECK(r.z(i) == 0.0);
     }
   }
 }
@@ -130,7 +125,7 @@ TEST_CASE("warm starts give the cold-start answer in fewer iterations", "[qp]") 
     REQUIRE(run(s, p).status == QPStatus::Optimal);
     for (int i = 0; i < 40; ++i) p.g(i) += 1e-3 * normal(rng);
     for (int i = 0; i < 150; ++i) p.upper(i) += 1e-3 * normal(rng);
-    const dbm::QPResult warm = run(s, p, dbm::QPStart::Warm);
+    const dbm::QPResult warm = run(s, p, dbm::QPStart::Warm, QPChange::G | QPChange::Bounds);
     dbm::QPSolver fresh(40, 8, 150);
     const dbm::QPResult& cold = run(fresh, p);
     REQUIRE(warm.status == cold.status);
@@ -194,10 +189,10 @@ TEST_CASE("eliminated equalities give the answer of equalities written as two-si
     p.ub += shift;
     dbm::QPSolver fresh(n, 0, ne + m);
     const dbm::QPResult& ref2 = run(fresh, equalitiesAsRows(p));
-    const dbm::QPResult again = run(eliminating, p);
+    const dbm::QPResult again = run(eliminating, p, dbm::QPStart::Cold, QPChange::G | QPChange::B | QPChange::Bounds);
     REQUIRE(again.status == QPStatus::Optimal);
     CHECK(again.objective == Approx(ref2.objective).epsilon(1e-8).margin(1e-8));
-    const dbm::QPResult warm = run(eliminating, p, dbm::QPStart::Warm);
+    const dbm::QPResult warm = run(eliminating, p, dbm::QPStart::Warm, QPChange::None);
     REQUIRE(warm.status == QPStatus::Optimal);
     CHECK(warm.objective == Approx(ref2.objective).epsilon(1e-8).margin(1e-8));
     // New matrices, warm (the active set re-added in the new null space).
@@ -205,7 +200,7 @@ TEST_CASE("eliminated equalities give the answer of equalities written as two-si
     p.A += 1e-3 * dbm::test::randomNormal(rng, ne, n);
     dbm::QPSolver fresh3(n, 0, ne + m);
     const dbm::QPResult& ref3 = run(fresh3, equalitiesAsRows(p));
-    const dbm::QPResult warmNew = run(eliminating, p, dbm::QPStart::Warm);
+    const dbm::QPResult warmNew = run(eliminating, p, dbm::QPStart::Warm, QPChange::A | QPChange::C);
     REQUIRE(ref3.status == warmNew.status);
     if (ref3.status == QPStatus::Optimal) CHECK(warmNew.objective == Approx(ref3.objective).epsilon(1e-8).margin(1e-8));
   }
@@ -281,7 +276,7 @@ TEST_CASE("eliminated equalities: dependent, inconsistent and fully determining"
     CHECK((a.x - b.x).lpNorm<Eigen::Infinity>() <= 1e-8);
     const Eigen::VectorXd stationarity = u.H * a.x + u.g + u.A.transpose() * a.y + u.C.transpose() * a.z + a.z_box;
     CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-8 * (1 + a.y.lpNorm<Eigen::Infinity>()));
-    const dbm::QPResult& warm = run(s, u, dbm::QPStart::Warm);
+    const dbm::QPResult& warm = run(s, u, dbm::QPStart::Warm, QPChange::None);
     CHECK(warm.objective == Approx(b.objective).epsilon(1e-9));
   }
   SECTION("H indefinite off the null space of A is still a convex problem there") {
@@ -316,7 +311,7 @@ TEST_CASE("a warm start from a point seeds the constraints active there", "[qp]"
   dbm::QPSolver s(20, 4, 60);
   const dbm::QPResult cold = run(s, p);
   dbm::QPSolver t(20, 4, 60);
-  t.setInitialPoint(cold.x, p.C, p.lower, p.upper, p.lb, p.ub);
+  t.setInitialPoint(cold.x, p);
   const auto& warm = run(t, p, dbm::QPStart::Warm);
   REQUIRE(warm.status == QPStatus::Optimal);
   CHECK(warm.objective == Approx(cold.objective).epsilon(1e-10));

@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the warm-start tests: a solve, a random strictly convex QP, a drift of every entry,
+// Shared by the warm-start tests: a random strictly convex QP, a drift of every entry,
 // and the check that a warm answer is the cold one (objective, x, active set, KKT).
 #include <catch2/catch.hpp>
 
@@ -11,10 +11,6 @@
 #include <random>
 
 namespace dbm::test {
-
-inline const dbm::QPResult& run(dbm::QPSolver& s, const QPData& p, QPStart start = dbm::QPStart::Cold) {
-  return s.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, start);
-}
 
 // A strictly convex QP around a random x0.
 inline QPData definiteProblem(std::mt19937& rng, int n, int ne, int m) { return randomProblem(rng, n, ne, m, n); }
@@ -47,9 +43,9 @@ inline void requireSameAnswer(const dbm::QPResult& warm, const dbm::QPResult& co
                                        p.C.transpose() * warm.z.head(p.C.rows()) + warm.z_box;
   CHECK(stationarity.lpNorm<Eigen::Infinity>() <= 1e-8 * (1.0 + p.g.lpNorm<Eigen::Infinity>()));
   for (int i = 0; i < p.C.rows(); ++i) {
-    if (warm.active_set(i) == dbm::kAtLower) CHECK(warm.z(i) <= 1e-12);
-    if (warm.active_set(i) == dbm::kAtUpper) CHECK(warm.z(i) >= -1e-12);
-    if (warm.active_set(i) == dbm::kInactive) CHECK(warm.z(i) == 0.0);
+    if (warm.active_set(i) == toInt(ActiveBound::AtLower)) CHECK(warm.z(i) <= 1e-12);
+    if (warm.active_set(i) == toInt(ActiveBound::AtUpper)) CHECK(warm.z(i) >= -1e-12);
+    if (warm.active_set(i) == toInt(ActiveBound::Inactive)) CHECK(warm.z(i) == 0.0);
   }
   if (cold.status == dbm::QPStatus::Optimal) CHECK(warm.violation <= 1e-8);
   CHECK(std::abs(warm.violation - cold.violation) <= 1e-9);

@@ -28,35 +28,35 @@ namespace {
 constexpr double kTolerance = 1e-9;
 
 // p copied into d as QPSolver::solve does (d allocated for p's sizes).
-void load(DenseProblem& d, const QPData& p) {
+void load(DenseProblem& d, dbm::qp_detail::CacheState& cache, const QPData& p) {
   const int ne = static_cast<int>(p.A.rows()), m = static_cast<int>(p.C.rows());
   d.ne = ne;
   d.m = m;
   REQUIRE(d.copyH(p.H));
   REQUIRE(d.copyA(p.A));
   REQUIRE(d.copyC(p.C));
-  d.hValid = d.aValid = d.cValid = true;
   d.g = p.g;
   if (ne > 0) d.b.head(ne) = p.b;
   if (m > 0) {
     d.lower.head(m) = p.lower;
     d.upper.head(m) = p.upper;
   }
-  d.lb = p.lb.size() ? Eigen::VectorXd(p.lb) : Eigen::VectorXd::Constant(p.n(), -dbm::kInf);
-  d.ub = p.ub.size() ? Eigen::VectorXd(p.ub) : Eigen::VectorXd::Constant(p.n(), dbm::kInf);
+  d.lb = p.lb;
+  d.ub = p.ub;
   d.prepare(kTolerance, false);
-  ++d.version;
+  cache.invalidate(dbm::QPChange::All);
 }
 
 struct Repairer {
   DenseProblem problem;
+  dbm::qp_detail::CacheState cache;
   WarmSetShortcut shortcut;
   Repairer(int n, int ne, int m) {
     problem.allocate(n, ne, m);
-    shortcut.allocate(n, m);
+    shortcut.allocate(n, m, cache);
   }
   bool tryFrom(const QPData& p, const Eigen::VectorXi& warm, int maxSteps = 1000) {
-    load(problem, p);
+    load(problem, cache, p);
     return shortcut.tryWarmSet(problem, warm, 1e-10, 1e-12, maxSteps);
   }
 };
@@ -75,9 +75,9 @@ void requireColdAnswer(const Repairer& r, const dbm::QPResult& cold, const QPDat
   CHECK((zBox - cold.z_box).lpNorm<Eigen::Infinity>() <= 1e-6 * (1.0 + cold.z_box.lpNorm<Eigen::Infinity>()));
   CHECK((y - cold.y).lpNorm<Eigen::Infinity>() <= 1e-6 * (1.0 + cold.y.lpNorm<Eigen::Infinity>()));
   for (int i = 0; i < p.C.rows(); ++i) {
-    if (s.activeSet()(i) == dbm::kAtLower) CHECK(z(i) <= 1e-12);
-    if (s.activeSet()(i) == dbm::kAtUpper) CHECK(z(i) >= -1e-12);
-    if (s.activeSet()(i) == dbm::kInactive) CHECK(z(i) == 0.0);
+    if (s.activeSet()(i) == toInt(dbm::ActiveBound::AtLower)) CHECK(z(i) <= 1e-12);
+    if (s.activeSet()(i) == toInt(dbm::ActiveBound::AtUpper)) CHECK(z(i) >= -1e-12);
+    if (s.activeSet()(i) == toInt(dbm::ActiveBound::Inactive)) CHECK(z(i) == 0.0);
   }
 }
 
@@ -162,7 +162,7 @@ TEST_CASE("the repair says so when it cannot answer", "[qp]") {
     Repairer repairer(4, 0, 2);
     CHECK_FALSE(repairer.tryFrom(p, Eigen::VectorXi::Zero(2 + 4)));
     Eigen::VectorXi lower = Eigen::VectorXi::Zero(2 + 4);
-    lower(0) = dbm::kAtLower;
+    lower(0) = toInt(dbm::ActiveBound::AtLower);
     CHECK_FALSE(repairer.tryFrom(p, lower));
   }
 
@@ -171,8 +171,8 @@ TEST_CASE("the repair says so when it cannot answer", "[qp]") {
     dbm::QPSolver cold(20, 4, 40);
     Eigen::VectorXi wrong = run(cold, p).active_set;
     for (int i = 0; i < 40; ++i)
-      if (wrong(i) != dbm::kInactive) {
-        wrong(i) = dbm::kInactive;  // one active row dropped
+      if (wrong(i) != toInt(dbm::ActiveBound::Inactive)) {
+        wrong(i) = toInt(dbm::ActiveBound::Inactive);  // one active row dropped
         break;
       }
     Repairer repairer(20, 4, 40);
@@ -220,7 +220,7 @@ TEST_CASE("warm starts repaired in a few steps allocate no heap memory", "[qp][a
   for (int tick = 0; tick < 20; ++tick) {
     nudge(rng, p, 1e-2);
     const Eigen::VectorXi next = run(cold, p).active_set;
-    load(repairer.problem, p);  // outside the scope: the test's copies allocate
+    load(repairer.problem, repairer.cache, p);  // outside the scope: the test's copies allocate
     {
       dbm::test::AllocationScope scope;
       if (repairer.shortcut.tryWarmSet(repairer.problem, previous, 1e-10, 1e-12, 1000))

@@ -14,6 +14,8 @@
 
 #include <random>
 
+using dbm::ActiveBound;
+using dbm::QPChange;
 using dbm::QPStart;
 using dbm::QPStatus;
 using dbm::test::QPData;
@@ -69,16 +71,16 @@ TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
     Eigen::VectorXi guess = optimum.active_set;
     int flipped = -1, dropped = -1, added = -1;
     for (int i = 0; i < 25; ++i) {
-      if (guess(i) != dbm::kInactive && flipped < 0) flipped = i;
-      else if (guess(i) != dbm::kInactive && dropped < 0) dropped = i;
-      else if (guess(i) == dbm::kInactive && added < 0) added = i;
+      if (guess(i) != toInt(ActiveBound::Inactive) && flipped < 0) flipped = i;
+      else if (guess(i) != toInt(ActiveBound::Inactive) && dropped < 0) dropped = i;
+      else if (guess(i) == toInt(ActiveBound::Inactive) && added < 0) added = i;
     }
     REQUIRE(dropped >= 0);
     for (int variant = 0; variant < 3; ++variant) {
       Eigen::VectorXi g = guess;
       if (variant == 0) g(flipped) = -g(flipped);
-      if (variant == 1) g(dropped) = dbm::kInactive;
-      if (variant == 2) g(added) = dbm::kAtUpper;
+      if (variant == 1) g(dropped) = toInt(ActiveBound::Inactive);
+      if (variant == 2) g(added) = toInt(ActiveBound::AtUpper);
       dbm::QPSolver s(15, 3, 25);
       s.setActiveSet(g);
       QPData p = base;
@@ -130,7 +132,7 @@ TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
     p.upper(0) = p.b(0) + 1.0;
     dbm::QPSolver s(15, 3, 25);
     Eigen::VectorXi g = Eigen::VectorXi::Zero(25 + 15);
-    g(0) = dbm::kAtLower;
+    g(0) = toInt(ActiveBound::AtLower);
     s.setActiveSet(g);
     dbm::QPSolver fresh(15, 3, 25);
     const dbm::QPResult& cold = run(fresh, p);
@@ -151,11 +153,11 @@ TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
     p.lower(0) = p.b(0) + 0.5;
     p.upper(0) = p.b(0) + 1.0;
     dbm::QPSolver s(15, 3, 25);
-    CHECK(run(s, p).status == QPStatus::Infeasible);
+    CHECK(run(s, p).status == QPStatus::LeastViolation);
     Eigen::VectorXi g = Eigen::VectorXi::Zero(25 + 15);
-    g(0) = dbm::kAtLower;
+    g(0) = toInt(ActiveBound::AtLower);
     s.setActiveSet(g);
-    CHECK(run(s, p, QPStart::Warm).status == QPStatus::Infeasible);
+    CHECK(run(s, p, QPStart::Warm, QPChange::None).status == QPStatus::LeastViolation);
   }
 }
 
@@ -167,14 +169,16 @@ TEST_CASE("the shortcut reuses its factorisations while only g, b and the bounds
   REQUIRE(run(warm, p).status == QPStatus::Optimal);
   int shortcuts = 0;
   for (int tick = 0; tick < 30; ++tick) {
+    QPChange changed = QPChange::All;
     if (tick % 3 == 0) {
       nudge(rng, p, 1e-5);  // new matrices
     } else {
       for (int j = 0; j < 25; ++j) p.g(j) += normal(rng);  // same matrices, new g, b and bounds
       for (int k = 0; k < 5; ++k) p.b(k) += normal(rng);
       p.lower.array() -= 1e-5;
+      changed = QPChange::G | QPChange::B | QPChange::Bounds;
     }
-    const dbm::QPResult w = run(warm, p, QPStart::Warm);
+    const dbm::QPResult w = run(warm, p, QPStart::Warm, changed);
     dbm::QPSolver fresh(25, 5, 50);
     requireSameAnswer(w, run(fresh, p), p);
     shortcuts += w.iterations == 0;
@@ -216,9 +220,9 @@ TEST_CASE("a warm start answered by the shortcut allocates no heap memory", "[qp
   int a = -1, b = -1;
   {
     dbm::test::AllocationScope scope;
-    a = run(t, q, QPStart::Warm).iterations;
+    a = run(t, q, QPStart::Warm, QPChange::H).iterations;
     q.g(5) += 1e-3;  // same matrices
-    b = run(t, q, QPStart::Warm).iterations;
+    b = run(t, q, QPStart::Warm, QPChange::G).iterations;
     allocations = scope.count();
   }
   REQUIRE(a == 0);

@@ -3,16 +3,18 @@
 // wrench a desired centre-of-mass motion needs, by how much, without which contact, and where
 // the centre of mass would have to move if they cannot.
 #include <dbm/feasibility/motion_demand.hpp>
-#include <dbm/qp/solver.hpp>
 #include <dbm/geometry/stance.hpp>
 
 #include <Eigen/Core>
 #include <limits>
 #include <memory>
 #include <string>
-#include <vector>
 
 namespace dbm {
+
+namespace feasibility_detail {
+class MotionPrograms;
+}
 
 /// Feasibility programs on one stance, with their LP/QP workspaces built once: after
 /// construction, check(), canBreak() and comOffset() allocate no heap memory. Consecutive calls
@@ -47,78 +49,20 @@ class MotionChecker {
   const ComOffset& comOffset(const MotionDemand& demand,
                              const Eigen::Vector3d& box = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()));
 
-  const Stance& stance() const { return stance_; }
+  const Stance& stance() const;
   /// Makes the next calls start cold (the solver from no active constraint) instead of from the
   /// previous active set, e.g. to time cold solves or after a jump in the demand.
-  void resetWarmStart() {
-    for (auto& v : margin_)
-      if (v) v->warm = false;
-    if (offset_) offset_->warm = false;
-  }
+  void resetWarmStart();
+
+  ~MotionChecker();
+  MotionChecker(MotionChecker&&) noexcept;
+  MotionChecker& operator=(MotionChecker&&) noexcept;
 
  private:
-  // The margin LP on the contacts other than `broken` (-1: all of them), in the reduced form
-  // described above.
-  struct MarginVariant {
-    int k = 0;  // free coordinates z (columns of N)
-    int m = 0;  // Zbar rows of the contacts in use
-    bool checkResidual = false;    // the equalities are rank-deficient: b may be out of range
-    Eigen::MatrixXd P;             // w x 6: F0 = P b solves the equalities when b is in range
-    Eigen::MatrixXd N;             // w x k, orthonormal columns; zero rows on the broken contact
-    Eigen::MatrixXd ZP;            // m x 6: Zbar P (rows of the contacts in use)
-    Eigen::MatrixXd residual;      // (6 + n_eq) x 6: [G_0; Ebar] P - [I; 0]
-    QPSolver solver;               // over y = (z, t): minimise -t
-    Eigen::MatrixXd H, C;          // H = 0; C = [Zbar N, -1]
-    Eigen::MatrixXd noEqualities;  // 0 x 0
-    Eigen::VectorXd g, lower, ub, b, res;
-    Vector6d lastB = Vector6d::Zero();  // b of the last LP solved
-    Eigen::VectorXd none;          // empty: no upper side on C, no lower bounds on y
-    bool warm = false;
-    // The optimum y of the last solve and its active constraints (rows of C; m stands for the
-    // bound t <= t_cap), C_A' = Q R (Q orthonormal, R upper triangular). The LP's multipliers
-    // depend on C and g only, so while the same constraints can stay active, the least change
-    // y + C_A^+ (rhs_A - C_A y) that keeps them tight is optimal for the new demand as soon as
-    // it satisfies the other constraints; only then is no LP solved.
-    int q = -1;  // active constraints; -1: no active set known
-    Eigen::VectorXi active;
-    Eigen::MatrixXd Q, R;
-    Eigen::VectorXd y, next, step, rowNorm, cy, cNext;  // cy = C y
-    MarginVariant(int k, int m, const QPSettings& settings) : k(k), m(m), solver(k + 1, 0, m, settings) {}
-    bool resolveOnActiveSet(double cap);  // the shortcut above; false when it does not apply
-    void keepActiveSet(const QPResult& r);
-  };
-  // The offset QP over y = (F, Delta): minimise |Delta|^2 / 2.
-  struct OffsetProgram {
-    QPSolver solver;
-    Eigen::MatrixXd H, A, C;
-    Eigen::VectorXd g, b, lower, upper, lb, ub;
-    bool warm = false;
-    OffsetProgram(int n, int nEq, int nIneq, const QPSettings& settings) : solver(n, nEq, nIneq, settings) {}
-  };
-  // Builds nothing beyond the stance's matrices: the one-shot helpers build only the program
-  // they solve (when first used).
-  struct Lazy {};
-  MotionChecker(const Stance& stance, double tolerance, Lazy);
-  friend MotionCheck checkMotion(const Stance&, const MotionDemand&);
-  friend bool canBreak(const Stance&, const std::string&, const MotionDemand&);
-  friend ComOffset comOffset(const Stance&, const MotionDemand&, const Eigen::Vector3d&);
-
-  MarginVariant& marginVariant(int broken);  // builds it when missing
-  OffsetProgram& offsetProgram();            // builds it when missing
-  const MotionCheck& runMargin(const MotionDemand& demand, int broken);
-
-  Stance stance_;
-  double tolerance_;
-  int w_ = 0, nZ_ = 0, nE_ = 0;
-  Eigen::VectorXi zRowBegin_, zRowCount_;  // Zbar rows of each contact
-  Eigen::MatrixXd Z_, E_, G_;
-  std::vector<std::unique_ptr<MarginVariant>> margin_;  // [0]: all contacts; [1 + i]: contact i broken
-  MotionCheck check_;
-  std::unique_ptr<OffsetProgram> offset_;
-  ComOffset offsetResult_;
+  std::unique_ptr<feasibility_detail::MotionPrograms> programs_;  // the stance, the programs and their solvers
 };
 
-/// One-shot helpers (each builds a MotionChecker).
+/// One-shot helpers (each builds only the program it solves, not all of a MotionChecker's).
 MotionCheck checkMotion(const Stance& stance, const MotionDemand& demand);
 bool canBreak(const Stance& stance, const std::string& name, const MotionDemand& demand);
 ComOffset comOffset(const Stance& stance, const MotionDemand& demand,

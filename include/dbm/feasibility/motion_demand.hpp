@@ -32,7 +32,7 @@ struct MotionCheck {
   bool feasible = false;     ///< margin >= -tolerance (a valid F_ext exists; eq. 19)
   double margin = -std::numeric_limits<double>::infinity();  ///< t*, -inf when even the equalities fail
   Eigen::VectorXd wrenches;  ///< the F_ext achieving t* (Stance layout), when the equalities hold
-  QPStatus status = QPStatus::Infeasible;  ///< of the underlying LP
+  QPStatus status = QPStatus::NotRun;  ///< of the underlying LP (NotRun before any check)
 };
 
 /// Outcome of eq. 21 with the smallest shift: min |Delta|^2 s.t. Zbar F >= 0, Ebar F = 0,
@@ -41,7 +41,7 @@ struct ComOffset {
   bool feasible = false;                          ///< some shift (within the box) makes the motion feasible
   Eigen::Vector3d delta = Eigen::Vector3d::Zero(); ///< the smallest such shift r_D - r_C (0 when infeasible)
   Eigen::VectorXd wrenches;                        ///< F_ext for the shifted CoM (Stance layout)
-  QPStatus status = QPStatus::Infeasible;
+  QPStatus status = QPStatus::NotRun;  ///< of the underlying QP (NotRun before any call)
 };
 
 }  // namespace dbm

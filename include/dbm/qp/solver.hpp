@@ -1,6 +1,7 @@
 #pragma once
 // A dense active-set QP/LP solver (Goldfarb-Idnani dual method, with proximal-point iterations
 // for semi-definite H and linear programs) whose solve() allocates no heap memory.
+#include <dbm/qp/problem.hpp>
 #include <dbm/qp/result.hpp>
 #include <dbm/qp/settings.hpp>
 
@@ -20,15 +21,23 @@ enum class QPStart {
   Warm   ///< from the active set of the previous solve (or the one given to setActiveSet)
 };
 
-/// minimise 1/2 x'Hx + g'x  subject to  A x = b,  lower <= C x <= upper,  lb <= x <= ub.
+/// Solves a QPProblem: minimise 1/2 x'Hx + g'x  subject to  A x = b,  lower <= C x <= upper,
+/// lb <= x <= ub.
 ///
 /// H is symmetric positive semi-definite (H = 0 gives a linear program); strictly, it must be
 /// so on the null space of A, which is all the solver factorises when there are equalities (an
 /// H indefinite elsewhere is then accepted, and the answer is still the global minimiser over
-/// the feasible set). Infinite entries of lower, upper, lb, ub mean "no bound". The workspace
-/// is sized once, for n variables and at most n_eq equalities and n_ineq general inequalities;
-/// a problem may use fewer rows (A and C with fewer rows, or empty ones for "none"). Empty
-/// lb/ub mean no variable bounds.
+/// the feasible set). The workspace is sized once, for n variables and at most n_eq equalities
+/// and n_ineq general inequalities; a problem may have fewer rows (a QPProblem(n, 0, 0) has
+/// none).
+///
+/// What changed: solve() reads (copies and checks) only the parts of the problem that its
+/// QPChange mask names, and keeps its copies of the others and everything it derived from them
+/// (the factorisations, C Z, the previous active set's factorisation), so the caller, who knows
+/// what it changed, saves the solver the work of finding out. Saying a part is unchanged when it
+/// changed is the caller's bug: the solver then solves with the earlier part (Debug builds
+/// assert that unflagged parts are unchanged). Parts no earlier solve has read (at the first
+/// solve, and those read by a call that threw) are read whatever the mask says.
 ///
 /// Method: the equalities are eliminated first, independently of H: Gaussian elimination of
 /// the rows of A gives a basis Z of its null space and a particular solution xp (a Householder
@@ -39,8 +48,8 @@ enum class QPStart {
 /// rows costs n_ineq (n - n_eq); a warm one computes Z' c only for the rows it adds. The scan
 /// adds the most violated constraint and keeps the next two; the following additions are
 /// chosen among those while they are still violated (partial pricing), and only a full scan
-/// that finds nothing violated ends the solve. The factorisations and C Z are kept while H,
-/// A and C stay bit-for-bit the same between solves. The equalities' multipliers are recovered
+/// that finds nothing violated ends the solve. The factorisations and C Z are kept while the
+/// change masks say H, A and C stayed the same. The equalities' multipliers are recovered
 /// at the end from the factorisation of A.
 /// A warm start on changed matrices first holds its active set's rows as equalities: one
 /// elimination of them gives a first candidate, and when that is not optimal Goldfarb-Idnani
@@ -74,34 +83,35 @@ class QPSolver {
   /// when it was off, as its workspace would be missing).
   void setSettings(const QPSettings& settings);
 
-  /// Solves the problem; throws std::invalid_argument for wrong sizes, non-finite H, g, A, b, C,
-  /// NaN bounds, lower > upper, lb > ub, or H not symmetric or not positive semi-definite.
-  /// The result stays valid (and is overwritten) until the next solve.
-  const QPResult& solve(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
-                        const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
-                        const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& lower,
-                        const Eigen::Ref<const Eigen::VectorXd>& upper, const Eigen::Ref<const Eigen::VectorXd>& lb,
-                        const Eigen::Ref<const Eigen::VectorXd>& ub, QPStart start = QPStart::Cold);
+  /// Solves `problem`, of which `changed` names the parts that differ from the previous call's
+  /// (QPChange::All for a new problem). Throws std::invalid_argument for wrong sizes (a problem
+  /// has n variables and at most n_eq and n_ineq rows; a change in the number of rows of A or C
+  /// must flag A and b, or C and Bounds), non-finite H, g, A, b, C, NaN bounds, lower > upper,
+  /// lb > ub, or H not symmetric or not positive semi-definite. The result stays valid (and is
+  /// overwritten) until the next solve.
+  const QPResult& solve(const QPProblem& problem, QPChange changed, QPStart start = QPStart::Cold);
 
   /// Sets the active set the next warm solve starts from (encoding of QPResult::active_set,
   /// size n_ineq + n).
   void setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet);
-  /// Seeds the next warm solve with the constraints active at the point x (within
-  /// feasibility_tolerance) for the given C, lower, upper, lb, ub; for semi-definite problems x
-  /// is also the first proximal centre.
-  void setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::MatrixXd>& C,
-                       const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper,
-                       const Eigen::Ref<const Eigen::VectorXd>& lb, const Eigen::Ref<const Eigen::VectorXd>& ub);
+  /// Seeds the next warm solve with the constraints of `problem` active at the point x (within
+  /// feasibility_tolerance); for semi-definite problems x is also the first proximal centre.
+  void setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const QPProblem& problem);
 
+  /// The last solve's result (status QPStatus::NotRun before the first).
   const QPResult& result() const { return result_; }
 
  private:
+  // Copies and checks the parts of `problem` in `read` into the workspace (what they invalidate
+  // first); the vectors are checked before anything is touched.
+  void readProblem(const QPProblem& problem, QPChange read);
+  // The solve once the workspace holds the problem.
+  void solveStored(QPStart start, std::chrono::steady_clock::time_point t0);
   // The objective (from H x at x when given), the violation (from C x at x when given), the time
   // and the warm-start state, once result_'s status, x, iterations, active set and multipliers
   // are set.
-  void finishResult(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
-                    const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::VectorXd* rowValuesAtX,
-                    const Eigen::VectorXd* hxAtX, std::chrono::steady_clock::time_point start);
+  void finishResult(const Eigen::VectorXd* rowValuesAtX, const Eigen::VectorXd* hxAtX,
+                    std::chrono::steady_clock::time_point start);
 
   int n_, nEq_, nIneq_;
   QPSettings settings_;
