@@ -9,10 +9,12 @@ slightly from one problem to the next (as between control ticks, and as bench_qp
 BM_QPColdNewMatrices / BM_QPWarmNewMatrices). At every tick each solver solves that tick's
 problem in turn, dynbal cold and warm (two solvers), daqp, quadprog and (every 8th tick)
 proxsuite, so that all see the same machine load; each column is the median over the ticks.
-The peers redo everything on every call. Two more dynbal rows: "cold" re-solves one fixed
-problem (it keeps its factorisations of the unchanged matrices), and "warm" re-solves a sequence
-in which only g and the bounds drift by 1e-3 per tick (a hot start: the factorisation of the
-previous active set is kept).
+The peers redo everything on every call, and so does dynbal on them (the keyword form of
+QPSolver.solve: every part new). Two more dynbal rows use the QPProblem form, which names what
+changed: "cold" re-solves one fixed problem (changed="none": it keeps its factorisations of the
+matrices), and "warm" re-solves a sequence in which only g and the bounds drift by 1e-3 per tick
+(changed=["g", "bounds"], written into the problem in place: a hot start, the factorisation of
+the previous active set is kept).
 
 Two timings per solver:
   * wall: the Python call (includes argument conversion; for dynbal that is a numpy -> Eigen
@@ -68,8 +70,37 @@ def nudge_matrices(p, rng):
 
 
 def run_dynbal(p, solver, warm=False):
+    """The keyword form: every part new."""
     r = solver.solve(p["H"], p["g"], A=p["A"], b=p["b"], C=p["C"], lower=p["lower"], upper=p["upper"],
                      lb=p["lb"], ub=p["ub"], warm_start=warm)
+    assert r.status == "optimal", r.status
+    return r.objective, r.solve_time
+
+
+PARTS = ("H", "g", "A", "b", "C", "lower", "upper", "lb", "ub")
+
+
+def as_problem(p):
+    n, ne, m = p["g"].size, p["b"].size, p["lower"].size
+    problem = dynbal.QPProblem(n, ne, m)
+    for part in PARTS:
+        setattr(problem, part, p[part])
+    return problem
+
+
+def run_dynbal_problem(problem, p, solver, changed, warm=False):
+    """The QPProblem form: the parts named in changed ("all", "none" or a list) are written into
+    problem in place, and the solver is told that only they changed."""
+    if changed == "all":
+        names = PARTS
+    elif changed == "none":
+        names = ()
+    else:
+        bounds = ("lower", "upper", "lb", "ub")
+        names = [name for part in changed for name in (bounds if part == "bounds" else (part,))]
+    for name in names:
+        getattr(problem, name)[...] = p[name]
+    r = solver.solve(problem, changed, warm_start=warm)
     assert r.status == "optimal", r.status
     return r.objective, r.solve_time
 
@@ -135,15 +166,17 @@ def main():
         p = make_problem(n, ne, m, seed=n + ne + m)
         rows = {}
         solver = dynbal.QPSolver(n, ne, m)
-        run_dynbal(p, solver)
-        samples = [sample(lambda: run_dynbal(p, solver)) for _ in range(args.repeat)]
+        problem = as_problem(p)
+        run_dynbal_problem(problem, p, solver, "all")
+        samples = [sample(lambda: run_dynbal_problem(problem, p, solver, "none")) for _ in range(args.repeat)]
         rows["dynbal cold"] = (*median_pair([(w, c) for w, c, _ in samples]), samples[-1][2])
         rng = np.random.default_rng(0)
         seq = [p]
         for _ in range(63):
             seq.append(nudge(seq[-1], rng))
-        run_dynbal(seq[0], solver)
-        samples = [sample(lambda k=k: run_dynbal(seq[k % 64], solver, warm=True)) for k in range(1, args.repeat + 1)]
+        run_dynbal_problem(problem, seq[0], solver, "all")
+        samples = [sample(lambda k=k: run_dynbal_problem(problem, seq[k % 64], solver, ["g", "bounds"], warm=True))
+                   for k in range(1, args.repeat + 1)]
         rows["dynbal warm"] = (*median_pair([(w, c) for w, c, _ in samples]), None)
 
         # The changing sequence, every solver at every tick.

@@ -1,5 +1,5 @@
 """Type stubs of the C++ extension module (one section per library module)."""
-from typing import Iterator, List, Optional, Sequence, Tuple, Union
+from typing import Iterable, Iterator, List, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -215,7 +215,8 @@ class QPSettings:
 class QPResult:
     """Outcome of QPSolver.solve (a copy)."""
     @property
-    def status(self) -> str: ...  # "optimal" | "infeasible" | "unbounded" | "max_iterations" | "time_limit"
+    # "optimal" | "infeasible" | "least_violation" | "unbounded" | "max_iterations" | "time_limit" | "not_run"
+    def status(self) -> str: ...
     @property
     def x(self) -> NDArray: ...
     @property
@@ -235,6 +236,26 @@ class QPResult:
     @property
     def solve_time(self) -> float: ...
 
+class QPProblem:
+    """min 1/2 x'Hx + g'x s.t. A x = b, lower <= C x <= upper, lb <= x <= ub, sized once (H, g, A, b, C
+    zero, bounds infinite). The parts are writable views; assigning one needs its shape."""
+    def __init__(self, n: int, n_eq: int = 0, n_ineq: int = 0) -> None: ...
+    @property
+    def n(self) -> int: ...
+    @property
+    def n_eq(self) -> int: ...
+    @property
+    def n_ineq(self) -> int: ...
+    H: NDArray
+    g: NDArray
+    A: NDArray
+    b: NDArray
+    C: NDArray
+    lower: NDArray
+    upper: NDArray
+    lb: NDArray
+    ub: NDArray
+
 class QPSolver:
     """min 1/2 x'Hx + g'x s.t. A x = b, lower <= C x <= upper, lb <= x <= ub (dense active set)."""
     def __init__(self, n: int, n_eq: int = 0, n_ineq: int = 0, settings: Optional[QPSettings] = None) -> None: ...
@@ -245,14 +266,23 @@ class QPSolver:
     @property
     def n_ineq(self) -> int: ...
     settings: QPSettings
+    @property
+    def result(self) -> QPResult: ...  # a copy of the last solve's; status "not_run" before the first
+    @overload
+    def solve(self, problem: QPProblem, changed: Union[str, Iterable[str]] = "all", *,
+              warm_start: bool = False) -> QPResult:
+        """Solves a QPProblem; changed names the parts that differ from the previous solve's ("all", "none",
+        or some of "H", "g", "A", "b", "C", "bounds"). The others are kept, with what was derived from them."""
+        ...
+    @overload
     def solve(self, H: Optional[ArrayLike] = None, g: Optional[ArrayLike] = None, *, A: Optional[ArrayLike] = None,
               b: Optional[ArrayLike] = None, C: Optional[ArrayLike] = None, lower: Optional[ArrayLike] = None,
               upper: Optional[ArrayLike] = None, lb: Optional[ArrayLike] = None, ub: Optional[ArrayLike] = None,
               warm_start: bool = False, active_set: Optional[ArrayLike] = None,
               x0: Optional[ArrayLike] = None) -> QPResult:
-        """Solves the QP (None = absent). warm_start=True starts from the previous active set; on
-        changed matrices that set is first repaired on one factorisation of it and the result
-        certified (iterations == 0 when the set held), else the dual method runs from it."""
+        """Solves the QP (None = absent), every part new. warm_start=True starts from the previous active
+        set; that set is first repaired on one factorisation of it and the result certified (iterations
+        == 0 when the set held), else the dual method runs from it."""
         ...
 
 # --- feasibility ---

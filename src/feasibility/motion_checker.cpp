@@ -268,15 +268,29 @@ const ComOffset& MotionPrograms::comOffset(const MotionDemand& demand, const Eig
   OffsetProgram& o = offsetProgram();
   QPProblem& qp = o.qp;
   const Vector6d wrench = demand.requiredWrench();
-  stance_.contactMatrix(demand.com, G_);
-  qp.A.topLeftCorner(6, w_) = G_;
-  // Eq. 21: moving the CoM by Delta adds W x Delta to the moment the contacts must supply.
-  qp.A.block<3, 3>(3, w_) = spatial::skew(wrench.head<3>());
-  qp.b.head<6>() = wrench;
-  qp.lb.tail<3>() = -box;
-  qp.ub.tail<3>() = box;
-  const QPResult& r = o.solver.solve(qp, QPChange::A | QPChange::B | QPChange::Bounds,
-                                     o.warm ? QPStart::Warm : QPStart::Cold);
+  // Only what the demand changed is rebuilt and named (a repeated demand keeps the solver's
+  // factorisations, its previous active set's included).
+  QPChange changed = QPChange::None;
+  if (demand.com != o.com || wrench.head<3>() != o.wrench.head<3>()) {
+    stance_.contactMatrix(demand.com, G_);
+    qp.A.topLeftCorner(6, w_) = G_;
+    // Eq. 21: moving the CoM by Delta adds W x Delta to the moment the contacts must supply.
+    qp.A.block<3, 3>(3, w_) = spatial::skew(wrench.head<3>());
+    o.com = demand.com;
+    changed |= QPChange::A;
+  }
+  if (wrench != o.wrench) {
+    qp.b.head<6>() = wrench;
+    o.wrench = wrench;
+    changed |= QPChange::B;
+  }
+  if (box != o.box) {
+    qp.lb.tail<3>() = -box;
+    qp.ub.tail<3>() = box;
+    o.box = box;
+    changed |= QPChange::Bounds;
+  }
+  const QPResult& r = o.solver.solve(qp, changed, o.warm ? QPStart::Warm : QPStart::Cold);
   o.warm = true;
   ComOffset& out = offsetResult_;
   out.status = r.status;

@@ -7,6 +7,7 @@
 #include <dbm/qp/solver.hpp>
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -45,13 +46,18 @@ struct MarginVariant {
 };
 
 // The offset QP over y = (F, Delta): minimise |Delta|^2 / 2 subject to [G_C, [W]x; Ebar, 0] y =
-// [wrench; 0], Zbar F >= 0 and the box on Delta. H, g and C are fixed; each demand changes A's
-// top rows, b and the box.
+// [wrench; 0], Zbar F >= 0 and the box on Delta. H, g and C are fixed; A's top rows follow the
+// CoM and the force W, b the wrench, the bounds the box.
 struct OffsetProgram {
   QPSolver solver;
   QPProblem qp;
   bool warm = false;
-  OffsetProgram(int n, int nEq, int nIneq, const QPSettings& settings) : solver(n, nEq, nIneq, settings), qp(n, nEq, nIneq) {}
+  // What the last solve's A, b and bounds were made from (NaN before the first: all differ).
+  Eigen::Vector3d com = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vector6d wrench = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector3d box = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  OffsetProgram(int n, int nEq, int nIneq, const QPSettings& settings)
+      : solver(n, nEq, nIneq, settings), qp(n, nEq, nIneq) {}
 };
 
 class MotionPrograms {

@@ -421,7 +421,8 @@ double GoldfarbIdnani::score(const DenseProblem& p, int index, double v, int& si
 
 bool GoldfarbIdnani::chooseViolated(const DenseProblem& p, int& id, int& sign, double& slack) {
   // Shortlisted rows are evaluated from C Z and c0 = C xp, so a stale c0 needs the full scan.
-  if (shortCount_ > 0 && !(eliminated_ && cache_->nullSpaceRows && c0Dirty_) && fromShortlist(p, id, sign, slack)) return true;
+  const bool staleC0 = eliminated_ && cache_->nullSpaceRows && c0Dirty_;
+  if (shortCount_ > 0 && !staleC0 && fromShortlist(p, id, sign, slack)) return true;
   return fullScan(p, id, sign, slack);
 }
 

@@ -1,15 +1,12 @@
 #include <dbm/qp/problem.hpp>
-
-#include "../common/validate.hpp"
-
 #include <dbm/spatial/types.hpp>
+
+#include "dimensions.hpp"
 
 namespace dbm {
 
 QPProblem::QPProblem(int n, int n_eq, int n_ineq) {
-  if (n < 1) detail::fail("n (number of variables) must be >= 1, got " + detail::show(n));
-  if (n_eq < 0) detail::fail("n_eq must be >= 0, got " + detail::show(n_eq));
-  if (n_ineq < 0) detail::fail("n_ineq must be >= 0, got " + detail::show(n_ineq));
+  qp_detail::requireDimensions(n, n_eq, n_ineq);
   H.setZero(n, n);
   g.setZero(n);
   A.setZero(n_eq, n);

@@ -1,6 +1,7 @@
 // QPSolver: input checks, the copy into the workspace, and the least-violation fallback.
 #include <dbm/qp/solver.hpp>
 
+#include "dimensions.hpp"
 #include "workspace.hpp"
 
 #include "../common/validate.hpp"
@@ -23,7 +24,8 @@ bool sumIsFinite(const Eigen::MatrixBase<Derived>& m) {
 }
 
 void requireSize(const Eigen::VectorXd& v, Eigen::Index size, const char* name, const char* what) {
-  if (v.size() != size) fail(std::string(name) + " must have " + show(size) + " entries (" + what + "), got " + show(v.size()));
+  if (v.size() != size)
+    fail(std::string(name) + " must have " + show(size) + " entries (" + what + "), got " + show(v.size()));
 }
 
 // A problem for n variables with at most nEq equalities and nIneq inequalities.
@@ -63,9 +65,7 @@ void assertUnchanged(const qp_detail::DenseProblem& p, const QPProblem& q, QPCha
 
 QPSolver::QPSolver(int n, int n_eq, int n_ineq, const QPSettings& settings)
     : n_(n), nEq_(n_eq), nIneq_(n_ineq), settings_(settings) {
-  if (n < 1) fail("n (number of variables) must be >= 1, got " + show(n));
-  if (n_eq < 0) fail("n_eq must be >= 0, got " + show(n_eq));
-  if (n_ineq < 0) fail("n_ineq must be >= 0, got " + show(n_ineq));
+  qp_detail::requireDimensions(n, n_eq, n_ineq);
   setSettings(settings);
   work_ = std::make_unique<qp_detail::Workspace>(n, n_eq, n_ineq, settings.least_violation);
   result_.x.setZero(n);

@@ -278,7 +278,8 @@ void requireSameCheck(const dbm::MotionCheck& got, const dbm::MotionCheck& ref, 
     if (k == broken) {
       CHECK(F.segment(rows.wrench_offset, rows.wrench_size).isZero());
     } else {
-      CHECK((cm.Z.middleRows(rows.inequality_offset, rows.inequality_count) * F).minCoeff() >= got.margin - 1e-6 * scale);
+      const Eigen::VectorXd zf = cm.Z.middleRows(rows.inequality_offset, rows.inequality_count) * F;
+      CHECK(zf.minCoeff() >= got.margin - 1e-6 * scale);
     }
   }
 }

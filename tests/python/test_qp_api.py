@@ -44,7 +44,7 @@ def test_linear_program_and_statuses():
     assert res.status == "optimal" and np.allclose(res.x, [1.6, 1.2])
     assert qp.solve(None, [-1.0, -1.0], C=C, upper=[4.0, np.inf]).status == "unbounded"
     inf = qp.solve(np.eye(2), None, C=C, lower=[1.0, -np.inf], upper=[np.inf, -1.0], lb=[0, 0], ub=[1, 1])
-    assert inf.status == "infeasible"
+    assert inf.status == "least_violation"
     s = dynbal.QPSettings()
     s.max_iterations = 1
     capped = dynbal.QPSolver(2, 0, 2, settings=s)
@@ -82,3 +82,70 @@ def test_bad_construction():
         dynbal.QPSolver(0)
     with pytest.raises(ValueError, match="active set must have"):
         dynbal.QPSolver(2, 0, 1).solve(np.eye(2), np.zeros(2), active_set=np.zeros(5, dtype=np.int32))
+
+
+def test_status_strings_not_run_least_violation_and_infeasible():
+    qp = dynbal.QPSolver(2, 0, 2)
+    assert qp.result.status == "not_run"
+    # x1 + 2 x2 >= 1 and 3 x1 + x2 <= -1 cannot hold on [0, 1]^2. The squared violation
+    # (1 - x1 - 2 x2)^2 + (3 x1 + x2 + 1)^2 is least at x = (0, 1/5) (closed form: on x1 = 0 its
+    # derivative 10 x2 - 2 vanishes, and it grows with x1 there).
+    C = np.array([[1.0, 2.0], [3.0, 1.0]])
+    args = dict(C=C, lower=[1.0, -np.inf], upper=[np.inf, -1.0], lb=[0, 0], ub=[1, 1])
+    point = qp.solve(np.eye(2), None, **args)
+    assert point.status == "least_violation"
+    assert np.allclose(point.x, [0.0, 0.2], atol=1e-7)
+    assert qp.result.status == "least_violation"
+    s = dynbal.QPSettings()
+    s.least_violation = False
+    assert dynbal.QPSolver(2, 0, 2, settings=s).solve(np.eye(2), None, **args).status == "infeasible"
+
+
+def test_problem_form_keeps_what_is_not_named_changed():
+    rng = np.random.default_rng(3)
+    n, ne, m = 10, 3, 25
+    M = rng.normal(size=(n, n))
+    x0 = rng.normal(size=n)
+    p = dynbal.QPProblem(n, ne, m)
+    assert (p.n, p.n_eq, p.n_ineq) == (n, ne, m)
+    assert np.all(p.H == 0) and np.all(p.lower == -np.inf) and np.all(p.ub == np.inf)
+    p.H = M @ M.T + np.eye(n)
+    p.g[:] = rng.normal(size=n)  # the parts are writable views
+    p.A = rng.normal(size=(ne, n))
+    p.b[:] = p.A @ x0
+    p.C = rng.normal(size=(m, n))
+    p.lower[:] = p.C @ x0 - 0.5
+    p.upper[:] = p.C @ x0 + 0.5
+    kw = dict(A=p.A, b=p.b, C=p.C, lower=p.lower, upper=p.upper)
+    qp = dynbal.QPSolver(n, ne, m)
+    first = qp.solve(p)
+    assert first.status == "optimal"
+    assert np.isclose(first.objective, dynbal.QPSolver(n, ne, m).solve(p.H, p.g, **kw).objective, rtol=1e-12)
+    # g and the bounds move: named, they give the keyword form's (fresh) answer, warm and cold.
+    p.g[:] += 1e-2 * rng.normal(size=n)
+    p.upper[:] += 1e-2
+    fresh = dynbal.QPSolver(n, ne, m).solve(p.H, p.g, **kw)
+    warm = qp.solve(p, changed=["g", "bounds"], warm_start=True)
+    assert np.allclose(warm.x, fresh.x, atol=1e-9) and np.isclose(warm.objective, fresh.objective)
+    assert np.allclose(qp.solve(p, changed="none").x, fresh.x, atol=1e-9)
+    # H changes: named, the answer is the fresh one.
+    p.H[0, 0] += 1.0
+    fresh = dynbal.QPSolver(n, ne, m).solve(p.H, p.g, **kw)
+    assert np.allclose(qp.solve(p, changed=("H",)).x, fresh.x, atol=1e-9)
+
+
+def test_problem_form_errors():
+    p = dynbal.QPProblem(2, 0, 1)
+    with pytest.raises(ValueError, match="g must be 2, got 3"):
+        p.g = np.zeros(3)
+    with pytest.raises(ValueError, match="C must be 1 x 2, got 2 x 2"):
+        p.C = np.eye(2)
+    qp = dynbal.QPSolver(2, 0, 1)
+    with pytest.raises(ValueError, match="unknown part 'x'"):
+        qp.solve(p, changed=["g", "x"])
+    with pytest.raises(TypeError):
+        qp.solve(p, changed=[1])
+    qp.solve(p)
+    # One row fewer without naming C and the bounds: refused.
+    with pytest.raises(ValueError, match="QPChange must include C and Bounds"):
+        qp.solve(dynbal.QPProblem(2, 0, 0), changed=["g"])

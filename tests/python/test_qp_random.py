@@ -170,6 +170,11 @@ def solve_proxsuite(p):
     return "other", None
 
 
+def verdict(status):
+    """dynbal's status as the peers state it: a least-violation point is an infeasible verdict."""
+    return "infeasible" if status == "least_violation" else status
+
+
 def close(a, b, rtol=RTOL):
     return abs(a - b) <= rtol * max(1.0, abs(a), abs(b))
 
@@ -185,7 +190,7 @@ def test_random_problems_agree_with_reference_solvers(kind):
     for trial in range(count):
         p = make_problem(rng, kind)
         res = solve_dynbal(p)
-        expected = "optimal" if p.feasible else "infeasible"
+        expected = "optimal" if p.feasible else "least_violation"  # least_violation is on by default
         if p.feasible and kind[0] == "lp" and res.status == "unbounded":
             expected = "unbounded"  # LP with a free direction: check the ray below
         assert res.status == expected, (kind, trial, res.status)
@@ -195,13 +200,13 @@ def test_random_problems_agree_with_reference_solvers(kind):
             st, f = solve_quadprog(p)
             # quadprog rejects dependent equalities as "inconsistent": no verdict to compare then.
             if not (kind[1] == "degenerate" and st == "infeasible"):
-                assert st == res.status, ("quadprog", kind, trial, st, res.status)
+                assert st == verdict(res.status), ("quadprog", kind, trial, st, res.status)
                 if st == "optimal":
                     assert close(f, res.objective), ("quadprog", kind, trial, f, res.objective)
                 checked["quadprog"] += 1
         st, f = solve_daqp(p)
         if st != "other":
-            assert st == res.status, ("daqp", kind, trial, st, res.status)
+            assert st == verdict(res.status), ("daqp", kind, trial, st, res.status)
             if st == "optimal":
                 assert close(f, res.objective), ("daqp", kind, trial, f, res.objective)
             checked["daqp"] += 1
@@ -248,7 +253,7 @@ def warm_solve_against_daqp(p, solver, where):
     warm = solve_dynbal(p, solver, warm=True)
     st, f = solve_daqp(p)
     if st != "other":
-        assert warm.status == st, (where, warm.status, st)
+        assert verdict(warm.status) == st, (where, warm.status, st)
         if st == "optimal":
             assert close(warm.objective, f), (where, warm.objective, f)
     return warm, st
@@ -351,7 +356,7 @@ def test_least_violation_point_matches_elastic_reference():
     for trial in range(200):
         p = make_problem(rng, ("pd", "infeasible"))
         res = solve_dynbal(p)
-        assert res.status == "infeasible"
+        assert res.status == "least_violation"
         viol = np.maximum(0, np.maximum(p.lower - p.C @ res.x, p.C @ res.x - p.upper))
         # Reference: min 1/2 |s|^2 over (x, s) with the same hard equalities/bounds, by quadprog
         # on a slightly regularised x-block (the minimal |s| is unique).

@@ -41,7 +41,9 @@ struct QPSettings {
   /// When the inequalities cannot all hold, also compute the least-violation point (the
   /// minimiser of the squared violation of the general inequalities l <= Cx <= u, with the
   /// equalities and the variable bounds kept hard, and among those points the one with the
-  /// smallest objective). Costs a second workspace of n + n_ineq variables at construction.
+  /// smallest objective), and report it as QPStatus::LeastViolation (QPStatus::Infeasible, with
+  /// no point, when it is off, or when the equalities and bounds cannot hold either). Costs a
+  /// second workspace of n + n_ineq variables at construction.
   bool least_violation = true;
 };
 

@@ -80,10 +80,11 @@ class QPSolver {
 
   const QPSettings& settings() const { return settings_; }
   /// Changes tolerances and limits (least_violation cannot be switched on after construction
-  /// when it was off, as its workspace would be missing).
+  /// when it was off, as its workspace would be missing). The next solve reads every part again:
+  /// the copies were checked, and the factorisations judged, with the old tolerances.
   void setSettings(const QPSettings& settings);
 
-  /// Solves `problem`, of which `changed` names the parts that differ from the previous call's
+  /// Solves `problem`, of which `changed` names the parts that differ from the last solve's
   /// (QPChange::All for a new problem). Throws std::invalid_argument for wrong sizes (a problem
   /// has n variables and at most n_eq and n_ineq rows; a change in the number of rows of A or C
   /// must flag A and b, or C and Bounds), non-finite H, g, A, b, C, NaN bounds, lower > upper,
