@@ -37,8 +37,9 @@ target_include_directories(dbm PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(dbm PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r CGAL::CGAL ${urdfdom_LIBRARIES})
-target_include_directories(dbm SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+# urdfdom through its imported target (not its urdfdom_LIBRARIES paths), so that a static libdbm's
+# export names it and dbmConfig.cmake can find it for the consumer's link.
+target_link_libraries(dbm PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r CGAL::CGAL urdfdom::urdfdom_model)
 
 # Where the built-in robot description lives: in the source tree for builds, under share/ once installed.
 set(DBM_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/dbm)
@@ -54,6 +55,8 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/data)
   install(DIRECTORY data/ DESTINATION ${DBM_DATA_INSTALL_DIR})
 endif()
 install(EXPORT dbmTargets NAMESPACE dbm:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dbm)
+# A static libdbm leaves its private dependencies to the consumer's link: dbmConfig.cmake must find them.
+get_target_property(DBM_LIBRARY_TYPE dbm TYPE)
 configure_package_config_file(cmake/dbmConfig.cmake.in ${PROJECT_BINARY_DIR}/dbmConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dbm)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/dbmConfigVersion.cmake COMPATIBILITY SameMinorVersion)

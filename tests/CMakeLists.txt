@@ -9,14 +9,35 @@ target_include_directories(dbm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_compile_definitions(dbm_tests PRIVATE DBM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(dbm_tests)
 
-# A downstream project that does find_package(dbm) against an install of this build.
+# A downstream project that does find_package(dbm) against an install of dbm, once with a shared
+# and once with a static libdbm (whose private dependencies the consumer must then link itself).
+# The variant this build already is installs this build; the other builds the library alone.
 if(NOT DBM_SANITIZE)
-  add_test(NAME consumer_find_package
-    COMMAND ${CMAKE_COMMAND}
-      -DDBM_BINARY_DIR=${PROJECT_BINARY_DIR}
-      -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-      -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  foreach(shared ON OFF)
+    if(shared)
+      set(kind shared)
+      set(library_type SHARED_LIBRARY)
+    else()
+      set(kind static)
+      set(library_type STATIC_LIBRARY)
+    endif()
+    set(installed_build "")
+    if((BUILD_SHARED_LIBS AND shared) OR (NOT BUILD_SHARED_LIBS AND NOT shared))
+      set(installed_build ${PROJECT_BINARY_DIR})
+    endif()
+    add_test(NAME consumer_find_package_${kind}
+      COMMAND ${CMAKE_COMMAND}
+        -DDBM_BINARY_DIR=${installed_build}
+        -DDBM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+        -DDBM_SHARED=${shared}
+        -DDBM_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+        -DDBM_GENERATOR=${CMAKE_GENERATOR}
+        -DDBM_LIBRARY_TYPE=${library_type}
+        -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+        -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test_${kind}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+    set_tests_properties(consumer_find_package_${kind} PROPERTIES TIMEOUT 1200)
+  endforeach()
 endif()
 
 # The Python suite, against the dynbal installed in the interpreter given by DBM_PYTHON.

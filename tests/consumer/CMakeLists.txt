@@ -1,5 +1,10 @@
 cmake_minimum_required(VERSION 3.22)
 project(dbm_consumer LANGUAGES CXX)
 find_package(dbm REQUIRED)
+# run_consumer.cmake says which kind of libdbm it installed; make sure that is the one found.
+get_target_property(found_type dbm::dbm TYPE)
+if(DBM_LIBRARY_TYPE AND NOT found_type STREQUAL DBM_LIBRARY_TYPE)
+  message(FATAL_ERROR "dbm::dbm is a ${found_type}, expected a ${DBM_LIBRARY_TYPE}")
+endif()
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE dbm::dbm)
