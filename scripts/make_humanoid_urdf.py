@@ -183,7 +183,10 @@ def build():
     trunk_length = (LENGTHS["shoulder_height"] - LENGTHS["hip_height"]) * H
     hip_width = LENGTHS["hip_width"] * H
     trunk_mass = SEGMENTS["trunk"][0] * TOTAL_MASS
-    box = lambda a, b: trunk_mass * (a * a + b * b) / 12.0
+
+    def box(a, b):  # principal moment of the trunk as a box with sides a, b across the axis
+        return trunk_mass * (a * a + b * b) / 12.0
+
     u.link("pelvis", trunk_mass, (0, 0, SEGMENTS["trunk"][1] * trunk_length),
            (box(hip_width, trunk_length), box(TRUNK_DEPTH, trunk_length), box(hip_width, TRUNK_DEPTH)))
 
@@ -195,7 +198,8 @@ def build():
     u.link("head", m, (0, 0, c), (i, i, HEAD_LONGITUDINAL_RATIO * i))
     u.joint("neck_yaw", "revolute", "pelvis", "head", xyz=(0, 0, neck_z), axis="0 0 1", limits=JOINTS["neck_yaw"])
 
-    thigh, shank = (LENGTHS["hip_height"] - LENGTHS["knee_height"]) * H, (LENGTHS["knee_height"] - LENGTHS["ankle_height"]) * H
+    thigh = (LENGTHS["hip_height"] - LENGTHS["knee_height"]) * H
+    shank = (LENGTHS["knee_height"] - LENGTHS["ankle_height"]) * H
     ankle_height = LENGTHS["ankle_height"] * H
     upper_arm, forearm, hand = LENGTHS["upper_arm"] * H, LENGTHS["forearm"] * H, LENGTHS["hand"] * H
     sites = []
@@ -261,7 +265,8 @@ def build():
         "<!-- A 75 kg, 1.75 m adult male after Winter's anthropometric tables: floating base + 27 joints = 33 DoF. -->",
         '<robot name="dbm_humanoid">',
         "  <!-- Contact sites read by dbm (urdfdom ignores them): convex polygons, counter-clockwise, in the x-y plane",
-        "       of the named frame (metres; z = 0 is the contact surface, +z points into the robot); one vertex = point. -->",
+        "       of the named frame (metres; z = 0 is the contact surface, +z points into the robot);"
+        " one vertex = point. -->",
     ]
     for name, frame, points in sites:
         vertices = "; ".join(f"{x:.4f} {y:.4f}" for x, y in points)

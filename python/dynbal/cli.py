@@ -17,8 +17,7 @@ import numpy as np
 from . import _dynbal as core
 from . import feet
 from .heatmap import draw_heatmap
-from .table1 import PAPER_RECT_ROWS, table_data, format_table
-
+from .table1 import PAPER_RECT_ROWS, format_table, table_data
 
 
 class UsageError(Exception):
@@ -39,7 +38,7 @@ def _points(text):
     try:
         rows = [[float(v) for v in item.split(",")] for item in text.split(";") if item.strip()]
     except ValueError:
-        raise UsageError(f"--vertices: cannot read numbers in {text!r} (expected 'x,y;x,y;...')")
+        raise UsageError(f"--vertices: cannot read numbers in {text!r} (expected 'x,y;x,y;...')") from None
     if not rows or any(len(r) != 2 for r in rows):
         raise UsageError(f"--vertices: each point needs exactly two coordinates, got {text!r}")
     pts = np.array(rows, dtype=float)
@@ -52,7 +51,7 @@ def _vector3(text, option):
     try:
         v = [float(s) for s in text.split(",")]
     except ValueError:
-        raise UsageError(f"{option}: expected 'x,y,z', got {text!r}")
+        raise UsageError(f"{option}: expected 'x,y,z', got {text!r}") from None
     if len(v) != 3 or not all(math.isfinite(x) for x in v):
         raise UsageError(f"{option}: expected three finite numbers 'x,y,z', got {text!r}")
     return np.array(v)
@@ -71,7 +70,7 @@ def _contact_points(args):
         try:
             return feet.rectangle(*args.rect)
         except ValueError as exc:
-            raise UsageError(f"--rect: {exc}")
+            raise UsageError(f"--rect: {exc}") from exc
     return feet.FEET[args.foot]
 
 

@@ -50,7 +50,10 @@ def format_table(data):
             cols.append((f"{short} {o} ms", f"{foot}_{o}_ms", "{:.2f}"))
     cells = [[fmt.format(e[key]) for _, key, fmt in cols] for e in data]
     widths = [max(len(h), *(len(r[i]) for r in cells)) for i, (h, _, _) in enumerate(cols)]
-    line = lambda items: "  ".join(s.rjust(w) for s, w in zip(items, widths))
+
+    def line(items):
+        return "  ".join(s.rjust(w) for s, w in zip(items, widths))
+
     text = [line([h for h, _, _ in cols]), line(["-" * w for w in widths])]
     text += [line(r) for r in cells]
     return "\n".join(text)

@@ -12,6 +12,7 @@ from scipy.optimize import linprog, nnls
 
 import dynbal
 from dynbal import feet
+
 from conftest import assert_same_rows, random_contact, unit_rows
 
 BACKENDS = ["qhull", "cgal"]
@@ -173,7 +174,7 @@ def test_theorem1_both_ways(kind, rng):
             assert d.contains(G @ a)
 
         # just outside a facet: on the facet, then a step against its normal
-        for i, z in enumerate(Z):
+        for z in Z:
             on = np.abs(z @ G) < 1e-9 * np.linalg.norm(G, axis=0)
             w = G[:, on] @ rng.uniform(0.5, 1.5, on.sum())
             assert d.contains(w), "a point of the facet must pass"
@@ -281,7 +282,8 @@ def test_composite_matrix_blocks():
     assert st.wrench_size == 9 and st.names == ["foot", "hand"]
     Z, E = st.composite_matrix()
     Z1 = np.asarray(dynbal.balance_matrix(foot).Z)
-    B1 = np.zeros((6, 6)); B1[:3, :3] = B1[3:, 3:] = R1.T
+    B1 = np.zeros((6, 6))
+    B1[:3, :3] = B1[3:, 3:] = R1.T
     S2 = hand.cone.face_form()  # a point carries its force alone: its pyramid rows
     expected = np.zeros((len(Z1) + len(S2), 9))
     expected[:len(Z1), :6] = Z1 @ B1
@@ -333,7 +335,6 @@ def yaw_by_lp(contact, cop, ft, fz):
     their pyramids summing to (ft, fz) with their centre of pressure at cop."""
     U = contact.cone.span_form()
     V = np.asarray(contact.vertices)
-    m = U.shape[1]
     A_eq, tz = [], []
     for x, y in V:
         r = np.array([x, y, 0.0])
