@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Installs everything, then runs every test: the C++ Catch2 suite, the find_package consumer,
-# the pytest suite, the colcon build, and the C++ suite again under ASan + UBSan.
+# Installs everything, lints (scripts/lint.sh: formatting, naming, ruff, stubtest), then runs every
+# test: the C++ Catch2 suite, the find_package consumers (shared and static libdbm), the pytest
+# suite, the colcon build, and the C++ suite again under ASan + UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install.sh
 root=$PWD
 jobs=${JOBS:-2}
+
+echo "==> lint"
+JOBS=$jobs bash scripts/lint.sh
 
 echo "==> C++ build (Release) and ctest"
 # Tests and benchmarks on explicitly: scripts/bench.sh configures the same directory without tests.

@@ -1,5 +1,6 @@
 // Bindings of the DBM core: friction pyramids, contacts, balance matrices, stances.
-#include <dbm/dbm.hpp>
+#include <dbm/geometry.hpp>
+
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -62,18 +63,20 @@ void bindGeometry(py::module_& m) {
   py::class_<dbm::Contact>(m, "Contact",
                            "A point, line or surface contact in its own frame (z along the normal, points in z = 0).\n"
                            "Build one with SurfaceContact, LineContact or PointContact.")
-      .def_property_readonly("kind", [](const dbm::Contact& c) { return std::string(dbm::toString(c.kind())); },
-                             "'point', 'line' or 'surface'.")
+      .def_property_readonly(
+          "kind", [](const dbm::Contact& c) { return std::string(dbm::toString(c.kind())); },
+          "'point', 'line' or 'surface'.")
       .def_property_readonly("vertices", &dbm::Contact::vertices,
                              "Contact points (n x 2); for a surface, the hull corners counter-clockwise.")
       .def_property_readonly("reference", &dbm::Contact::reference, "Point moments are taken about (contact frame).")
       .def_property_readonly("cone", &dbm::Contact::cone)
       .def_static("from_site", &dbm::Contact::fromSite, py::arg("site"), py::arg("cone"),
-                  "The contact of a model's ContactSite, in the site's frame (1 vertex: point, 2: line, more: surface).")
+                  "The contact of a model's ContactSite in the site's frame (1 vertex: point, 2: line, more: surface).")
       .def("partial", &dbm::Contact::partial, py::arg("vertex_indices"),
            "A contact on some of this contact's vertices (1: point, 2: line, >= 3: surface).")
       .def("__repr__", [](const dbm::Contact& c) {
-        return "Contact(kind='" + std::string(dbm::toString(c.kind())) + "', vertices=" + std::to_string(c.vertices().rows()) + ")";
+        return "Contact(kind='" + std::string(dbm::toString(c.kind())) +
+               "', vertices=" + std::to_string(c.vertices().rows()) + ")";
       });
 
   m.def(
@@ -93,7 +96,8 @@ void bindGeometry(py::module_& m) {
       "A contact along the segment between two distinct points (2 x 2).");
   m.def(
       "PointContact",
-      [](const dbm::FrictionCone& cone, std::optional<Eigen::Vector2d> location, std::optional<Eigen::Vector3d> reference) {
+      [](const dbm::FrictionCone& cone, std::optional<Eigen::Vector2d> location,
+         std::optional<Eigen::Vector3d> reference) {
         return dbm::Contact::point(cone, location ? *location : Eigen::Vector2d::Zero(), orZero(reference));
       },
       py::arg("cone"), py::arg("location") = py::none(), py::arg("reference") = py::none(),
@@ -170,7 +174,10 @@ void bindGeometry(py::module_& m) {
           py::arg("contact"), py::arg("rotation"), py::arg("position"),
           "Moves a contact (name or index) to a new placement; its DBM and layout stay.")
       .def(
-          "row_range", [](const dbm::Stance& s, const std::variant<int, std::string>& contact) { return s.rowRange(stanceIndex(s, contact)); },
+          "row_range",
+          [](const dbm::Stance& s, const std::variant<int, std::string>& contact) {
+            return s.rowRange(stanceIndex(s, contact));
+          },
           py::arg("contact"), "Where a contact (name or index) sits in F_ext, Zbar and Ebar (a StanceRows).")
       .def("without", &dbm::Stance::without, py::arg("name"), "A copy without the named contact.")
       .def("index_of", &dbm::Stance::indexOf, py::arg("name"))
@@ -180,18 +187,23 @@ void bindGeometry(py::module_& m) {
                                for (const auto& c : s.contacts()) names.push_back(c.name);
                                return names;
                              })
-      .def_property_readonly("layout",
-                             [](const dbm::Stance& s) {
-                               py::list out;
-                               for (const auto& c : s.contacts()) out.append(py::make_tuple(c.name, c.offset, c.size));
-                               return out;
-                             },
-                             "[(name, offset, size)] of each contact's slice of F_ext.")
-      .def("balance_matrix", [](const dbm::Stance& s, const std::string& name) { return s.contact(s.indexOf(name)).dbm; },
-           py::arg("name"), "The named contact's DBM (contact frame).")
-      .def("reference_point", [](const dbm::Stance& s, const std::string& name) { return s.contact(s.indexOf(name)).referencePoint(); },
-           py::arg("name"),
-           "World point the named contact's wrench refers to (moment reference; a point contact's location).")
+      .def_property_readonly(
+          "layout",
+          [](const dbm::Stance& s) {
+            py::list out;
+            for (const auto& c : s.contacts()) out.append(py::make_tuple(c.name, c.offset, c.size));
+            return out;
+          },
+          "[(name, offset, size)] of each contact's slice of F_ext.")
+      .def(
+          "balance_matrix",
+          [](const dbm::Stance& s, const std::string& name) { return s.contact(s.indexOf(name)).dbm; }, py::arg("name"),
+          "The named contact's DBM (contact frame).")
+      .def(
+          "reference_point",
+          [](const dbm::Stance& s, const std::string& name) { return s.contact(s.indexOf(name)).referencePoint(); },
+          py::arg("name"),
+          "World point the named contact's wrench refers to (moment reference; a point contact's location).")
       .def_property_readonly("wrench_size", &dbm::Stance::wrenchSize, "len(F_ext).")
       .def("__len__", &dbm::Stance::contactCount)
       .def("composite_matrix", py::overload_cast<>(&dbm::Stance::compositeMatrix, py::const_),
@@ -212,7 +224,8 @@ void bindGeometry(py::module_& m) {
         }
         return py::make_tuple(lower, upper);
       },
-      py::arg("dbm"), py::arg("cop"), py::arg("tangential_force") = Eigen::Vector2d::Zero(), py::arg("normal_force") = 1.0,
+      py::arg("dbm"), py::arg("cop"), py::arg("tangential_force") = Eigen::Vector2d::Zero(),
+      py::arg("normal_force") = 1.0,
       "Interval (lower, upper) of torque about the contact normal through each centre of pressure\n"
       "(cop: (n, 2) array) for the given tangential force and F_z; NaN where that CoP is impossible.");
 }

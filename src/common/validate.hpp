@@ -47,8 +47,8 @@ void requireRotation(const Eigen::Matrix3d& R, const What& what) {
   if (finite && orthogonality <= 1e-9 && R.determinant() > 0.0) return;
   const std::string name(what);
   if (!finite) requireFinite(R, name.c_str());
-  fail(name + " is not a rotation matrix (max |R^T R - I| = " + show(orthogonality) + ", det = " + show(R.determinant()) +
-       ")");
+  fail(name + " is not a rotation matrix (max |R^T R - I| = " + show(orthogonality) +
+       ", det = " + show(R.determinant()) + ")");
 }
 
 }  // namespace dbm::detail

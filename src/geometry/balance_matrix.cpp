@@ -122,7 +122,8 @@ bool facetRows(const detail::Hyperplanes& planes, const AffineSpan& span, const 
       Matrix6d gram = E.transpose() * E;
       const std::uint64_t* bits = bitsOf(f);
       for (Eigen::Index k = 0; k < count; ++k)
-        if (bits[k / 64] >> (k % 64) & 1U) gram.noalias() += G.col(k) * G.col(k).transpose() / (genNorm(k) * genNorm(k));
+        if (bits[k / 64] >> (k % 64) & 1U)
+          gram.noalias() += G.col(k) * G.col(k).transpose() / (genNorm(k) * genNorm(k));
       Eigen::SelfAdjointEigenSolver<Matrix6d> eig(gram);
       if (eig.eigenvalues()(1) < 1e-12) continue;  // touches too little to be a facet
       const Vector6d fitted = eig.eigenvectors().col(0);

@@ -47,9 +47,7 @@ MatrixX2d convexHull2d(const MatrixX2d& points, double tol) {
   return out;
 }
 
-double extent(const MatrixX2d& points) {
-  return points.rows() ? std::max(1.0, points.cwiseAbs().maxCoeff()) : 1.0;
-}
+double extent(const MatrixX2d& points) { return points.rows() ? std::max(1.0, points.cwiseAbs().maxCoeff()) : 1.0; }
 
 }  // namespace
 
@@ -79,8 +77,7 @@ Contact Contact::line(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const 
 }
 
 Contact Contact::surface(const MatrixX2d& points, const FrictionCone& cone, const Eigen::Vector3d& reference) {
-  if (points.rows() < 3)
-    detail::fail("a surface contact needs at least 3 points, got " + detail::show(points.rows()));
+  if (points.rows() < 3) detail::fail("a surface contact needs at least 3 points, got " + detail::show(points.rows()));
   detail::requireFinite(points, "surface contact points");
   const double scale = extent(points);
   MatrixX2d hull = convexHull2d(points, 1e-12 * scale * scale);

@@ -13,7 +13,7 @@ namespace {
 struct ContactField {
   const char* field;
   const std::string& name;
-  operator std::string() const { return std::string(field) + " of contact '" + name + "'"; }
+  explicit operator std::string() const { return std::string(field) + " of contact '" + name + "'"; }
 };
 
 void requireRotation(const Eigen::Matrix3d& R, const std::string& name) {

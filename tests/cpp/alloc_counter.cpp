@@ -31,10 +31,12 @@ inline void countOne() {
 #if DBM_COUNT_MALLOC
 // The C allocator, interposed: count, then forward to glibc's implementation.
 extern "C" {
+// NOLINTBEGIN(readability-identifier-naming): glibc's names
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
 void* __libc_realloc(void*, std::size_t);
 void* __libc_memalign(std::size_t, std::size_t);
+// NOLINTEND(readability-identifier-naming)
 void* malloc(std::size_t size) {
   countOne();
   return __libc_malloc(size);
@@ -83,8 +85,12 @@ void* operator new(std::size_t size) { return countedAllocOrThrow(size); }
 void* operator new[](std::size_t size) { return countedAllocOrThrow(size); }
 void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return countedAlloc(size); }
 void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return countedAlloc(size); }
-void* operator new(std::size_t size, std::align_val_t a) { return countedAllocOrThrow(size, static_cast<std::size_t>(a)); }
-void* operator new[](std::size_t size, std::align_val_t a) { return countedAllocOrThrow(size, static_cast<std::size_t>(a)); }
+void* operator new(std::size_t size, std::align_val_t a) {
+  return countedAllocOrThrow(size, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t size, std::align_val_t a) {
+  return countedAllocOrThrow(size, static_cast<std::size_t>(a));
+}
 void* operator new(std::size_t size, std::align_val_t a, const std::nothrow_t&) noexcept {
   return countedAlloc(size, static_cast<std::size_t>(a));
 }

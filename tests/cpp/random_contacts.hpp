@@ -30,7 +30,8 @@ inline Contact randomSurface(std::mt19937& rng, int minFaces = 3, int maxFaces =
   std::uniform_int_distribution<int> count(3, 7);
   for (;;) {
     try {
-      return Contact::surface(randomPolygon(rng, count(rng)), randomCone(rng, minFaces, maxFaces), randomReference(rng));
+      return Contact::surface(randomPolygon(rng, count(rng)), randomCone(rng, minFaces, maxFaces),
+                              randomReference(rng));
     } catch (const std::invalid_argument&) {  // a degenerate draw: try again
     }
   }

@@ -11,8 +11,10 @@ using dbm::FrictionCone;
 
 TEST_CASE("pyramid fractions follow their closed forms and Table 1", "[cone]") {
   // Table 1 of the paper: % volume and % max force, as printed (one decimal).
-  const struct { int m; double volume, force; } table[] = {
-      {4, 63.7, 70.7}, {6, 82.7, 86.6}, {8, 90.0, 92.4}, {10, 93.6, 95.1}, {12, 95.5, 96.6}};
+  const struct {
+    int m;
+    double volume, force;
+  } table[] = {{4, 63.7, 70.7}, {6, 82.7, 86.6}, {8, 90.0, 92.4}, {10, 93.6, 95.1}, {12, 95.5, 96.6}};
   for (const auto& row : table) {
     const FrictionCone cone = FrictionCone::typeA(0.9, row.m);
     // m = 10: the closed form gives 93.55 %, which the paper prints as 93.6.

@@ -30,7 +30,8 @@ Stance fourContacts(std::mt19937& rng) {
   s.add("left_foot", Contact::surface(foot(), cone), randomRotation(rng), {0.0, 0.1, 0.0});
   s.add("right_foot", Contact::surface(foot(), cone), randomRotation(rng), {0.05, -0.1, 0.02});
   s.add("hand", Contact::point(cone), randomRotation(rng), {0.4, 0.2, 1.1});
-  s.add("forearm", Contact::line({0.1, 0.0}, {-0.1, 0.0}, cone, {0.0, 0.0, 0.0}), randomRotation(rng), {0.3, -0.3, 1.0});
+  s.add("forearm", Contact::line({0.1, 0.0}, {-0.1, 0.0}, cone, {0.0, 0.0, 0.0}), randomRotation(rng),
+        {0.3, -0.3, 1.0});
   return s;
 }
 
@@ -62,7 +63,8 @@ TEST_CASE("the composite DBM is each contact's DBM on its contact-frame wrench",
       continue;
     }
     // Put the force at the first contact point so it is valid for surface and line alike.
-    const Eigen::Vector3d r = Eigen::Vector3d(c.contact.vertices()(0, 0), c.contact.vertices()(0, 1), 0) - c.contact.reference();
+    const Eigen::Vector3d r = Eigen::Vector3d(c.contact.vertices()(0, 0), c.contact.vertices()(0, 1), 0) -
+                              c.contact.reference();
     F.segment<3>(c.offset) = c.rotation * fLocal;
     F.segment<3>(c.offset + 3) = c.rotation * r.cross(fLocal);
   }
@@ -88,7 +90,7 @@ TEST_CASE("the composite DBM is each contact's DBM on its contact-frame wrench",
   const Eigen::MatrixXd Zw = wall.compositeMatrix().Z;
   CHECK((Zw * Eigen::Vector3d(1, 0, 0)).minCoeff() > 0);
   CHECK((Zw * Eigen::Vector3d(-1, 0, 0)).minCoeff() < 0);
-  CHECK((Zw * Eigen::Vector3d(1, 0, 0.6)).minCoeff() < 0);   // slides: 0.6 > mu / sqrt(2) for type A m = 4
+  CHECK((Zw * Eigen::Vector3d(1, 0, 0.6)).minCoeff() < 0);  // slides: 0.6 > mu / sqrt(2) for type A m = 4
   CHECK((Zw * Eigen::Vector3d(1, 0, 0.3)).minCoeff() > 0);
 }
 
@@ -132,7 +134,8 @@ TEST_CASE("stances reject bad placements and names", "[stance][bad-input]") {
   Eigen::Matrix3d withNan = Eigen::Matrix3d::Identity();
   withNan(0, 1) = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_AS(s.add("a", c, withNan, Eigen::Vector3d::Zero()), std::invalid_argument);
-  CHECK_THROWS_AS(s.add("a", c, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, std::numeric_limits<double>::infinity(), 0)),
+  CHECK_THROWS_AS(s.add("a", c, Eigen::Matrix3d::Identity(),
+                        Eigen::Vector3d(0, std::numeric_limits<double>::infinity(), 0)),
                   std::invalid_argument);
   CHECK_THROWS_AS(s.add("", c, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()), std::invalid_argument);
   s.add("a", c, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
@@ -140,10 +143,13 @@ TEST_CASE("stances reject bad placements and names", "[stance][bad-input]") {
   CHECK_THROWS_WITH(s.indexOf("b"), Catch::Contains("'b'"));
   CHECK_THROWS_AS(s.without("b"), std::invalid_argument);
   CHECK(s.without("a").contactCount() == 0);
-  CHECK_THROWS_AS(s.contactMatrix(Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0)), std::invalid_argument);
+  CHECK_THROWS_AS(s.contactMatrix(Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0)),
+                  std::invalid_argument);
   // A DBM computed about another reference point does not fit the contact.
-  const BalanceMatrix other = balanceMatrix(Contact::surface(foot(), FrictionCone::typeA(0.5, 4), Eigen::Vector3d(0.1, 0, 0)));
-  CHECK_THROWS_WITH(s.add("b", c, other, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()), Catch::Contains("reference"));
+  const BalanceMatrix other =
+      balanceMatrix(Contact::surface(foot(), FrictionCone::typeA(0.5, 4), Eigen::Vector3d(0.1, 0, 0)));
+  CHECK_THROWS_WITH(s.add("b", c, other, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()),
+                    Catch::Contains("reference"));
 }
 
 TEST_CASE("the yaw-torque range is exactly what the DBM admits", "[yaw]") {
@@ -242,9 +248,10 @@ TEST_CASE("rowRange gives each contact's slice of F_ext, Zbar and Ebar", "[stanc
     CHECK(r.inequality_count == (point ? c.contact.cone().faces() : c.dbm.Z.rows()));
     CHECK(r.equality_count == (point ? 0 : c.dbm.E.rows()));
     // The block is exactly where the contact's rows are nonzero.
-    CHECK(zbar.Z.block(r.inequality_offset, r.wrench_offset, r.inequality_count, r.wrench_size).cwiseAbs().maxCoeff() > 0.0);
-    CHECK(zbar.Z.middleRows(r.inequality_offset, r.inequality_count).cwiseAbs().sum() ==
-          Approx(zbar.Z.block(r.inequality_offset, r.wrench_offset, r.inequality_count, r.wrench_size).cwiseAbs().sum()));
+    const auto block = zbar.Z.block(r.inequality_offset, r.wrench_offset, r.inequality_count, r.wrench_size);
+    CHECK(block.cwiseAbs().maxCoeff() > 0.0);
+    const auto rows = zbar.Z.middleRows(r.inequality_offset, r.inequality_count);
+    CHECK(rows.cwiseAbs().sum() == Approx(block.cwiseAbs().sum()));
     wrench += r.wrench_size;
     z += r.inequality_count;
     e += r.equality_count;

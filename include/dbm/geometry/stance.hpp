@@ -15,11 +15,11 @@ struct PlacedContact {
   Contact contact;
   Eigen::Matrix3d rotation;
   Eigen::Vector3d position;
-  BalanceMatrix dbm;   ///< in the contact frame, computed once when the contact is added
+  BalanceMatrix dbm;  ///< in the contact frame, computed once when the contact is added
   /// For a point contact, its friction pyramid's face form S (m x 3, eq. 3); empty otherwise.
   Eigen::Matrix<double, Eigen::Dynamic, 3> pyramid;
-  int offset = 0;      ///< first index of this contact's wrench in F_ext
-  int size = 0;        ///< 3 for a point contact (force only), 6 otherwise (force, moment)
+  int offset = 0;             ///< first index of this contact's wrench in F_ext
+  int size = 0;               ///< 3 for a point contact (force only), 6 otherwise (force, moment)
   int inequality_offset = 0;  ///< first row of this contact's block in Zbar
   int inequality_count = 0;   ///< its rows in Zbar (the pyramid's faces for a point contact)
   int equality_offset = 0;    ///< first row of its block in Ebar
@@ -37,7 +37,7 @@ struct PlacedContact {
 
 /// Where one contact sits in F_ext, Zbar and Ebar (Stance::rowRange).
 struct StanceRows {
-  int wrench_offset = 0, wrench_size = 0;          ///< its entries of F_ext
+  int wrench_offset = 0, wrench_size = 0;           ///< its entries of F_ext
   int inequality_offset = 0, inequality_count = 0;  ///< its rows of Zbar
   int equality_offset = 0, equality_count = 0;      ///< its rows of Ebar
 };
@@ -61,8 +61,8 @@ class Stance {
   int add(const std::string& name, const Contact& contact, const Eigen::Matrix3d& rotation,
           const Eigen::Vector3d& position);
   /// Adds a contact whose DBM is already known (e.g. shared by both feet).
-  int add(const std::string& name, const Contact& contact, const BalanceMatrix& dbm,
-          const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position);
+  int add(const std::string& name, const Contact& contact, const BalanceMatrix& dbm, const Eigen::Matrix3d& rotation,
+          const Eigen::Vector3d& position);
   /// Moves contact `index` (or `name`) to a new placement; its DBM, rows and layout stay. The
   /// rotation is checked as in add(). No heap allocation: meant for every control tick.
   void setPlacement(int index, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position);

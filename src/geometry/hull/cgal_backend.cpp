@@ -19,8 +19,7 @@ Hyperplanes cgalHyperplanes(const Eigen::MatrixXd& points) {
 
   std::vector<Kernel::Point_d> input;
   input.reserve(points.cols());
-  for (Eigen::Index j = 0; j < points.cols(); ++j)
-    input.emplace_back(points.col(j).data(), points.col(j).data() + dim);
+  for (Eigen::Index j = 0; j < points.cols(); ++j) input.emplace_back(points.col(j).data(), points.col(j).data() + dim);
   Triangulation triangulation(dim);
   triangulation.insert(input.begin(), input.end());
   if (triangulation.current_dimension() != dim)

@@ -82,7 +82,8 @@ Hyperplanes qhullHyperplanes(const Eigen::MatrixXd& points, bool merge) {
   qh_freeqhull(qh, !qh_ALL);
   int curlong = 0, totlong = 0;
   qh_memfreeshort(qh, &curlong, &totlong);
-  if (exitCode != 0) throw std::runtime_error("Qhull failed (exit code " + std::to_string(exitCode) + "): " + err.text());
+  if (exitCode != 0)
+    throw std::runtime_error("Qhull failed (exit code " + std::to_string(exitCode) + "): " + err.text());
   return out;
 }
 
