@@ -38,11 +38,11 @@ int main() {
 
   // qp: min 1/2 |x|^2 - x_0 subject to x_0 <= 0.5 has its minimiser at x = (0.5, 0).
   dbm::QPSolver solver(2, 0, 0);
-  const Eigen::MatrixXd noRows(0, 2);
-  const Eigen::VectorXd empty(0);
-  const Eigen::Vector2d lb(-dbm::kInf, -dbm::kInf), ub(0.5, dbm::kInf);
-  const dbm::QPResult& r = solver.solve(Eigen::Matrix2d::Identity(), Eigen::Vector2d(-1.0, 0.0), noRows, empty, noRows,
-                                        empty, empty, lb, ub);
+  dbm::QPProblem problem(2);
+  problem.H.setIdentity();
+  problem.g << -1.0, 0.0;
+  problem.ub(0) = 0.5;
+  const dbm::QPResult& r = solver.solve(problem, dbm::QPChange::All);
   ok &= report("qp (QPSolver::solve)",
                r.status == dbm::QPStatus::Optimal && (r.x - Eigen::Vector2d(0.5, 0.0)).norm() < 1e-9);
 
