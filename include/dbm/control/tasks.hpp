@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <initializer_list>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -113,7 +115,9 @@ struct Level {
   std::string name;  ///< empty: the task names joined by '+'
 
   Level() = default;
-  Level(Task task) : tasks{std::move(task)} {}  // NOLINT(google-explicit-constructor): a task is a level
+  /// Any single task is a level (implicit, so that a task list reads {TorqueLimits{}, ComTask{}, ...}).
+  template <class T, class = std::enable_if_t<std::is_constructible_v<Task, T&&> && !std::is_same_v<std::decay_t<T>, Level>>>
+  Level(T&& task) : tasks{Task(std::forward<T>(task))} {}  // NOLINT(google-explicit-constructor)
   Level(std::initializer_list<Task> list) : tasks(list) {}
   Level(std::string level_name, std::vector<Task> list) : tasks(std::move(list)), name(std::move(level_name)) {}
 };

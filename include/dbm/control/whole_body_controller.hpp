@@ -92,7 +92,8 @@ class WholeBodyController {
   bool hasContact(const std::string& name) const;
   /// Where each contact's wrench sits in F_ext (and in ControlOutput::wrenches).
   const std::vector<ContactLayout>& layout() const;
-  /// The contacts with their DBMs, placed as at the last tick (or as added).
+  /// The contacts with their DBMs, placed as by the last compute() or hierarchy() (identity
+  /// placements before the first).
   const Stance& stance() const;
 
   // ---- tasks -------------------------------------------------------------------------------

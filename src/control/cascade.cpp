@@ -1,0 +1,261 @@
+#include "cascade.hpp"
+
+#include "householder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace dbm::control::detail {
+
+namespace {
+constexpr unsigned kNewMatrices = kQpEverything;  // every QP of a tick has a new H (and C, per tick)
+}
+
+void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings) {
+  settings_ = settings;
+  d_ = p.dimension();
+  nineq_ = static_cast<int>(p.C().rows());
+  main_ = d_ > 0 ? std::make_unique<QpAdapter>(d_, d_, nineq_, settings.qp) : nullptr;
+  Q_.setZero(d_, d_);
+  c_.setZero(d_);
+  fixed_ = 0;
+  for (Eigen::VectorXd* v : {&heldLower_, &heldUpper_, &trialLower_, &trialUpper_}) v->setZero(nineq_);
+  const std::size_t levels = p.levels().size();
+  pending_.clear();
+  pending_.reserve(levels);
+  H_.setZero(d_, d_);
+  g_.setZero(d_);
+  u_.setZero(d_);
+  const Slot fresh{Eigen::VectorXi::Zero(nineq_ + d_), false};
+  levelSlots_.assign(levels, fresh);
+  checkSlots_.assign(levels, fresh);
+  tieBreakSlot_ = fresh;
+  slack_.clear();
+  slack_.resize(levels);
+  directionQr_.clear();
+  projected_.clear();
+  int maxRows = 1;
+  for (const ReducedLevel& level : p.levels()) {
+    const int rows = level.equality ? level.rows : 0;
+    directionQr_.emplace_back(d_, rows);
+    projected_.emplace_back(Eigen::MatrixXd::Zero(d_, rows));
+    maxRows = std::max(maxRows, rows);
+  }
+  basis_.setZero(d_, maxRows);
+  scratch_.setZero(d_, maxRows);
+  work_.setZero(std::max(d_, maxRows) + 1);
+  empty_.resize(0);
+}
+
+void Cascade::solve(const ReducedProblem& p) {
+  stats_ = {};
+  fixed_ = 0;
+  pending_.clear();
+  heldLower_.setConstant(-kInf);
+  heldUpper_.setConstant(kInf);
+  trialLower_.setConstant(-kInf);
+  trialUpper_.setConstant(kInf);
+  u_.setZero();
+  if (d_ == 0) return;  // level 0 alone decides x
+  for (int k = 0; k < static_cast<int>(p.levels().size()); ++k) {
+    if (!p.levels()[static_cast<std::size_t>(k)].equality) {
+      pending_.push_back(k);
+      enableRows(p, k, trialLower_, trialUpper_);
+      continue;
+    }
+    solveEqualityLevel(p, k);
+  }
+  solveTieBreak(p);
+}
+
+void Cascade::enableRows(const ReducedProblem& p, int k, Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
+  const ReducedLevel& level = p.levels()[static_cast<std::size_t>(k)];
+  lower.segment(level.offset, level.rows) = p.lower().segment(level.offset, level.rows);
+  upper.segment(level.offset, level.rows) = p.upper().segment(level.offset, level.rows);
+}
+
+bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
+                        const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot) {
+  const QpProblem problem{H, g, Q_.topRows(fixed_), c_.head(fixed_), p.C(), lower, upper, empty_, empty_};
+  const QPStatus status = main_->solve(problem, kNewMatrices, slot.valid ? &slot.active : nullptr);
+  ++stats_.qp_solves;
+  stats_.iterations += main_->iterations();
+  if (std::getenv("DBM_CASCADE_DEBUG")) {
+    std::fprintf(stderr, "qp fixed %d status %s iters %d maxrownorm %g\n", fixed_, toString(status), main_->iterations(), p.C().rows() ? p.C().rowwise().norm().maxCoeff() : 0.0);
+    if (status == QPStatus::Optimal) {
+      Eigen::VectorXd cu = p.C() * main_->x();
+      double worst = 0; int wi = -1;
+      for (int i = 0; i < cu.size(); ++i) { double vi = std::max(lower[i] - cu[i], cu[i] - upper[i]); if (vi > worst) { worst = vi; wi = i; } }
+      std::fprintf(stderr, "   worst violation %g at row %d (norm %g)\n", worst, wi, wi >= 0 ? p.C().row(wi).norm() : 0.0);
+    }
+  }
+  if (status != QPStatus::Optimal) return false;
+  u_ = main_->x();
+  slot.active = main_->activeSet();
+  slot.valid = true;
+  return true;
+}
+
+void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
+  if (fixed_ == d_) return;  // the levels above leave no freedom
+  const int count = newDirections(p, k);
+  if (count == 0) return;  // the levels above already decide this level's rows
+  const ReducedLevel& level = p.levels()[static_cast<std::size_t>(k)];
+  // |G u - r|^2 + eps R(u): G'G u - G'r, plus eps times the tie-break, scaled to G.
+  H_.noalias() = level.G.transpose() * level.G;
+  const double eps = settings_.level_regularization * H_.trace() / p.tieBreakHessian().trace();
+  H_ += eps * p.tieBreakHessian();
+  g_.noalias() = -(level.G.transpose() * level.r);
+  g_ += eps * p.tieBreakGradient();
+  bool ok = solveMain(p, H_, g_, trialLower_, trialUpper_, levelSlots_[static_cast<std::size_t>(k)]);
+  if (!ok && !pending_.empty()) {
+    resolvePending(p);
+    ok = solveMain(p, H_, g_, trialLower_, trialUpper_, levelSlots_[static_cast<std::size_t>(k)]);
+  }
+  if (!ok) {
+    ++stats_.failures;  // keep the last answer; this level then adds no constraint
+    return;
+  }
+  if (!pending_.empty()) {  // the QP held them all: each one holds as it is
+    heldLower_ = trialLower_;
+    heldUpper_ = trialUpper_;
+    pending_.clear();
+  }
+  addDirections(k, count);
+}
+
+void Cascade::solveTieBreak(const ReducedProblem& p) {
+  if (fixed_ == d_) {
+    u_.noalias() = Q_.transpose() * c_;
+    return;
+  }
+  const Eigen::MatrixXd& H = p.tieBreakHessian();
+  const Eigen::VectorXd& g = p.tieBreakGradient();
+  bool ok = solveMain(p, H, g, trialLower_, trialUpper_, tieBreakSlot_);
+  if (!ok && !pending_.empty()) {
+    resolvePending(p);
+    ok = solveMain(p, H, g, trialLower_, trialUpper_, tieBreakSlot_);
+  }
+  if (!ok) ++stats_.failures;
+}
+
+void Cascade::resolvePending(const ReducedProblem& p) {
+  for (const int k : pending_) {
+    trialLower_ = heldLower_;
+    trialUpper_ = heldUpper_;
+    enableRows(p, k, trialLower_, trialUpper_);
+    if (solveMain(p, p.tieBreakHessian(), p.tieBreakGradient(), trialLower_, trialUpper_,
+                  checkSlots_[static_cast<std::size_t>(k)])) {
+      heldLower_ = trialLower_;
+      heldUpper_ = trialUpper_;
+    } else {
+      holdWithSlack(p, k);
+    }
+  }
+  trialLower_ = heldLower_;
+  trialUpper_ = heldUpper_;
+  pending_.clear();
+}
+
+void Cascade::holdWithSlack(const ReducedProblem& p, int k) {
+  const ReducedLevel& level = p.levels()[static_cast<std::size_t>(k)];
+  const int rows = level.rows, offset = level.offset, n = d_ + rows, m = offset + 2 * rows;
+  SlackWorkspace& s = slack_[static_cast<std::size_t>(k)];
+  if (!s.qp) {
+    // Variables [u; w]; rows: the held rows of the levels above, then C_k u - w <= upper_k and
+    // C_k u + w >= lower_k. The slack columns never change.
+    s.qp = std::make_unique<QpAdapter>(n, d_, m, settings_.qp);
+    s.H.setZero(n, n);
+    s.H.bottomRightCorner(rows, rows).setIdentity();
+    s.g.setZero(n);
+    s.A.setZero(d_, n);
+    s.C.setZero(m, n);
+    s.C.block(offset, d_, rows, rows) = -Eigen::MatrixXd::Identity(rows, rows);
+    s.C.block(offset + rows, d_, rows, rows).setIdentity();
+    s.lower.setConstant(m, -kInf);
+    s.upper.setConstant(m, kInf);
+    s.lb.setConstant(n, -kInf);
+    s.lb.tail(rows).setZero();
+    s.ub.setConstant(n, kInf);
+    s.slot.active.setZero(m + n);
+  }
+  const auto Ck = p.C().middleRows(offset, rows);
+  const double eps = settings_.level_regularization * Ck.squaredNorm() / p.tieBreakHessian().trace();
+  s.H.topLeftCorner(d_, d_) = eps * p.tieBreakHessian();
+  s.g.head(d_) = eps * p.tieBreakGradient();
+  s.A.topLeftCorner(fixed_, d_) = Q_.topRows(fixed_);
+  s.C.topLeftCorner(offset, d_) = p.C().topRows(offset);
+  s.lower.head(offset) = heldLower_.head(offset);
+  s.upper.head(offset) = heldUpper_.head(offset);
+  s.C.block(offset, 0, rows, d_) = Ck;
+  s.upper.segment(offset, rows) = p.upper().segment(offset, rows);
+  s.C.block(offset + rows, 0, rows, d_) = Ck;
+  s.lower.segment(offset + rows, rows) = p.lower().segment(offset, rows);
+  const QpProblem problem{s.H, s.g, s.A.topRows(fixed_), c_.head(fixed_), s.C, s.lower, s.upper, s.lb, s.ub};
+  const QPStatus status = s.qp->solve(problem, kNewMatrices, s.slot.valid ? &s.slot.active : nullptr);
+  ++stats_.qp_solves;
+  ++stats_.slack_solves;
+  stats_.iterations += s.qp->iterations();
+  if (status != QPStatus::Optimal) {
+    ++stats_.failures;  // the level is left out (its rows stay unheld)
+    return;
+  }
+  s.slot.active = s.qp->activeSet();
+  s.slot.valid = true;
+  u_ = s.qp->x().head(d_);
+  // Held from now on widened by the optimal slack (and by a rounding margin, so that the later
+  // QPs, which see these rows as hard, stay feasible).
+  const double tol = settings_.qp.feasibility_tolerance;
+  for (int i = 0; i < rows; ++i) {
+    const int row = offset + i;
+    const double w = s.qp->x()[d_ + i];
+    const double margin = 2.0 * tol * std::max(1.0, Ck.row(i).norm());
+    const double widen = w > tol ? w + margin : 0.0;
+    heldLower_[row] = p.lower()[row] - widen;
+    heldUpper_[row] = p.upper()[row] + widen;
+  }
+}
+
+int Cascade::newDirections(const ReducedProblem& p, int k) {
+  const Eigen::MatrixXd& G = p.levels()[static_cast<std::size_t>(k)].G;
+  Eigen::MatrixXd& P = projected_[static_cast<std::size_t>(k)];
+  const int rows = static_cast<int>(G.rows());
+  P = G.transpose();
+  if (fixed_ > 0) {
+    auto coefficients = scratch_.topLeftCorner(fixed_, rows);
+    coefficients.noalias() = Q_.topRows(fixed_) * P;
+    P.noalias() -= Q_.topRows(fixed_).transpose() * coefficients;
+  }
+  // Directions whose pivot is below rank_tolerance times G's scale are already (nearly) fixed.
+  const double threshold = settings_.rank_tolerance * p.levels()[static_cast<std::size_t>(k)].scale;
+  if (!(threshold > 0.0)) return 0;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr = directionQr_[static_cast<std::size_t>(k)];
+  qr.compute(P);
+  const int size = std::min(d_ - fixed_, static_cast<int>(std::min(P.rows(), P.cols())));
+  int count = 0;
+  while (count < size && std::abs(qr.matrixQR()(count, count)) > threshold) ++count;
+  return count;
+}
+
+void Cascade::addDirections(int k, int count) {
+  auto basis = basis_.leftCols(count);
+  basis.setZero();
+  basis.topRows(count).setIdentity();
+  applyQ(directionQr_[static_cast<std::size_t>(k)], basis, work_);
+  if (fixed_ > 0) {  // once more off the fixed directions, against rounding
+    auto coefficients = scratch_.topLeftCorner(fixed_, count);
+    coefficients.noalias() = Q_.topRows(fixed_) * basis;
+    basis.noalias() -= Q_.topRows(fixed_).transpose() * coefficients;
+  }
+  for (int j = 0; j < count; ++j) {
+    for (int i = 0; i < j; ++i) basis.col(j) -= basis.col(i).dot(basis.col(j)) * basis.col(i);
+    basis.col(j).normalize();
+    Q_.row(fixed_ + j) = basis.col(j).transpose();
+    c_[fixed_ + j] = basis.col(j).dot(u_);
+  }
+  fixed_ += count;
+}
+
+}  // namespace dbm::control::detail

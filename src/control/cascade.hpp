@@ -1,0 +1,104 @@
+#pragma once
+// The lexicographic solve of the task levels on u (internal; the method is described in
+// dbm/control/whole_body_controller.hpp).
+//
+// Equality level k: one QP  min |G u - r|^2 + eps R(u)  s.t. the directions fixed so far
+// (Q u = c, orthonormal rows) and the inequality rows held so far. Its new directions (G's rows
+// projected off Q, orthonormalised by a column-pivoted QR with a rank threshold) join Q with
+// c = Q_new u*. A level whose rows add no direction is already decided and needs no QP.
+// Inequality level k: its rows join the held rows as "pending"; the next QP holds them too. Only
+// when that QP is infeasible are the pending levels checked one by one (min R with the level
+// held); a level that cannot hold gets its slack problem
+//   min |w|^2 + eps R(u)  s.t. Q u = c,  held rows,  C_k u - w <= upper_k,  C_k u + w >= lower_k,  w >= 0
+// and is then held widened by its unique optimal slack w*.
+// After the last level: min R(u) under everything held.
+#include <dbm/qp/settings.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+#include <memory>
+#include <vector>
+
+#include "qp_adapter.hpp"
+#include "reduced_problem.hpp"
+
+namespace dbm::control::detail {
+
+struct CascadeSettings {
+  double level_regularization = 1e-9;
+  double rank_tolerance = 1e-10;
+  QPSettings qp;
+};
+
+/// How the last tick went, for tests and benchmarks.
+struct CascadeStats {
+  int qp_solves = 0;
+  int slack_solves = 0;
+  int failures = 0;  ///< QPs that ended without an optimum (the level was then skipped)
+  int iterations = 0;
+};
+
+class Cascade {
+ public:
+  /// Workspaces for this problem's shapes (its dimension and levels). Slack problems get theirs
+  /// the first time they are needed.
+  void allocate(const ReducedProblem& problem, const CascadeSettings& settings);
+  /// Solves; the answer is u(). No heap allocation (except a level's first slack problem).
+  void solve(const ReducedProblem& problem);
+
+  const Eigen::VectorXd& u() const { return u_; }
+  const CascadeStats& stats() const { return stats_; }
+
+ private:
+  struct Slot {  // the active set a QP of one role had at its last optimum
+    Eigen::VectorXi active;
+    bool valid = false;
+  };
+  struct SlackWorkspace {
+    std::unique_ptr<QpAdapter> qp;
+    Eigen::MatrixXd H, A, C;
+    Eigen::VectorXd g, lower, upper, lb, ub;
+    Slot slot;
+  };
+
+  // One QP on u under the equalities and the bounds given; u_ and the slot on success.
+  bool solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
+                 const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot);
+  // Equality level k's QP (retrying after the pending levels are resolved).
+  void solveEqualityLevel(const ReducedProblem& p, int k);
+  void solveTieBreak(const ReducedProblem& p);
+  // Checks the pending levels in order, holding each one as it is or widened by its slack.
+  void resolvePending(const ReducedProblem& p);
+  void holdWithSlack(const ReducedProblem& p, int k);
+  // Projects level k's G off the fixed directions and factorises it; returns how many new
+  // directions it has.
+  int newDirections(const ReducedProblem& p, int k);
+  // Appends those directions to the fixed ones, valued at u_.
+  void addDirections(int k, int count);
+  void enableRows(const ReducedProblem& p, int k, Eigen::VectorXd& lower, Eigen::VectorXd& upper) const;
+
+  CascadeSettings settings_;
+  int d_ = 0, nineq_ = 0;
+  std::unique_ptr<QpAdapter> main_;
+  Eigen::MatrixXd Q_;  // fixed directions, rows 0..fixed_-1
+  Eigen::VectorXd c_;
+  int fixed_ = 0;
+  Eigen::VectorXd heldLower_, heldUpper_;    // rows of the verified levels (others infinite)
+  Eigen::VectorXd trialLower_, trialUpper_;  // held + pending
+  std::vector<int> pending_;
+  Eigen::MatrixXd H_;
+  Eigen::VectorXd g_, u_;
+  std::vector<Slot> levelSlots_, checkSlots_;
+  Slot tieBreakSlot_;
+  std::vector<SlackWorkspace> slack_;
+  // Directions of each equality level.
+  std::vector<Eigen::ColPivHouseholderQR<Eigen::MatrixXd>> directionQr_;
+  std::vector<Eigen::MatrixXd> projected_;  // d x rows (G projected off Q, transposed)
+  Eigen::MatrixXd basis_, scratch_;         // d x max rows
+  Eigen::VectorXd work_;
+  Eigen::VectorXd empty_;
+  Eigen::MatrixXd emptyMatrix_;
+  CascadeStats stats_;
+};
+
+}  // namespace dbm::control::detail

@@ -1,0 +1,86 @@
+#include "reduced_problem.hpp"
+
+#include <cmath>
+
+namespace dbm::control::detail {
+
+void ReducedProblem::allocate(const TaskRows& rows, int d) {
+  d_ = d;
+  levels_.clear();
+  int offset = 0;
+  for (const LevelRows& level : rows.levels()) {
+    ReducedLevel out;
+    out.equality = level.inequality_rows == 0;
+    out.rows = level.equality_rows + level.inequality_rows;
+    if (out.equality) {
+      out.G.setZero(out.rows, d);
+      out.r.setZero(out.rows);
+    } else {
+      out.offset = offset;
+      offset += out.rows;
+    }
+    levels_.push_back(std::move(out));
+  }
+  C_.setZero(offset, d);
+  lower_.setZero(offset);
+  upper_.setZero(offset);
+  offset_.setZero(offset);
+  Hr_.setIdentity(d, d);
+  gr_.setZero(d);
+  phi_.setZero(rows.sizes().nx(), d);
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(d);
+}
+
+void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double forceWeight) {
+  const Sizes& sizes = rows.sizes();
+  const Eigen::VectorXd& x0 = zero.x0();
+  // The tie-break on level 0's basis, R = |x0_tau + Phi_tau u|^2 + w |x0_F + Phi_F u|^2: its
+  // Hessian Hr = L L' (positive definite: a direction keeping tau and F has H qdd = 0) scales u.
+  {
+    const auto phiTau = zero.phi().middleRows(sizes.nv, sizes.na);
+    const auto phiF = zero.phi().bottomRows(sizes.nf);
+    Hr_.noalias() = phiTau.transpose() * phiTau;
+    Hr_.noalias() += forceWeight * (phiF.transpose() * phiF);
+    llt_.compute(Hr_);
+    phi_ = zero.phi();
+    llt_.matrixU().solveInPlace<Eigen::OnTheRight>(phi_);
+    Hr_.setIdentity();
+    gr_.noalias() = phi_.middleRows(sizes.nv, sizes.na).transpose() * x0.segment(sizes.nv, sizes.na);
+    gr_.noalias() += forceWeight * (phi_.bottomRows(sizes.nf).transpose() * x0.tail(sizes.nf));
+  }
+  const Eigen::MatrixXd& phi = phi_;
+  for (std::size_t k = 0; k < levels_.size(); ++k) {
+    ReducedLevel& out = levels_[k];
+    int row = out.equality ? 0 : out.offset;
+    out.scale = 0.0;
+    for (const RowBlock& b : rows.levels()[k].blocks) {
+      const int start = sizes.start(b.segment) + b.column;
+      const auto phiBlock = phi.middleRows(start, b.cols);
+      const auto x0Block = x0.segment(start, b.cols);
+      auto target = out.equality ? out.G.middleRows(row, b.rows) : C_.middleRows(row, b.rows);
+      auto value = out.equality ? out.r.segment(row, b.rows) : offset_.segment(row, b.rows);
+      if (out.equality) out.scale += (b.identity ? 1.0 : b.matrix.squaredNorm()) * phiBlock.squaredNorm();
+      if (b.identity) {
+        target = phiBlock;
+        value = x0Block;
+      } else {
+        target.noalias() = b.matrix * phiBlock;
+        value.noalias() = b.matrix * x0Block;
+      }
+      // Rows on x read M x = M x0 + (M Phi) u: move M x0 to the other side.
+      if (out.equality) {
+        value = b.b - value;
+      } else if (b.equality) {
+        lower_.segment(row, b.rows) = b.b - value;
+        upper_.segment(row, b.rows) = b.b - value;
+      } else {
+        lower_.segment(row, b.rows) = b.lower - value;
+        upper_.segment(row, b.rows) = b.upper - value;
+      }
+      row += b.rows;
+    }
+    out.scale = std::sqrt(out.scale);
+  }
+}
+
+}  // namespace dbm::control::detail

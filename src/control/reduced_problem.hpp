@@ -1,0 +1,60 @@
+#pragma once
+// The task levels on u, the coordinates of level 0's solutions x = x0 + Phi u (internal).
+// Equality levels become G u ~ r; the rows of inequality levels (equality rows among them as
+// lower = upper = b, which has the same residual) are stacked into one matrix C with bounds,
+// level after level.
+//
+// u is scaled so that the tie-break R(x) = |tau|^2 + w |F|^2 reads |u|^2 + 2 gr'u + const: with
+// Hr = L L' its Hessian on level 0's basis, the basis used is Phi L^-T. Every QP's Hessian is then
+// the identity plus a level's G'G, so no direction is badly scaled by construction (level 0's
+// orthonormal basis mixes accelerations and forces, whose torques differ by orders of
+// magnitude), and the levels' small regularisation eps I stays well above rounding.
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <vector>
+
+#include "level_zero.hpp"
+#include "task_rows.hpp"
+
+namespace dbm::control::detail {
+
+struct ReducedLevel {
+  bool equality = true;  ///< no inequality rows: solved as least squares
+  int rows = 0;
+  Eigen::MatrixXd G;  ///< equality levels: rows x d
+  Eigen::VectorXd r;
+  /// A bound of |G| from its factors, sqrt(sum over blocks |M|^2 |Phi rows|^2): the scale that
+  /// tells a direction of G from rounding (G is ~0 for a task level 0 already decides, such as
+  /// the acceleration of a contact's frame).
+  double scale = 0.0;
+  int offset = 0;  ///< inequality levels: first row in C
+};
+
+class ReducedProblem {
+ public:
+  /// Shapes for these levels and d entries of u (reallocates when d changes).
+  void allocate(const TaskRows& rows, int d);
+  /// This tick's rows on u.
+  void fill(const TaskRows& rows, const LevelZero& zero, double forceWeight);
+
+  int dimension() const { return d_; }
+  const std::vector<ReducedLevel>& levels() const { return levels_; }
+  const Eigen::MatrixXd& C() const { return C_; }
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  const Eigen::MatrixXd& tieBreakHessian() const { return Hr_; }  ///< the identity
+  const Eigen::VectorXd& tieBreakGradient() const { return gr_; }
+  /// x = x0 + phi() u (level 0's basis, scaled as above).
+  const Eigen::MatrixXd& phi() const { return phi_; }
+
+ private:
+  int d_ = -1;
+  std::vector<ReducedLevel> levels_;
+  Eigen::MatrixXd C_;
+  Eigen::VectorXd lower_, upper_, offset_;
+  Eigen::MatrixXd Hr_, phi_;
+  Eigen::VectorXd gr_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+};
+
+}  // namespace dbm::control::detail
