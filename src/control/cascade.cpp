@@ -6,11 +6,20 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstdio>
+#include <cstdlib>
 
 namespace dbm::control::detail {
 
 namespace {
 constexpr unsigned kNewMatrices = kQpEverything;  // every QP of a tick has a new H (and C, per tick)
+// Proximal steps of a level: at most this many, ending once a step moves the level's rows by
+// less than kProximalTolerance relative to their size.
+constexpr int kMaxProximalSteps = 24;
+// The smallest level regularisation proximal steps go down to (relative, as
+// ControllerSettings::level_regularization): the QP solver still sees the Hessian as definite.
+constexpr double kMinRegularization = 1e-10;
+constexpr double kProximalTolerance = 1e-10;
 }
 
 void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings) {
@@ -28,6 +37,8 @@ void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings)
   H_.setZero(d_, d_);
   g_.setZero(d_);
   u_.setZero(d_);
+  Gtr_.setZero(d_);
+  previous_.setZero(d_);
   const Slot fresh{Eigen::VectorXi::Zero(nineq_ + d_), false};
   levelSlots_.assign(levels, fresh);
   checkSlots_.assign(levels, fresh);
@@ -44,6 +55,9 @@ void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings)
     maxRows = std::max(maxRows, rows);
   }
   basis_.setZero(d_, maxRows);
+  int maxSlackRows = 1;
+  for (const ReducedLevel& level : p.levels()) maxSlackRows = std::max(maxSlackRows, level.rows);
+  rowScratch_.setZero(std::max(maxRows, maxSlackRows));
   scratch_.setZero(d_, maxRows);
   work_.setZero(std::max(d_, maxRows) + 1);
   empty_.resize(0);
@@ -57,8 +71,8 @@ void Cascade::solve(const ReducedProblem& p) {
   heldUpper_.setConstant(kInf);
   trialLower_.setConstant(-kInf);
   trialUpper_.setConstant(kInf);
-  u_.setZero();
   if (d_ == 0) return;  // level 0 alone decides x
+  u_ = -p.tieBreakGradient();  // the tie-break's unconstrained minimiser: the first centre
   for (int k = 0; k < static_cast<int>(p.levels().size()); ++k) {
     if (!p.levels()[static_cast<std::size_t>(k)].equality) {
       pending_.push_back(k);
@@ -77,20 +91,13 @@ void Cascade::enableRows(const ReducedProblem& p, int k, Eigen::VectorXd& lower,
 }
 
 bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-                        const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot) {
+                        const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing) {
   const QpProblem problem{H, g, Q_.topRows(fixed_), c_.head(fixed_), p.C(), lower, upper, empty_, empty_};
-  const QPStatus status = main_->solve(problem, kNewMatrices, slot.valid ? &slot.active : nullptr);
+  const QPStatus status = continuing ? main_->resolve(problem, kQpObjectiveVector)
+                                     : main_->solve(problem, kNewMatrices, slot.valid ? &slot.active : nullptr);
   ++stats_.qp_solves;
   stats_.iterations += main_->iterations();
-  if (std::getenv("DBM_CASCADE_DEBUG")) {
-    std::fprintf(stderr, "qp fixed %d status %s iters %d maxrownorm %g\n", fixed_, toString(status), main_->iterations(), p.C().rows() ? p.C().rowwise().norm().maxCoeff() : 0.0);
-    if (status == QPStatus::Optimal) {
-      Eigen::VectorXd cu = p.C() * main_->x();
-      double worst = 0; int wi = -1;
-      for (int i = 0; i < cu.size(); ++i) { double vi = std::max(lower[i] - cu[i], cu[i] - upper[i]); if (vi > worst) { worst = vi; wi = i; } }
-      std::fprintf(stderr, "   worst violation %g at row %d (norm %g)\n", worst, wi, wi >= 0 ? p.C().row(wi).norm() : 0.0);
-    }
-  }
+  if (std::getenv("DBM_CASCADE_DEBUG") && status != QPStatus::Optimal) std::fprintf(stderr, "main QP %s (fixed %d, continuing %d)\n", toString(status), fixed_, (int)continuing);
   if (status != QPStatus::Optimal) return false;
   u_ = main_->x();
   slot.active = main_->activeSet();
@@ -103,22 +110,51 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
   const int count = newDirections(p, k);
   if (count == 0) return;  // the levels above already decide this level's rows
   const ReducedLevel& level = p.levels()[static_cast<std::size_t>(k)];
-  // |G u - r|^2 + eps R(u): G'G u - G'r, plus eps times the tie-break, scaled to G.
+  Slot& slot = levelSlots_[static_cast<std::size_t>(k)];
+  // |G u - r|^2 + eps |u - u_c|^2: G'G + eps I and -G'r - eps u_c, eps scaled to G.
   H_.noalias() = level.G.transpose() * level.G;
-  const double eps = settings_.level_regularization * H_.trace() / p.tieBreakHessian().trace();
-  H_ += eps * p.tieBreakHessian();
-  g_.noalias() = -(level.G.transpose() * level.r);
-  g_ += eps * p.tieBreakGradient();
-  bool ok = solveMain(p, H_, g_, trialLower_, trialUpper_, levelSlots_[static_cast<std::size_t>(k)]);
+  const double eps = settings_.level_regularization * H_.trace() / d_;
+  H_.diagonal().array() += eps;
+  Gtr_.noalias() = level.G.transpose() * level.r;
+  g_ = -Gtr_ - eps * u_;
+  bool ok = solveMain(p, H_, g_, trialLower_, trialUpper_, slot);
   if (!ok && !pending_.empty()) {
     resolvePending(p);
-    ok = solveMain(p, H_, g_, trialLower_, trialUpper_, levelSlots_[static_cast<std::size_t>(k)]);
+    g_ = -Gtr_ - eps * u_;
+    ok = solveMain(p, H_, g_, trialLower_, trialUpper_, slot);
   }
   if (!ok) {
     ++stats_.failures;  // keep the last answer; this level then adds no constraint
     return;
   }
-  if (!pending_.empty()) {  // the QP held them all: each one holds as it is
+  // Proximal steps. Directions along which |G u - r|^2 curves less than eps move by a fraction of
+  // their way per step: when a step moves G u almost as far as the one before, eps falls a
+  // hundredfold (a new factorisation), down to kMinRegularization.
+  auto rows = rowScratch_.head(level.rows);
+  double lastMove = kInf, epsNow = eps;
+  refactor_ = false;
+  const double epsFloor = kMinRegularization * (H_.trace() - d_ * eps) / d_;
+  for (int step = 0; step < kMaxProximalSteps; ++step) {
+    previous_ = u_;
+    g_ = -Gtr_ - epsNow * u_;
+    if (!solveMain(p, H_, g_, trialLower_, trialUpper_, slot, !refactor_)) break;  // u_ keeps the last answer
+    refactor_ = false;
+    previous_ -= u_;
+    rows.noalias() = level.G * previous_;
+    const double moved = rows.norm();
+    rows.noalias() = level.G * u_;
+    const double scale = rows.norm() + level.r.norm();
+    if (std::getenv("DBM_CASCADE_DEBUG")) std::fprintf(stderr, "level %d step %d moved %g scale %g eps %g\n", k, step, moved, scale, epsNow);
+    if (moved <= kProximalTolerance * scale) break;
+    if (moved > 0.3 * lastMove && epsNow > epsFloor) {
+      const double next = std::max(0.01 * epsNow, epsFloor);
+      H_.diagonal().array() -= epsNow - next;
+      epsNow = next;
+      refactor_ = true;
+    }
+    lastMove = moved;
+  }
+  if (!pending_.empty()) {  // the QPs held them all: each one holds as it is
     heldLower_ = trialLower_;
     heldUpper_ = trialUpper_;
     pending_.clear();
@@ -182,9 +218,10 @@ void Cascade::holdWithSlack(const ReducedProblem& p, int k) {
     s.slot.active.setZero(m + n);
   }
   const auto Ck = p.C().middleRows(offset, rows);
-  const double eps = settings_.level_regularization * Ck.squaredNorm() / p.tieBreakHessian().trace();
-  s.H.topLeftCorner(d_, d_) = eps * p.tieBreakHessian();
-  s.g.head(d_) = eps * p.tieBreakGradient();
+  const double eps = settings_.level_regularization * Ck.squaredNorm() / d_;
+  s.H.topLeftCorner(d_, d_).setIdentity();
+  s.H.topLeftCorner(d_, d_) *= eps;
+  s.g.head(d_) = -eps * u_;
   s.A.topLeftCorner(fixed_, d_) = Q_.topRows(fixed_);
   s.C.topLeftCorner(offset, d_) = p.C().topRows(offset);
   s.lower.head(offset) = heldLower_.head(offset);
@@ -194,7 +231,7 @@ void Cascade::holdWithSlack(const ReducedProblem& p, int k) {
   s.C.block(offset + rows, 0, rows, d_) = Ck;
   s.lower.segment(offset + rows, rows) = p.lower().segment(offset, rows);
   const QpProblem problem{s.H, s.g, s.A.topRows(fixed_), c_.head(fixed_), s.C, s.lower, s.upper, s.lb, s.ub};
-  const QPStatus status = s.qp->solve(problem, kNewMatrices, s.slot.valid ? &s.slot.active : nullptr);
+  QPStatus status = s.qp->solve(problem, kNewMatrices, s.slot.valid ? &s.slot.active : nullptr);
   ++stats_.qp_solves;
   ++stats_.slack_solves;
   stats_.iterations += s.qp->iterations();
@@ -205,12 +242,26 @@ void Cascade::holdWithSlack(const ReducedProblem& p, int k) {
   s.slot.active = s.qp->activeSet();
   s.slot.valid = true;
   u_ = s.qp->x().head(d_);
+  auto slack = rowScratch_.head(rows);  // the slack of the answer kept in u_
+  slack = s.qp->x().tail(rows);
+  for (int step = 0; step < kMaxProximalSteps; ++step) {  // proximal steps, as for equality levels
+    s.g.head(d_) = -eps * u_;
+    status = s.qp->resolve(problem, kQpObjectiveVector);
+    ++stats_.qp_solves;
+    stats_.iterations += s.qp->iterations();
+    if (status != QPStatus::Optimal) break;
+    u_ = s.qp->x().head(d_);
+    slack -= s.qp->x().tail(rows);
+    const double moved = slack.norm();
+    slack = s.qp->x().tail(rows);
+    if (moved <= kProximalTolerance * slack.norm()) break;
+  }
   // Held from now on widened by the optimal slack (and by a rounding margin, so that the later
   // QPs, which see these rows as hard, stay feasible).
   const double tol = settings_.qp.feasibility_tolerance;
   for (int i = 0; i < rows; ++i) {
     const int row = offset + i;
-    const double w = s.qp->x()[d_ + i];
+    const double w = slack[i];
     const double margin = 2.0 * tol * std::max(1.0, Ck.row(i).norm());
     const double widen = w > tol ? w + margin : 0.0;
     heldLower_[row] = p.lower()[row] - widen;

@@ -2,15 +2,19 @@
 // The lexicographic solve of the task levels on u (internal; the method is described in
 // dbm/control/whole_body_controller.hpp).
 //
-// Equality level k: one QP  min |G u - r|^2 + eps R(u)  s.t. the directions fixed so far
+// Equality level k: one QP  min |G u - r|^2 + eps |u - u_c|^2  s.t. the directions fixed so far
 // (Q u = c, orthonormal rows) and the inequality rows held so far. Its new directions (G's rows
 // projected off Q, orthonormalised by a column-pivoted QR with a rank threshold) join Q with
-// c = Q_new u*. A level whose rows add no direction is already decided and needs no QP.
+// c = Q_new u*. A level whose rows add no direction is already decided and needs no QP. The
+// centre u_c starts at the answer so far and then moves to each answer (proximal-point steps,
+// each a solve on the kept factorisation, as only g changes): the pull eps (u - u_c) biases
+// G u* by O(eps) at first and vanishes geometrically, so the level's optimum is met to rounding
+// while every QP stays strictly convex.
 // Inequality level k: its rows join the held rows as "pending"; the next QP holds them too. Only
 // when that QP is infeasible are the pending levels checked one by one (min R with the level
 // held); a level that cannot hold gets its slack problem
-//   min |w|^2 + eps R(u)  s.t. Q u = c,  held rows,  C_k u - w <= upper_k,  C_k u + w >= lower_k,  w >= 0
-// and is then held widened by its unique optimal slack w*.
+//   min |w|^2 + eps |u - u_c|^2  s.t. Q u = c,  held rows,  C_k u - w <= upper_k,  C_k u + w >= lower_k,  w >= 0
+// (with the same proximal steps) and is then held widened by its unique optimal slack w*.
 // After the last level: min R(u) under everything held.
 #include <dbm/qp/settings.hpp>
 
@@ -62,8 +66,10 @@ class Cascade {
   };
 
   // One QP on u under the equalities and the bounds given; u_ and the slot on success.
+  // continuing: start from the previous main solve (same H, A, C: the solver keeps its
+  // factorisation) instead of the slot's active set.
   bool solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-                 const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot);
+                 const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing = false);
   // Equality level k's QP (retrying after the pending levels are resolved).
   void solveEqualityLevel(const ReducedProblem& p, int k);
   void solveTieBreak(const ReducedProblem& p);
@@ -87,7 +93,7 @@ class Cascade {
   Eigen::VectorXd trialLower_, trialUpper_;  // held + pending
   std::vector<int> pending_;
   Eigen::MatrixXd H_;
-  Eigen::VectorXd g_, u_;
+  Eigen::VectorXd g_, u_, Gtr_, previous_, rowScratch_;
   std::vector<Slot> levelSlots_, checkSlots_;
   Slot tieBreakSlot_;
   std::vector<SlackWorkspace> slack_;
@@ -99,6 +105,7 @@ class Cascade {
   Eigen::VectorXd empty_;
   Eigen::MatrixXd emptyMatrix_;
   CascadeStats stats_;
+  bool refactor_ = false;  // the next proximal step has a new H
 };
 
 }  // namespace dbm::control::detail

@@ -22,4 +22,8 @@ QPStatus QpAdapter::solve(const QpProblem& p, unsigned /*changes*/, const Eigen:
       .status;
 }
 
+QPStatus QpAdapter::resolve(const QpProblem& p, unsigned /*changes*/) {
+  return solver_.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, QPStart::Warm).status;
+}
+
 }  // namespace dbm::control::detail

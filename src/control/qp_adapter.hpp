@@ -48,6 +48,9 @@ class QpAdapter {
   /// Solves; warm (size n_ineq + n, QPResult::active_set encoding) is the active set to start
   /// from, or null for a cold start. No heap allocation.
   QPStatus solve(const QpProblem& problem, unsigned changes, const Eigen::VectorXi* warm);
+  /// Solves starting from this adapter's previous answer (its active set and, when only the
+  /// vectors changed, its factorisation). No heap allocation.
+  QPStatus resolve(const QpProblem& problem, unsigned changes);
 
   const Eigen::VectorXd& x() const { return solver_.result().x; }
   const Eigen::VectorXi& activeSet() const { return solver_.result().active_set; }

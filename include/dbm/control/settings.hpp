@@ -16,7 +16,7 @@ struct ControllerSettings {
   /// Each equality level's QP adds level_regularization * (its |A|^2 / the tie-break's scale)
   /// times the tie-break objective, so that it is strictly convex; this moves the level's
   /// residual by second order only (see whole_body_controller.hpp). Must be > 0.
-  double level_regularization = 1e-9;
+  double level_regularization = 1e-8;
   /// Rank decisions (contact Jacobian, level bases) treat singular values below this, relative
   /// to the largest, as zero.
   double rank_tolerance = 1e-10;
