@@ -6,8 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstdio>
-#include <cstdlib>
 
 namespace dbm::control::detail {
 
@@ -97,7 +95,6 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
                                      : main_->solve(problem, kNewMatrices, slot.valid ? &slot.active : nullptr);
   ++stats_.qp_solves;
   stats_.iterations += main_->iterations();
-  if (std::getenv("DBM_CASCADE_DEBUG") && status != QPStatus::Optimal) std::fprintf(stderr, "main QP %s (fixed %d, continuing %d)\n", toString(status), fixed_, (int)continuing);
   if (status != QPStatus::Optimal) return false;
   u_ = main_->x();
   slot.active = main_->activeSet();
@@ -144,7 +141,6 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
     const double moved = rows.norm();
     rows.noalias() = level.G * u_;
     const double scale = rows.norm() + level.r.norm();
-    if (std::getenv("DBM_CASCADE_DEBUG")) std::fprintf(stderr, "level %d step %d moved %g scale %g eps %g\n", k, step, moved, scale, epsNow);
     if (moved <= kProximalTolerance * scale) break;
     if (moved > 0.3 * lastMove && epsNow > epsFloor) {
       const double next = std::max(0.01 * epsNow, epsFloor);
