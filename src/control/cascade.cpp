@@ -70,7 +70,7 @@ void Cascade::solve(const ReducedProblem& p) {
   trialLower_.setConstant(-kInf);
   trialUpper_.setConstant(kInf);
   if (d_ == 0) return;  // level 0 alone decides x
-  u_ = -p.tieBreakGradient();  // the tie-break's unconstrained minimiser: the first centre
+  u_.setZero();  // the first level's proximal centre (any point would do): x0
   for (int k = 0; k < static_cast<int>(p.levels().size()); ++k) {
     if (!p.levels()[static_cast<std::size_t>(k)].equality) {
       pending_.push_back(k);
@@ -91,10 +91,23 @@ void Cascade::enableRows(const ReducedProblem& p, int k, Eigen::VectorXd& lower,
 bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing) {
   const QpProblem problem{H, g, Q_.topRows(fixed_), c_.head(fixed_), p.C(), lower, upper, empty_, empty_};
-  const QPStatus status = continuing ? main_->resolve(problem, kQpObjectiveVector)
-                                     : main_->solve(problem, kNewMatrices, slot.valid ? &slot.active : nullptr);
-  ++stats_.qp_solves;
-  stats_.iterations += main_->iterations();
+  // The solver can misjudge a degenerate problem (many rows tight at once) infeasible from one
+  // start and solve it from another: an infeasible verdict is retried from the slot's active set,
+  // then cold.
+  QPStatus status = QPStatus::Infeasible;
+  for (int attempt = continuing ? 0 : 1; attempt < 3 && status != QPStatus::Optimal; ++attempt) {
+    if (attempt == 0)
+      status = main_->resolve(problem, kQpObjectiveVector);
+    else if (attempt == 1 && slot.valid)
+      status = main_->solve(problem, kNewMatrices, &slot.active);
+    else if (attempt == 2 || !slot.valid)
+      status = main_->solve(problem, kNewMatrices, nullptr);
+    ++stats_.qp_solves;
+    stats_.iterations += main_->iterations();
+    stats_.qp_time += main_->solveTime();
+    if (status != QPStatus::Infeasible) break;
+    if (attempt == 1 && !slot.valid) break;  // that was the cold start already
+  }
   if (status != QPStatus::Optimal) return false;
   u_ = main_->x();
   slot.active = main_->activeSet();
@@ -113,10 +126,12 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
   const double eps = settings_.level_regularization * H_.trace() / d_;
   H_.diagonal().array() += eps;
   Gtr_.noalias() = level.G.transpose() * level.r;
+  previous_ = u_;
   g_ = -Gtr_ - eps * u_;
   bool ok = solveMain(p, H_, g_, trialLower_, trialUpper_, slot);
   if (!ok && !pending_.empty()) {
     resolvePending(p);
+    previous_ = u_;
     g_ = -Gtr_ - eps * u_;
     ok = solveMain(p, H_, g_, trialLower_, trialUpper_, slot);
   }
@@ -124,10 +139,10 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
     ++stats_.failures;  // keep the last answer; this level then adds no constraint
     return;
   }
+  auto rows = rowScratch_.head(level.rows);
   // Proximal steps. Directions along which |G u - r|^2 curves less than eps move by a fraction of
   // their way per step: when a step moves G u almost as far as the one before, eps falls a
   // hundredfold (a new factorisation), down to kMinRegularization.
-  auto rows = rowScratch_.head(level.rows);
   double lastMove = kInf, epsNow = eps;
   refactor_ = false;
   const double epsFloor = kMinRegularization * (H_.trace() - d_ * eps) / d_;

@@ -40,6 +40,7 @@ struct CascadeStats {
   int slack_solves = 0;
   int failures = 0;  ///< QPs that ended without an optimum (the level was then skipped)
   int iterations = 0;
+  double qp_time = 0.0;  ///< seconds inside the QP solver
 };
 
 class Cascade {

@@ -55,6 +55,7 @@ class QpAdapter {
   const Eigen::VectorXd& x() const { return solver_.result().x; }
   const Eigen::VectorXi& activeSet() const { return solver_.result().active_set; }
   int iterations() const { return solver_.result().iterations; }
+  double solveTime() const { return solver_.result().solve_time; }
 
  private:
   QPSolver solver_;

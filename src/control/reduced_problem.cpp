@@ -34,20 +34,25 @@ void ReducedProblem::allocate(const TaskRows& rows, int d) {
 void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double forceWeight) {
   const Sizes& sizes = rows.sizes();
   const Eigen::VectorXd& x0 = zero.x0();
-  // The tie-break on level 0's basis, R = |x0_tau + Phi_tau u|^2 + w |x0_F + Phi_F u|^2: its
-  // Hessian Hr = L L' (positive definite: a direction keeping tau and F has H qdd = 0) scales u.
+  // u is scaled so that |tau|^2 + |F|^2 = |u|^2 (+ linear terms): with W = L L' that metric's
+  // Hessian on level 0's basis (positive definite: a direction keeping tau and F has H qdd = 0),
+  // the basis used is Phi L^-T.
   {
     const auto phiTau = zero.phi().middleRows(sizes.nv, sizes.na);
     const auto phiF = zero.phi().bottomRows(sizes.nf);
     Hr_.noalias() = phiTau.transpose() * phiTau;
-    Hr_.noalias() += forceWeight * (phiF.transpose() * phiF);
+    Hr_.noalias() += phiF.transpose() * phiF;
     llt_.compute(Hr_);
     phi_ = zero.phi();
     llt_.matrixU().solveInPlace<Eigen::OnTheRight>(phi_);
-    Hr_.setIdentity();
-    gr_.noalias() = phi_.middleRows(sizes.nv, sizes.na).transpose() * x0.segment(sizes.nv, sizes.na);
-    gr_.noalias() += forceWeight * (phi_.bottomRows(sizes.nf).transpose() * x0.tail(sizes.nf));
   }
+  // The tie-break R = |x0_tau + Phi_tau u|^2 + w |x0_F + Phi_F u|^2 = u' Hr u + 2 gr' u + const,
+  // Hr = I - (1 - w) Phi_F' Phi_F on the scaled basis (eigenvalues in [w, 1]).
+  const auto phiF = phi_.bottomRows(sizes.nf);
+  Hr_.noalias() = -(1.0 - forceWeight) * (phiF.transpose() * phiF);
+  Hr_.diagonal().array() += 1.0;
+  gr_.noalias() = phi_.middleRows(sizes.nv, sizes.na).transpose() * x0.segment(sizes.nv, sizes.na);
+  gr_.noalias() += forceWeight * (phiF.transpose() * x0.tail(sizes.nf));
   const Eigen::MatrixXd& phi = phi_;
   for (std::size_t k = 0; k < levels_.size(); ++k) {
     ReducedLevel& out = levels_[k];

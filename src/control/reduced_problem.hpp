@@ -4,11 +4,13 @@
 // lower = upper = b, which has the same residual) are stacked into one matrix C with bounds,
 // level after level.
 //
-// u is scaled so that the tie-break R(x) = |tau|^2 + w |F|^2 reads |u|^2 + 2 gr'u + const: with
-// Hr = L L' its Hessian on level 0's basis, the basis used is Phi L^-T. Every QP's Hessian is then
-// the identity plus a level's G'G, so no direction is badly scaled by construction (level 0's
-// orthonormal basis mixes accelerations and forces, whose torques differ by orders of
-// magnitude), and the levels' small regularisation eps I stays well above rounding.
+// u is scaled so that |tau|^2 + |F|^2 = |u|^2 + (linear terms): with W = L L' that metric's
+// Hessian on level 0's basis, the basis used is Phi L^-T. Level 0's orthonormal basis mixes
+// accelerations and forces, whose torques differ by orders of magnitude; on the scaled one,
+// every QP's Hessian is a level's G'G plus eps I (well above rounding), the tie-break's has
+// eigenvalues in [force_weight, 1], and each row of torque limits or of a DBM (unit rows on
+// tau or on a contact's wrench) has norm <= 1 on u, so that the QP solver's tolerance per unit
+// row norm is a tolerance in newtons and newton-metres.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
@@ -42,7 +44,7 @@ class ReducedProblem {
   const Eigen::MatrixXd& C() const { return C_; }
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
-  const Eigen::MatrixXd& tieBreakHessian() const { return Hr_; }  ///< the identity
+  const Eigen::MatrixXd& tieBreakHessian() const { return Hr_; }
   const Eigen::VectorXd& tieBreakGradient() const { return gr_; }
   /// x = x0 + phi() u (level 0's basis, scaled as above).
   const Eigen::MatrixXd& phi() const { return phi_; }

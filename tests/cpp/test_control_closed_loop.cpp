@@ -39,6 +39,13 @@ LoopReport runLoop(WholeBodyController& ctrl, int ticks) {
   std::vector<Eigen::Vector3d> contactStart;
   for (const auto& c : ctrl.layout()) contactStart.push_back(framePlacement(model, data, model.frameId(c.name)).translation);
   auto& com = ctrl.task<control::ComTask>("com");
+  // The hand holds where it starts (the benchmark's constant hand acceleration would stretch the
+  // free arm into its singularity within the 2 s).
+  auto& hand = ctrl.task<control::FrameTask>("left_hand_contact");
+  hand.target = framePlacement(model, data, model.frameId("left_hand_contact"));
+  hand.acceleration.setZero();
+  hand.kp = 100.0;
+  hand.kd = 20.0;
   LoopReport report;
   report.tickTimes.reserve(static_cast<std::size_t>(ticks));
   for (int k = 0; k < ticks; ++k) {

@@ -22,17 +22,10 @@ struct ControllerSettings {
   double rank_tolerance = 1e-10;
   /// Convex-hull engine for the contacts' DBMs.
   HullBackend hull_backend = HullBackend::Qhull;
-  /// Settings of the internal QP solves (least_violation is managed by the controller). The
-  /// solver holds each row to feasibility_tolerance per unit norm of the row on the QP's
-  /// variables, whose norms reach ~10-100 for the DBM rows: 1e-10 keeps the forces inside their
-  /// DBM to ~1e-8.
-  QPSettings qp = defaultQpSettings();
-
-  static QPSettings defaultQpSettings() {
-    QPSettings s;
-    s.feasibility_tolerance = 1e-10;
-    return s;
-  }
+  /// Settings of the internal QP solves (least_violation is managed by the controller). Their
+  /// variables are scaled so that a row of torque limits or of a contact's DBM has norm <= 1, so
+  /// feasibility_tolerance bounds those rows' violations in N and Nm.
+  QPSettings qp;
 };
 
 }  // namespace dbm::control
