@@ -1,0 +1,323 @@
+#include "cascade.hpp"
+
+#include "householder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace dbm::control::detail {
+
+namespace {
+constexpr unsigned kNewMatrices = kQpEverything;  // every QP of a tick has a new H (and C, per tick)
+// Proximal steps of a level: at most this many, ending once a step moves the level's rows by
+// less than kProximalTolerance relative to their size.
+constexpr int kMaxProximalSteps = 24;
+// The smallest level regularisation proximal steps go down to (relative, as
+// ControllerSettings::level_regularization): the QP solver still sees the Hessian as definite.
+constexpr double kMinRegularization = 1e-10;
+constexpr double kProximalTolerance = 1e-10;
+}
+
+void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings) {
+  settings_ = settings;
+  d_ = p.dimension();
+  nineq_ = static_cast<int>(p.C().rows());
+  main_ = d_ > 0 ? std::make_unique<QpAdapter>(d_, d_, nineq_, settings.qp) : nullptr;
+  Q_.setZero(d_, d_);
+  c_.setZero(d_);
+  fixed_ = 0;
+  for (Eigen::VectorXd* v : {&heldLower_, &heldUpper_, &trialLower_, &trialUpper_}) v->setZero(nineq_);
+  const std::size_t levels = p.levels().size();
+  pending_.clear();
+  pending_.reserve(levels);
+  H_.setZero(d_, d_);
+  g_.setZero(d_);
+  u_.setZero(d_);
+  Gtr_.setZero(d_);
+  previous_.setZero(d_);
+  const Slot fresh{Eigen::VectorXi::Zero(nineq_ + d_), false};
+  levelSlots_.assign(levels, fresh);
+  checkSlots_.assign(levels, fresh);
+  tieBreakSlot_ = fresh;
+  slack_.clear();
+  slack_.resize(levels);
+  directionQr_.clear();
+  projected_.clear();
+  int maxRows = 1;
+  for (const ReducedLevel& level : p.levels()) {
+    const int rows = level.equality ? level.rows : 0;
+    directionQr_.emplace_back(d_, rows);
+    projected_.emplace_back(Eigen::MatrixXd::Zero(d_, rows));
+    maxRows = std::max(maxRows, rows);
+  }
+  basis_.setZero(d_, maxRows);
+  int maxSlackRows = 1;
+  for (const ReducedLevel& level : p.levels()) maxSlackRows = std::max(maxSlackRows, level.rows);
+  rowScratch_.setZero(std::max(maxRows, maxSlackRows));
+  scratch_.setZero(d_, maxRows);
+  work_.setZero(std::max(d_, maxRows) + 1);
+  empty_.resize(0);
+}
+
+void Cascade::solve(const ReducedProblem& p) {
+  stats_ = {};
+  fixed_ = 0;
+  pending_.clear();
+  heldLower_.setConstant(-kInf);
+  heldUpper_.setConstant(kInf);
+  trialLower_.setConstant(-kInf);
+  trialUpper_.setConstant(kInf);
+  if (d_ == 0) return;  // level 0 alone decides x
+  u_.setZero();  // the first level's proximal centre (any point would do): x0
+  for (int k = 0; k < static_cast<int>(p.levels().size()); ++k) {
+    if (!p.levels()[static_cast<std::size_t>(k)].equality) {
+      pending_.push_back(k);
+      enableRows(p, k, trialLower_, trialUpper_);
+      continue;
+    }
+    solveEqualityLevel(p, k);
+  }
+  solveTieBreak(p);
+}
+
+void Cascade::enableRows(const ReducedProblem& p, int k, Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
+  const ReducedLevel& level = p.levels()[static_cast<std::size_t>(k)];
+  lower.segment(level.offset, level.rows) = p.lower().segment(level.offset, level.rows);
+  upper.segment(level.offset, level.rows) = p.upper().segment(level.offset, level.rows);
+}
+
+bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
+                        const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing) {
+  const QpProblem problem{H, g, Q_.topRows(fixed_), c_.head(fixed_), p.C(), lower, upper, empty_, empty_};
+  // The solver can misjudge a degenerate problem (many rows tight at once) infeasible from one
+  // start and solve it from another: an infeasible verdict is retried from the slot's active set,
+  // then cold.
+  QPStatus status = QPStatus::Infeasible;
+  for (int attempt = continuing ? 0 : 1; attempt < 3 && status != QPStatus::Optimal; ++attempt) {
+    if (attempt == 0)
+      status = main_->resolve(problem, kQpObjectiveVector);
+    else if (attempt == 1 && slot.valid)
+      status = main_->solve(problem, kNewMatrices, &slot.active);
+    else if (attempt == 2 || !slot.valid)
+      status = main_->solve(problem, kNewMatrices, nullptr);
+    ++stats_.qp_solves;
+    stats_.iterations += main_->iterations();
+    stats_.qp_time += main_->solveTime();
+    if (status != QPStatus::Infeasible) break;
+    if (attempt == 1 && !slot.valid) break;  // that was the cold start already
+  }
+  if (status != QPStatus::Optimal) return false;
+  u_ = main_->x();
+  slot.active = main_->activeSet();
+  slot.valid = true;
+  return true;
+}
+
+void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
+  if (fixed_ == d_) return;  // the levels above leave no freedom
+  const int count = newDirections(p, k);
+  if (count == 0) return;  // the levels above already decide this level's rows
+  const ReducedLevel& level = p.levels()[static_cast<std::size_t>(k)];
+  Slot& slot = levelSlots_[static_cast<std::size_t>(k)];
+  // |G u - r|^2 + eps |u - u_c|^2: G'G + eps I and -G'r - eps u_c, eps scaled to G.
+  H_.noalias() = level.G.transpose() * level.G;
+  const double eps = settings_.level_regularization * H_.trace() / d_;
+  H_.diagonal().array() += eps;
+  Gtr_.noalias() = level.G.transpose() * level.r;
+  previous_ = u_;
+  g_ = -Gtr_ - eps * u_;
+  bool ok = solveMain(p, H_, g_, trialLower_, trialUpper_, slot);
+  if (!ok && !pending_.empty()) {
+    resolvePending(p);
+    previous_ = u_;
+    g_ = -Gtr_ - eps * u_;
+    ok = solveMain(p, H_, g_, trialLower_, trialUpper_, slot);
+  }
+  if (!ok) {
+    ++stats_.failures;  // keep the last answer; this level then adds no constraint
+    return;
+  }
+  auto rows = rowScratch_.head(level.rows);
+  // Proximal steps. Directions along which |G u - r|^2 curves less than eps move by a fraction of
+  // their way per step: when a step moves G u almost as far as the one before, eps falls a
+  // hundredfold (a new factorisation), down to kMinRegularization.
+  double lastMove = kInf, epsNow = eps;
+  refactor_ = false;
+  const double epsFloor = kMinRegularization * (H_.trace() - d_ * eps) / d_;
+  for (int step = 0; step < kMaxProximalSteps; ++step) {
+    previous_ = u_;
+    g_ = -Gtr_ - epsNow * u_;
+    if (!solveMain(p, H_, g_, trialLower_, trialUpper_, slot, !refactor_)) break;  // u_ keeps the last answer
+    refactor_ = false;
+    previous_ -= u_;
+    rows.noalias() = level.G * previous_;
+    const double moved = rows.norm();
+    rows.noalias() = level.G * u_;
+    const double scale = rows.norm() + level.r.norm();
+    if (moved <= kProximalTolerance * scale) break;
+    if (moved > 0.3 * lastMove && epsNow > epsFloor) {
+      const double next = std::max(0.01 * epsNow, epsFloor);
+      H_.diagonal().array() -= epsNow - next;
+      epsNow = next;
+      refactor_ = true;
+    }
+    lastMove = moved;
+  }
+  if (!pending_.empty()) {  // the QPs held them all: each one holds as it is
+    heldLower_ = trialLower_;
+    heldUpper_ = trialUpper_;
+    pending_.clear();
+  }
+  addDirections(k, count);
+}
+
+void Cascade::solveTieBreak(const ReducedProblem& p) {
+  if (fixed_ == d_) {
+    u_.noalias() = Q_.transpose() * c_;
+    return;
+  }
+  const Eigen::MatrixXd& H = p.tieBreakHessian();
+  const Eigen::VectorXd& g = p.tieBreakGradient();
+  bool ok = solveMain(p, H, g, trialLower_, trialUpper_, tieBreakSlot_);
+  if (!ok && !pending_.empty()) {
+    resolvePending(p);
+    ok = solveMain(p, H, g, trialLower_, trialUpper_, tieBreakSlot_);
+  }
+  if (!ok) ++stats_.failures;
+}
+
+void Cascade::resolvePending(const ReducedProblem& p) {
+  for (const int k : pending_) {
+    trialLower_ = heldLower_;
+    trialUpper_ = heldUpper_;
+    enableRows(p, k, trialLower_, trialUpper_);
+    if (solveMain(p, p.tieBreakHessian(), p.tieBreakGradient(), trialLower_, trialUpper_,
+                  checkSlots_[static_cast<std::size_t>(k)])) {
+      heldLower_ = trialLower_;
+      heldUpper_ = trialUpper_;
+    } else {
+      holdWithSlack(p, k);
+    }
+  }
+  trialLower_ = heldLower_;
+  trialUpper_ = heldUpper_;
+  pending_.clear();
+}
+
+void Cascade::holdWithSlack(const ReducedProblem& p, int k) {
+  const ReducedLevel& level = p.levels()[static_cast<std::size_t>(k)];
+  const int rows = level.rows, offset = level.offset, n = d_ + rows, m = offset + 2 * rows;
+  SlackWorkspace& s = slack_[static_cast<std::size_t>(k)];
+  if (!s.qp) {
+    // Variables [u; w]; rows: the held rows of the levels above, then C_k u - w <= upper_k and
+    // C_k u + w >= lower_k. The slack columns never change.
+    s.qp = std::make_unique<QpAdapter>(n, d_, m, settings_.qp);
+    s.H.setZero(n, n);
+    s.H.bottomRightCorner(rows, rows).setIdentity();
+    s.g.setZero(n);
+    s.A.setZero(d_, n);
+    s.C.setZero(m, n);
+    s.C.block(offset, d_, rows, rows) = -Eigen::MatrixXd::Identity(rows, rows);
+    s.C.block(offset + rows, d_, rows, rows).setIdentity();
+    s.lower.setConstant(m, -kInf);
+    s.upper.setConstant(m, kInf);
+    s.lb.setConstant(n, -kInf);
+    s.lb.tail(rows).setZero();
+    s.ub.setConstant(n, kInf);
+    s.slot.active.setZero(m + n);
+  }
+  const auto Ck = p.C().middleRows(offset, rows);
+  const double eps = settings_.level_regularization * Ck.squaredNorm() / d_;
+  s.H.topLeftCorner(d_, d_).setIdentity();
+  s.H.topLeftCorner(d_, d_) *= eps;
+  s.g.head(d_) = -eps * u_;
+  s.A.topLeftCorner(fixed_, d_) = Q_.topRows(fixed_);
+  s.C.topLeftCorner(offset, d_) = p.C().topRows(offset);
+  s.lower.head(offset) = heldLower_.head(offset);
+  s.upper.head(offset) = heldUpper_.head(offset);
+  s.C.block(offset, 0, rows, d_) = Ck;
+  s.upper.segment(offset, rows) = p.upper().segment(offset, rows);
+  s.C.block(offset + rows, 0, rows, d_) = Ck;
+  s.lower.segment(offset + rows, rows) = p.lower().segment(offset, rows);
+  const QpProblem problem{s.H, s.g, s.A.topRows(fixed_), c_.head(fixed_), s.C, s.lower, s.upper, s.lb, s.ub};
+  QPStatus status = s.qp->solve(problem, kNewMatrices, s.slot.valid ? &s.slot.active : nullptr);
+  ++stats_.qp_solves;
+  ++stats_.slack_solves;
+  stats_.iterations += s.qp->iterations();
+  if (status != QPStatus::Optimal) {
+    ++stats_.failures;  // the level is left out (its rows stay unheld)
+    return;
+  }
+  s.slot.active = s.qp->activeSet();
+  s.slot.valid = true;
+  u_ = s.qp->x().head(d_);
+  auto slack = rowScratch_.head(rows);  // the slack of the answer kept in u_
+  slack = s.qp->x().tail(rows);
+  for (int step = 0; step < kMaxProximalSteps; ++step) {  // proximal steps, as for equality levels
+    s.g.head(d_) = -eps * u_;
+    status = s.qp->resolve(problem, kQpObjectiveVector);
+    ++stats_.qp_solves;
+    stats_.iterations += s.qp->iterations();
+    if (status != QPStatus::Optimal) break;
+    u_ = s.qp->x().head(d_);
+    slack -= s.qp->x().tail(rows);
+    const double moved = slack.norm();
+    slack = s.qp->x().tail(rows);
+    if (moved <= kProximalTolerance * slack.norm()) break;
+  }
+  // Held from now on widened by the optimal slack (and by a rounding margin, so that the later
+  // QPs, which see these rows as hard, stay feasible).
+  const double tol = settings_.qp.feasibility_tolerance;
+  for (int i = 0; i < rows; ++i) {
+    const int row = offset + i;
+    const double w = slack[i];
+    const double margin = 2.0 * tol * std::max(1.0, Ck.row(i).norm());
+    const double widen = w > tol ? w + margin : 0.0;
+    heldLower_[row] = p.lower()[row] - widen;
+    heldUpper_[row] = p.upper()[row] + widen;
+  }
+}
+
+int Cascade::newDirections(const ReducedProblem& p, int k) {
+  const Eigen::MatrixXd& G = p.levels()[static_cast<std::size_t>(k)].G;
+  Eigen::MatrixXd& P = projected_[static_cast<std::size_t>(k)];
+  const int rows = static_cast<int>(G.rows());
+  P = G.transpose();
+  if (fixed_ > 0) {
+    auto coefficients = scratch_.topLeftCorner(fixed_, rows);
+    coefficients.noalias() = Q_.topRows(fixed_) * P;
+    P.noalias() -= Q_.topRows(fixed_).transpose() * coefficients;
+  }
+  // Directions whose pivot is below rank_tolerance times G's scale are already (nearly) fixed.
+  const double threshold = settings_.rank_tolerance * p.levels()[static_cast<std::size_t>(k)].scale;
+  if (!(threshold > 0.0)) return 0;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr = directionQr_[static_cast<std::size_t>(k)];
+  qr.compute(P);
+  const int size = std::min(d_ - fixed_, static_cast<int>(std::min(P.rows(), P.cols())));
+  int count = 0;
+  while (count < size && std::abs(qr.matrixQR()(count, count)) > threshold) ++count;
+  return count;
+}
+
+void Cascade::addDirections(int k, int count) {
+  auto basis = basis_.leftCols(count);
+  basis.setZero();
+  basis.topRows(count).setIdentity();
+  applyQ(directionQr_[static_cast<std::size_t>(k)], basis, work_);
+  if (fixed_ > 0) {  // once more off the fixed directions, against rounding
+    auto coefficients = scratch_.topLeftCorner(fixed_, count);
+    coefficients.noalias() = Q_.topRows(fixed_) * basis;
+    basis.noalias() -= Q_.topRows(fixed_).transpose() * coefficients;
+  }
+  for (int j = 0; j < count; ++j) {
+    for (int i = 0; i < j; ++i) basis.col(j) -= basis.col(i).dot(basis.col(j)) * basis.col(i);
+    basis.col(j).normalize();
+    Q_.row(fixed_ + j) = basis.col(j).transpose();
+    c_[fixed_ + j] = basis.col(j).dot(u_);
+  }
+  fixed_ += count;
+}
+
+}  // namespace dbm::control::detail
