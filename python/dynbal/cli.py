@@ -1,4 +1,4 @@
-"""The ``dynbal`` command: ``dbm``, ``table`` and ``heatmap``.
+"""The ``dynbal`` command: ``dbm``, ``table``, ``heatmap`` and ``control``.
 
 Each sub-command works with no options on the built-in rectangular foot (dynbal.feet).
 Bad options end with a one-line message on stderr and exit code 2; nothing here should
@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from . import _dynbal as core
-from . import feet
+from . import feet, standing
 from .heatmap import draw_heatmap
 from .table1 import PAPER_RECT_ROWS, table_data, format_table
 
@@ -223,6 +223,42 @@ def cmd_heatmap(args):
     return 0
 
 
+# ----------------------------------------------------------------------------- control
+
+#: The control budget the tick times are compared with: one tick of 200 Hz control.
+BUDGET_MS = 5.0
+
+
+def cmd_control(args):
+    if not (math.isfinite(args.duration) and 0 < args.duration <= 60):
+        raise UsageError(f"--duration must be in (0, 60] seconds, got {args.duration}")
+    if not (math.isfinite(args.rate) and 10 <= args.rate <= 10000):
+        raise UsageError(f"--rate must be in [10, 10000] Hz, got {args.rate}")
+    if not (math.isfinite(args.amplitude) and 0 <= args.amplitude <= 0.1):
+        raise UsageError(f"--amplitude must be in [0, 0.1] m, got {args.amplitude}")
+    if not (math.isfinite(args.frequency) and 0 <= args.frequency <= 5):
+        raise UsageError(f"--frequency must be in [0, 5] Hz, got {args.frequency}")
+    model = core.Model.humanoid()
+    q = standing.standing_configuration(model)
+    ctrl = standing.standing_controller(model, q, faces=args.faces, hands=args.hands, right_hand_on_wall=args.wall)
+    run = standing.run_closed_loop(model, ctrl, q, duration=args.duration, rate=args.rate,
+                                   amplitude=args.amplitude, frequency=args.frequency)
+    ticks = len(run["tick"])
+    contacts = ["both soles"] + [f"the {side} hand on a support" for side in ("left", "right")[:args.hands]
+                                 if not (args.wall and side == "right")] + (["the right hand on a wall"] * args.wall)
+    print(f"closed loop: {ticks} ticks at {args.rate:g} Hz, CoM sinusoid of {args.amplitude:g} m at "
+          f"{args.frequency:g} Hz (lateral); in contact: {', '.join(contacts)}; {args.faces}-sided pyramids")
+    for label, key in (("tick (C++)", "tick"), ("compute() from Python", "call")):
+        median, p99, worst = standing.tick_statistics(run[key])
+        print(f"{label:>22}: median {median:.3f} ms, p99 {p99:.3f} ms, max {worst:.3f} ms "
+              f"(median headroom {BUDGET_MS / median:.0f}x against the {BUDGET_MS:g} ms of 200 Hz)")
+    weight = model.total_mass * float(np.linalg.norm(model.gravity))
+    violation = float(np.max(run["dbm_violation"]))
+    print(f"largest DBM violation: {violation:.3g} N ({violation / weight:.2g} of the body weight)")
+    print(f"largest CoM tracking error: {1e3 * float(np.max(run['com_error'])):.3f} mm")
+    return 0
+
+
 # ----------------------------------------------------------------------------- parser
 
 def _add_common(p, mu):
@@ -276,6 +312,21 @@ def build_parser():
     p.add_argument("--dpi", type=int, default=150, help="resolution (default 150)")
     _add_common(p, 0.9)
     p.set_defaults(func=cmd_heatmap)
+
+    p = sub.add_parser("control", help="the whole-body controller in a closed loop",
+                       description="The humanoid standing on flat ground sways its CoM along a sinusoid, "
+                       "the controller's accelerations integrated at every tick; prints the tick times "
+                       "and the largest violation of the contacts' DBMs.")
+    p.add_argument("--duration", type=float, default=2.0, help="seconds simulated (default 2)")
+    p.add_argument("--rate", type=float, default=1000.0, help="control rate, Hz (default 1000)")
+    p.add_argument("--amplitude", type=float, default=0.03, help="CoM sway, metres (default 0.03)")
+    p.add_argument("--frequency", type=float, default=0.5, help="CoM sway, Hz (default 0.5)")
+    p.add_argument("--faces", "-m", type=int, choices=range(3, 17), default=8, metavar="M",
+                   help="friction pyramid faces, 3..16 (default 8)")
+    p.add_argument("--hands", type=int, choices=[0, 1, 2], default=0,
+                   help="hands in contact as points (default 0; 1: left, 2: both)")
+    p.add_argument("--wall", action="store_true", help="the right hand on a wall on its right (a point contact)")
+    p.set_defaults(func=cmd_control)
     return parser
 
 

@@ -1,0 +1,318 @@
+"""The whole-body controller against answers it did not compute.
+
+On random ticks of the humanoid (q near a standing pose, random v, random targets, 2-4 contacts
+with hands as point contacts, targets that saturate the torque limits):
+- lexicographic optimality: every level's residual equals the one an independent cascade of
+  QPs (quadprog, on numpy null spaces) finds on hierarchy()'s matrices, level by level;
+- physics, by Pinocchio on the same URDF: H q̈ + h0 = Sᵀτ + J̄ᵀF_ext and zero acceleration of
+  every contact, F_ext inside the composite DBM of a dynbal.Stance built here from Pinocchio's
+  frame placements, |τ| within the limits whenever level 1 is satisfied.
+"""
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import dynbal
+from dynbal.standing import FEET, HANDS, standing_configuration
+
+quadprog = pytest.importorskip("quadprog")
+pin = pytest.importorskip("pinocchio")
+
+#: Residuals agree to this, relative to max(1, residual): the cascade's own regularisation
+#: (second order, see level_qp) and the solvers' rounding stay well below it.
+RESIDUAL_RTOL = 1e-6
+#: Level 0 (the physics) holds to this, relative to max(1, the size of its terms).
+PHYSICS_TOL = 1e-8
+#: The cascade widens the inequalities it holds by this (besides their optimal slack), so that
+#: rounding in its own earlier answers never makes a later QP infeasible.
+HOLD_MARGIN = 1e-9
+
+CONTACT_SETS = [FEET, (FEET[0], HANDS[1]), FEET + (HANDS[0],), FEET + HANDS]
+
+
+# ---- random ticks ----------------------------------------------------------------------------
+
+def random_state(model, rng, q0):
+    q = q0.copy()
+    q[:3] += rng.normal(scale=0.02, size=3)
+    q[3:7] = Rotation.from_rotvec(rng.normal(scale=0.05, size=3)).as_quat()  # x y z w, as dynbal's
+    q[7:] += rng.normal(scale=0.05, size=model.nq - 7)
+    q[7:] = np.clip(q[7:], model.lower_position_limit[7:], model.upper_position_limit[7:])
+    return q, rng.normal(scale=0.3, size=model.nv)
+
+
+def random_tasks(model, rng, contacts):
+    """The benchmark's levels with random targets and gains, torque limits tight enough that
+    the CoM and hand targets often saturate them, and, at random, joint limits and a level
+    shared by two frame tasks."""
+    data = model.data()
+    q0 = standing_configuration(model)
+    free_hands = [h for h in HANDS if h not in contacts]
+    limit = rng.uniform(0.2, 1.0) * model.effort_limit[6:]
+    levels = [dynbal.TorqueLimits(limit=limit), dynbal.ContactStability(),
+              dynbal.ComTask(acceleration=rng.normal(scale=3.0, size=3),
+                             target=dynbal.com(model, data, q0) + rng.uniform(-0.1, 0.1, 3),
+                             velocity=rng.normal(scale=0.2, size=3), kp=rng.uniform(0, 200), kd=rng.uniform(0, 30))]
+    frame_level = [dynbal.FrameTask(hand, acceleration=rng.normal(scale=20.0, size=3), mask="linear",
+                                    target=(np.eye(3), rng.uniform(-0.5, 0.5, 3)), kp=rng.uniform(0, 100), kd=5.0)
+                   for hand in free_hands[:1]]
+    frame_level.append(dynbal.FrameTask("head", mask="angular", acceleration=rng.normal(size=3),
+                                        target=(Rotation.random(random_state=rng).as_matrix(), np.zeros(3)),
+                                        kp=rng.uniform(0, 50), kd=3.0))
+    levels.append(frame_level)
+    levels.append(dynbal.OrientationTask("pelvis", target=Rotation.from_rotvec(rng.normal(scale=0.3, size=3)).as_matrix(),
+                                         velocity=rng.normal(size=3), kp=rng.uniform(0, 200), kd=rng.uniform(0, 30)))
+    levels.append(dynbal.PostureTask(target=random_state(model, rng, q0)[0], kp=rng.uniform(0, 100),
+                                     kd=rng.uniform(0, 20)))
+    if rng.uniform() < 0.5:
+        levels.insert(2, dynbal.JointLimits(horizon=rng.uniform(0.01, 0.2)))
+    return levels
+
+
+def random_controller(model, rng, contacts):
+    ctrl = dynbal.WholeBodyController(model)
+    for name in contacts:
+        cone = dynbal.FrictionCone(mu=rng.uniform(0.3, 1.0), faces=int(rng.integers(4, 9)))
+        if name in FEET:
+            ctrl.add_contact(name, dynbal.SurfaceContact(vertices=model.contact_site(name).vertices, cone=cone))
+        else:  # a hand on a support whose normal leans at random
+            ctrl.add_contact(name, dynbal.PointContact(cone=cone),
+                             surface_rotation=Rotation.from_rotvec(rng.normal(scale=0.5, size=3)).as_matrix())
+    ctrl.set_tasks(random_tasks(model, rng, contacts))
+    return ctrl
+
+
+def ticks(model, seed, count):
+    """(ctrl, q, v, out) of `count` consecutive ticks (warm) on one random controller per
+    contact set."""
+    rng = np.random.default_rng(seed)
+    q0 = standing_configuration(model)
+    for contacts in CONTACT_SETS:
+        ctrl = random_controller(model, rng, contacts)
+        for _ in range(count):
+            q, v = random_state(model, rng, q0)
+            yield contacts, ctrl, q, v, ctrl.compute(q, v)
+
+
+@pytest.fixture(scope="module")
+def model():
+    return dynbal.Model.humanoid()
+
+
+# ---- the independent cascade -----------------------------------------------------------------
+
+def residual(level, x):
+    """|A x - b|^2 + |max(0, C x - upper)|^2 + |max(0, lower - C x)|^2."""
+    c = level.C @ x
+    return float(np.sum((level.A @ x - level.b) ** 2) + np.sum(np.maximum(0.0, c - level.upper) ** 2)
+                 + np.sum(np.maximum(0.0, level.lower - c) ** 2))
+
+
+def one_sided(C, lower, upper):
+    """Rows G, h with G z >= h for the finite sides of lower <= C z <= upper."""
+    lo, up = np.isfinite(lower), np.isfinite(upper)
+    return np.vstack([C[lo], -C[up]]), np.concatenate([lower[lo], -upper[up]])
+
+
+def level_qp(M, c, D, lower, upper, held_G, held_h):
+    """min |M y - c|^2 + |w|^2 s.t. lower - w <= D y <= upper + w, w >= 0, held_G y >= held_h,
+    by quadprog. For strict convexity only the null space of M is regularised, by 1e-7 of
+    |M|^2: the objective does not depend on those directions, so this only picks one of the
+    optimal answers and changes the residual by second order (it is exactly the minimum where
+    the optimal set's border is sharp). Returns y and the slacks w."""
+    r, k = M.shape[1], D.shape[0]
+    if r + k == 0:  # nothing left to choose
+        return np.zeros(0), np.zeros(0)
+    _, s, Vt = np.linalg.svd(M) if M.size else (None, np.zeros(0), np.eye(r))
+    scale = max(1.0, s[0] ** 2 if s.size else 1.0)
+    rank = int(np.sum(s > 1e-12 * scale))
+    null = Vt[rank:].T
+    G = np.zeros((r + k, r + k))
+    G[:r, :r] = 2.0 * (M.T @ M) + 2e-7 * scale * (null @ null.T)
+    G[r:, r:] = 2.0 * np.eye(k)
+    a = np.concatenate([2.0 * M.T @ c, np.zeros(k)])
+    rows, rhs = [], []
+    lo, up = np.isfinite(lower), np.isfinite(upper)
+    eye = np.eye(k)
+    rows += [np.hstack([D[lo], eye[lo]]), np.hstack([-D[up], eye[up]]), np.hstack([np.zeros((k, r)), eye]),
+             np.hstack([held_G, np.zeros((held_G.shape[0], k))])]
+    rhs += [lower[lo], -upper[up], np.zeros(k), held_h]
+    Cq, bq = np.vstack(rows), np.concatenate(rhs)
+    if Cq.shape[0] == 0:
+        z = np.linalg.solve(G, a)
+    else:
+        z = quadprog.solve_qp(G, a, Cq.T, bq, 0)[0]
+    return z[:r], np.maximum(z[r:], 0.0)
+
+
+def cascade_residuals(levels):
+    """Each task level's optimal residual, level by level: x = x_p + N y with N an orthonormal
+    basis of everything the levels above leave free (level 0's and every equality level's
+    optimal A x, by SVD), their inequalities held widened by their optimal slacks."""
+    A0, b0 = levels[0].A, levels[0].b
+    U, s, Vt = np.linalg.svd(A0)
+    rank = int(np.sum(s > 1e-12 * s[0]))
+    xp = Vt[:rank].T @ ((U[:, :rank].T @ b0) / s[:rank])
+    N = Vt[rank:].T
+    held_C, held_lo, held_up = np.zeros((0, A0.shape[1])), np.zeros(0), np.zeros(0)
+    out = []
+    for level in levels[1:]:
+        M, c = level.A @ N, level.b - level.A @ xp
+        Cx = level.C @ xp
+        G, h = one_sided(held_C @ N, held_lo - held_C @ xp, held_up - held_C @ xp)
+        y, w = level_qp(M, c, level.C @ N, level.lower - Cx, level.upper - Cx, G, h)
+        out.append(float(np.sum((M @ y - c) ** 2) + np.sum(w ** 2)))
+        # hold this level's optimum: its inequalities widened by their slacks ...
+        margin = HOLD_MARGIN * (1.0 + np.abs(level.C @ (xp + N @ y)))
+        held_C = np.vstack([held_C, level.C])
+        held_lo = np.concatenate([held_lo, level.lower - w - margin])
+        held_up = np.concatenate([held_up, level.upper + w + margin])
+        # ... and its A x, by moving to the optimum and keeping only the directions A does not see
+        xp = xp + N @ y
+        if M.size:
+            _, sm, Vm = np.linalg.svd(M)
+            rank = int(np.sum(sm > 1e-9 * max(1.0, sm[0])))
+            N = N @ Vm[rank:].T
+    return out
+
+
+def test_cascade_oracle_on_a_small_hierarchy():
+    """The oracle itself, on a problem solved by hand: x in R^2, level 0 none; level 1 x0 <= 1
+    (inequality), level 2 x0 = 3 and x1 = 2 (least squares: x0 = 1), level 3 x1 = 5 (x1 fixed
+    by level 2: residual 9)."""
+    class Level:
+        def __init__(self, A=None, b=None, C=None, lower=None, upper=None):
+            self.A = np.zeros((0, 2)) if A is None else np.array(A, float)
+            self.b = np.zeros(0) if b is None else np.array(b, float)
+            self.C = np.zeros((0, 2)) if C is None else np.array(C, float)
+            self.lower = np.zeros(0) if lower is None else np.array(lower, float)
+            self.upper = np.zeros(0) if upper is None else np.array(upper, float)
+    levels = [Level(A=np.zeros((1, 2)), b=[0.0]), Level(C=[[1, 0]], lower=[-np.inf], upper=[1.0]),
+              Level(A=np.eye(2), b=[3.0, 2.0]), Level(A=[[0, 1]], b=[5.0])]
+    np.testing.assert_allclose(cascade_residuals(levels), [0.0, 4.0, 9.0], atol=1e-9)
+    # an unsatisfiable inequality level is met with the least violation and then held
+    levels[1] = Level(C=[[1, 0], [-1, 0]], lower=[-np.inf, -np.inf], upper=[1.0, -2.0])  # x0 <= 1, x0 >= 2
+    np.testing.assert_allclose(cascade_residuals(levels), [0.5, 1.5 ** 2, 9.0], atol=1e-7)
+
+
+# ---- lexicographic optimality ----------------------------------------------------------------
+
+def test_every_level_is_lexicographically_optimal(model):
+    saturated = 0
+    for _, ctrl, q, v, out in ticks(model, seed=11, count=8):
+        levels = ctrl.hierarchy(q, v)
+        assert len(levels) == 1 + len(out.levels)
+        assert residual(levels[0], out.x) <= PHYSICS_TOL * max(1.0, np.abs(levels[0].b).max()) ** 2
+        oracle = cascade_residuals(levels)
+        for report, level, best in zip(out.levels, levels[1:], oracle):
+            assert report.name == level.name
+            assert report.residual == pytest.approx(residual(level, out.x), rel=1e-9, abs=1e-12)
+            assert report.residual == pytest.approx(best, rel=RESIDUAL_RTOL, abs=RESIDUAL_RTOL), \
+                f"level {level.name}: {report.residual!r} against the cascade's {best!r}"
+            assert report.satisfied == (report.residual <= ctrl.settings.satisfied_tolerance)
+        tau_rows = levels[1]
+        saturated += np.any(np.abs(tau_rows.C @ out.x) >= tau_rows.upper - 1e-9)
+    assert saturated >= 8, "the random targets should saturate the torque limits on many ticks"
+
+
+def test_a_lower_level_never_changes_a_higher_one(model):
+    rng = np.random.default_rng(5)
+    q0 = standing_configuration(model)
+    ctrl = random_controller(model, rng, FEET + (HANDS[0],))
+    for _ in range(5):
+        q, v = random_state(model, rng, q0)
+        before = [level.residual for level in ctrl.compute(q, v).levels]
+        ctrl.task("posture").target = random_state(model, rng, q0)[0]
+        ctrl.task("posture").kp = rng.uniform(0, 100)
+        after = ctrl.compute(q, v).levels
+        for b, a in zip(before[:-1], after[:-1]):
+            assert a.residual == pytest.approx(b, rel=RESIDUAL_RTOL, abs=RESIDUAL_RTOL), a.name
+        # and the posture level did change: its target is another one
+        assert after[-1].residual != pytest.approx(before[-1], rel=1e-6)
+
+
+# ---- physics by Pinocchio --------------------------------------------------------------------
+
+class PinocchioHumanoid:
+    """The humanoid in Pinocchio; its q and v are dynbal's (same joint order, quaternion x y z w,
+    base velocity in the base frame), which the constructor checks."""
+
+    def __init__(self, model):
+        self.model = pin.buildModelFromUrdf(dynbal.humanoid_urdf_path(), pin.JointModelFreeFlyer())
+        self.data = self.model.createData()
+        assert list(self.model.names)[1:] == model.joint_names
+        assert [self.model.joints[i].idx_v for i in range(2, self.model.njoints)] == list(range(6, model.nv))
+
+    def placement(self, frame):
+        return self.data.oMf[self.model.getFrameId(frame)]
+
+    def contact_rows(self, q, v, qdd, stance, layout):
+        """Jbar (world-aligned, at each contact's reference point) and Jbar qdd + Jbardot v (the
+        contact points' classical accelerations, [linear; angular] rows as F_ext's)."""
+        pin.forwardKinematics(self.model, self.data, q, v, qdd)
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        rows, accelerations = [], []
+        for name, _, size in layout:
+            fid = self.model.getFrameId(name)
+            J = pin.getFrameJacobian(self.model, self.data, fid, pin.LOCAL_WORLD_ALIGNED)
+            a = pin.getFrameClassicalAcceleration(self.model, self.data, fid, pin.LOCAL_WORLD_ALIGNED)
+            w = pin.getFrameVelocity(self.model, self.data, fid, pin.LOCAL_WORLD_ALIGNED).angular
+            d = stance.reference_point(name) - self.data.oMf[fid].translation  # origin -> reference point
+            linear = J[:3] - pin.skew(d) @ J[3:]  # v_ref = v_origin + w x d
+            acc = a.linear + np.cross(a.angular, d) + np.cross(w, np.cross(w, d))
+            rows.append(linear if size == 3 else np.vstack([linear, J[3:]]))
+            accelerations.append(acc if size == 3 else np.concatenate([acc, a.angular]))
+        return np.vstack(rows), np.concatenate(accelerations)
+
+
+def test_physics_against_pinocchio(model):
+    robot = PinocchioHumanoid(model)
+    rng = np.random.default_rng(17)
+    q0 = standing_configuration(model)
+    checked_limits = 0
+    for contacts in CONTACT_SETS:
+        ctrl, contacts_of, rotations = dynbal.WholeBodyController(model), {}, {}
+        for name in contacts:
+            cone = dynbal.FrictionCone(mu=rng.uniform(0.3, 1.0), faces=int(rng.integers(4, 9)))
+            if name in FEET:
+                contact = dynbal.SurfaceContact(vertices=model.contact_site(name).vertices, cone=cone,
+                                                reference=[rng.uniform(-0.05, 0.05), rng.uniform(-0.03, 0.03), 0.0])
+                ctrl.add_contact(name, contact)
+            else:
+                contact = dynbal.PointContact(cone=cone)
+                rotations[name] = Rotation.from_rotvec(rng.normal(scale=0.5, size=3)).as_matrix()
+                ctrl.add_contact(name, contact, surface_rotation=rotations[name])
+            contacts_of[name] = contact
+        ctrl.set_tasks(random_tasks(model, rng, contacts))
+        limit = ctrl.task("torque_limits").limit
+        for _ in range(6):
+            q, v = random_state(model, rng, q0)
+            out = ctrl.compute(q, v)
+            # the stance as Pinocchio places it: world frame placements, the hands' normals as given
+            pin.framesForwardKinematics(robot.model, robot.data, q)
+            stance = dynbal.Stance()
+            for name, _, _ in ctrl.layout:
+                frame = robot.placement(name)
+                stance.add(contacts_of[name], rotation=rotations.get(name, frame.rotation),
+                           position=frame.translation, name=name)
+            assert stance.layout == ctrl.layout
+            J, contact_acceleration = robot.contact_rows(q, v, out.qdd, stance, ctrl.layout)
+            # H qdd + h0 = S' tau + Jbar' F_ext
+            lhs = pin.rnea(robot.model, robot.data, q, v, out.qdd)
+            rhs = np.concatenate([np.zeros(6), out.tau]) + J.T @ out.wrenches
+            scale = max(1.0, np.abs(lhs).max(), np.abs(J.T @ out.wrenches).max())
+            assert np.abs(lhs - rhs).max() <= PHYSICS_TOL * scale
+            # Jbar qdd + Jbardot v = 0: no contact point accelerates
+            assert np.abs(contact_acceleration).max() <= PHYSICS_TOL * max(1.0, np.abs(out.qdd).max())
+            np.testing.assert_array_equal(out.x, np.concatenate([out.qdd, out.tau, out.wrenches]))
+            stability = out.levels[1]
+            if stability.satisfied:
+                Z, E = stance.composite_matrix()
+                force_scale = max(1.0, np.abs(out.wrenches).max())
+                assert (Z @ out.wrenches).min(initial=0.0) >= -1e-7 * force_scale
+                assert np.abs(E @ out.wrenches).max(initial=0.0) <= 1e-7 * force_scale
+            if out.levels[0].satisfied:
+                checked_limits += 1
+                assert np.all(np.abs(out.tau) <= np.broadcast_to(limit, out.tau.shape) + 1e-7)
+    assert checked_limits >= 10
