@@ -17,6 +17,14 @@ if(NOT DBM_SANITIZE)
       -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
       -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  # examples/: the controller loop, built the same way against an install and run.
+  add_test(NAME example_controller_loop
+    COMMAND ${CMAKE_COMMAND}
+      -DDBM_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples
+      -DCONSUMER_EXECUTABLE=controller_loop
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/example_test
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 endif()
 
 # The Python suite, against the dynbal installed in the interpreter given by DBM_PYTHON.

@@ -1,4 +1,8 @@
-# Installs the build into a scratch prefix, configures a consumer project against it and runs it.
+# Installs the build into a scratch prefix, configures a consumer project against it and runs it
+# (its executable CONSUMER_EXECUTABLE, by default `consumer`).
+if(NOT CONSUMER_EXECUTABLE)
+  set(CONSUMER_EXECUTABLE consumer)
+endif()
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${DBM_BINARY_DIR} --prefix ${prefix} RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -14,7 +18,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIAB
 if(rc)
   message(FATAL_ERROR "building the consumer failed (${rc})")
 endif()
-execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+execute_process(COMMAND ${WORK_DIR}/build/${CONSUMER_EXECUTABLE} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 message(STATUS "${out}")
 if(rc)
   message(FATAL_ERROR "the consumer failed (${rc})")

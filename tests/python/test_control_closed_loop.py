@@ -2,6 +2,11 @@
 integrated by dynbal.standing's semi-implicit Euler (contacts held), tracks a lateral CoM
 sinusoid for 2 s at 1 kHz with no contact wrench leaving its DBM; the same with one hand on a
 wall."""
+import pathlib
+import re
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -34,3 +39,13 @@ def test_closed_loop_tracks_the_com_and_keeps_every_contact(model, wall):
     if wall:
         name, offset, size = ctrl.layout[-1]
         assert (name, size) == (standing.HANDS[1], 3)
+
+
+def test_python_example_runs():
+    example = pathlib.Path(__file__).resolve().parents[2] / "examples" / "controller_loop.py"
+    result = subprocess.run([sys.executable, str(example), "--duration", "0.1"], capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert "100 ticks" in result.stdout
+    violation = float(re.search(r"largest DBM violation ([0-9.e+-]+) N", result.stdout).group(1))
+    assert violation <= DBM_TOL
