@@ -28,7 +28,7 @@ constexpr int kTicks = 2000;  // 2 s at 1 kHz
 constexpr double kDt = 1e-3;
 
 const dbm::Model& humanoid() {
-  static const dbm::Model model = dbm::Model::fromUrdf(dbm::humanoidUrdfPath());
+  static const dbm::Model model = dbm::Model::humanoid();
   return model;
 }
 

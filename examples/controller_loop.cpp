@@ -11,7 +11,7 @@
 #include <vector>
 
 int main() try {
-  const dbm::Model model = dbm::Model::fromUrdf(dbm::humanoidUrdfPath());
+  const dbm::Model model = dbm::Model::humanoid();
   Eigen::VectorXd q = standing::configuration(model);
   Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv);
   standing::Scene scene;

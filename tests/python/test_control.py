@@ -66,8 +66,16 @@ def test_issue_snippet(model, q0):
     assert [level.name for level in levels[1:]] == [level.name for level in out.levels]
     torque = levels[1]
     assert torque.A.shape == (0, n) and np.isfinite(torque.upper).all()
-    # hierarchy() changes neither the answer nor the warm starts
-    np.testing.assert_array_equal(ctrl.compute(q0, v).x, out.x)
+    # hierarchy() changes neither the answer nor the warm starts: a second tick is bit for bit the
+    # one of a controller that made no hierarchy() call in between
+    np.testing.assert_array_equal(ctrl.output.x, out.x)
+    twin = dynbal.WholeBodyController(model)
+    for name, contact in (("left_sole", sole_l), ("right_sole", sole_r)):
+        twin.add_contact(name, contact)
+    twin.set_tasks([ctrl.task(name) for name in ("torque_limits", "contact_stability", "com")]
+                   + [[ctrl.task("left_hand_contact")], ctrl.task("pelvis"), ctrl.task("posture")])
+    np.testing.assert_array_equal(twin.compute(q0, v).x, out.x)
+    np.testing.assert_array_equal(twin.compute(q0, v).x, ctrl.compute(q0, v).x)
 
 
 def test_tasks_keep_their_values(model, q0):
@@ -137,57 +145,56 @@ def test_contacts_change_at_the_next_tick(model, q0):
 
 def test_threads(model, q0):
     """compute() runs without the GIL: two threads on two controllers, and two on one (its
-    calls are serialised), all get the answers of lone calls."""
-    ctrls = [standing_controller(model, q0), standing_controller(model, q0)]
+    calls are serialised), all get the answer of a lone controller's warm ticks."""
     v = np.zeros(model.nv)
-    alone = [c.compute(q0, v).x.copy() for c in ctrls]
+    lone = standing_controller(model, q0)
+    expected = [lone.compute(q0, v).x.copy() for _ in range(3)][-1]  # from the second tick on, the same
+    ctrls = [standing_controller(model, q0), standing_controller(model, q0)]
     results = [None, None]
 
     def run(i):
         for _ in range(50):
             results[i] = ctrls[i].compute(q0, v).x
-    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    for r, a in zip(results, alone):
-        np.testing.assert_allclose(r, a, atol=1e-9)
-    ctrls[1] = ctrls[0]
-    alone[1] = alone[0]
-    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    for r in results:
-        np.testing.assert_allclose(r, alone[0], atol=1e-9)
+    for shared in (False, True):
+        if shared:
+            ctrls[1] = ctrls[0]
+        threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        for r in results:
+            np.testing.assert_array_equal(r, expected)
+
+
+def unchanged_by(make, bad_call, error, match=None):
+    """bad_call(ctrl) raises `error` and leaves the controller as it was: its next tick is bit
+    for bit that of a twin that never made the call."""
+    ctrl, twin = make(), make()
+    q, v = standing_configuration(ctrl.model), np.zeros(ctrl.model.nv)
+    ctrl.compute(q, v)
+    twin.compute(q, v)
+    with pytest.raises(error, match=match):
+        bad_call(ctrl)
+    np.testing.assert_array_equal(ctrl.compute(q, v).x, twin.compute(q, v).x)
 
 
 # ---- bad input -------------------------------------------------------------------------------
 
 def test_bad_state(model, q0):
-    ctrl = standing_controller(model, q0, hands=0)
+    make = lambda: standing_controller(model, q0, hands=0)  # noqa: E731
     v = np.zeros(model.nv)
-    good = ctrl.compute(q0, v).x.copy()
-    with pytest.raises(ValueError, match="q"):
-        ctrl.compute(q0[:-1], v)
-    with pytest.raises(ValueError, match="v"):
-        ctrl.compute(q0, np.zeros(model.nv + 1))
-    bad = q0.copy()
-    bad[10] = np.nan
-    with pytest.raises(ValueError, match="finite"):
-        ctrl.compute(bad, v)
-    bad = v.copy()
-    bad[3] = np.inf
-    with pytest.raises(ValueError, match="finite"):
-        ctrl.compute(q0, bad)
-    with pytest.raises(ValueError):
-        ctrl.hierarchy(q0[:5], v)
-    with pytest.raises(TypeError):
-        ctrl.compute("q", v)
-    # nothing changed: the next tick is the same as before
-    np.testing.assert_allclose(ctrl.compute(q0, v).x, good, atol=1e-12)
+    bad_q, bad_v = q0.copy(), v.copy()
+    bad_q[10], bad_v[3] = np.nan, np.inf
+    for call, error, match in [
+        (lambda c: c.compute(q0[:-1], v), ValueError, "q"),
+        (lambda c: c.compute(q0, np.zeros(model.nv + 1)), ValueError, "v"),
+        (lambda c: c.compute(bad_q, v), ValueError, "finite"),
+        (lambda c: c.compute(q0, bad_v), ValueError, "finite"),
+        (lambda c: c.hierarchy(q0[:5], v), ValueError, "q"),
+        (lambda c: c.compute("q", v), TypeError, None),
+    ]:
+        unchanged_by(make, call, error, match)
 
 
 def test_bad_contacts(model, q0):
@@ -233,14 +240,12 @@ def test_bad_contacts(model, q0):
     ([dynbal.ComTask(), dynbal.ComTask()], "com"),  # duplicate names
 ])
 def test_bad_task_lists(model, q0, levels, match):
-    ctrl = standing_controller(model, q0, hands=0)
-    v = np.zeros(model.nv)
-    good = ctrl.compute(q0, v).x.copy()
-    with pytest.raises(ValueError, match=match):
-        ctrl.set_tasks(levels)
     # the previous list stays, with its task objects
+    unchanged_by(lambda: standing_controller(model, q0, hands=0), lambda c: c.set_tasks(levels), ValueError, match)
+    ctrl = standing_controller(model, q0, hands=0)
+    with pytest.raises(ValueError):
+        ctrl.set_tasks(levels)
     assert isinstance(ctrl.task("com"), dynbal.ComTask)
-    np.testing.assert_allclose(ctrl.compute(q0, v).x, good, atol=1e-12)
 
 
 def test_bad_task_types(model, q0):
@@ -265,7 +270,9 @@ def test_bad_task_names_and_in_place_values(model, q0):
     v = np.zeros(model.nv)
     with pytest.raises(ValueError, match="nothing"):
         ctrl.task("nothing")
-    good = ctrl.compute(q0, v).x.copy()
+    twin = standing_controller(model, q0, hands=0)
+    ctrl.compute(q0, v)
+    twin.compute(q0, v)
     posture = ctrl.task("posture")
     posture.kp = -1.0
     with pytest.raises(ValueError, match="kp|gain"):
@@ -275,7 +282,7 @@ def test_bad_task_names_and_in_place_values(model, q0):
     with pytest.raises(ValueError, match="target"):
         ctrl.compute(q0, v)
     posture.target = q0
-    np.testing.assert_allclose(ctrl.compute(q0, v).x, good, atol=1e-12)
+    np.testing.assert_array_equal(ctrl.compute(q0, v).x, twin.compute(q0, v).x)
 
 
 def test_no_tasks_yet(model, q0):
