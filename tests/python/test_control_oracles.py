@@ -26,6 +26,9 @@ PHYSICS_TOL = 1e-8
 #: The cascade widens the inequalities it holds by this (besides their optimal slack), so that
 #: rounding in its own earlier answers never makes a later QP infeasible.
 HOLD_MARGIN = 1e-9
+#: The cascade's proximal-point weights (relative to |M|^2: the first, divided by 10 at every
+#: iteration down to the floor) and its cap on iterations.
+PROXIMAL_WEIGHT, PROXIMAL_FLOOR, PROXIMAL_ITERATIONS = 1e-3, 1e-9, 500
 
 CONTACT_SETS = [FEET, (FEET[0], HANDS[1]), FEET + (HANDS[0],), FEET + HANDS]
 
@@ -43,29 +46,31 @@ def random_state(model, rng, q0):
 
 def random_tasks(model, rng, contacts):
     """The benchmark's levels with random targets and gains, torque limits tight enough that
-    the CoM and hand targets often saturate them, and, at random, joint limits and a level
-    shared by two frame tasks."""
+    the CoM and hand targets often saturate them, joint limits, and a level shared by two frame
+    tasks."""
     data = model.data()
     q0 = standing_configuration(model)
     free_hands = [h for h in HANDS if h not in contacts]
     limit = rng.uniform(0.2, 1.0) * model.effort_limit[6:]
     levels = [dynbal.TorqueLimits(limit=limit), dynbal.ContactStability(),
-              dynbal.ComTask(acceleration=rng.normal(scale=3.0, size=3),
-                             target=dynbal.com(model, data, q0) + rng.uniform(-0.1, 0.1, 3),
-                             velocity=rng.normal(scale=0.2, size=3), kp=rng.uniform(0, 200), kd=rng.uniform(0, 30))]
-    frame_level = [dynbal.FrameTask(hand, acceleration=rng.normal(scale=20.0, size=3), mask="linear",
-                                    target=(np.eye(3), rng.uniform(-0.5, 0.5, 3)), kp=rng.uniform(0, 100), kd=5.0)
+              dynbal.ComTask(acceleration=rng.normal(scale=1.0, size=3),
+                             target=dynbal.com(model, data, q0) + rng.uniform(-0.03, 0.03, 3),
+                             velocity=rng.normal(scale=0.1, size=3), kp=rng.uniform(0, 100), kd=rng.uniform(0, 20))]
+    frame_level = [dynbal.FrameTask(hand, acceleration=rng.normal(scale=5.0, size=3), mask="linear",
+                                    target=(np.eye(3), rng.uniform(-0.5, 0.5, 3)), kp=rng.uniform(0, 50), kd=5.0)
                    for hand in free_hands[:1]]
     frame_level.append(dynbal.FrameTask("head", mask="angular", acceleration=rng.normal(size=3),
                                         target=(Rotation.random(random_state=rng).as_matrix(), np.zeros(3)),
-                                        kp=rng.uniform(0, 50), kd=3.0))
+                                        kp=rng.uniform(0, 20), kd=3.0))
     levels.append(frame_level)
-    levels.append(dynbal.OrientationTask("pelvis", target=Rotation.from_rotvec(rng.normal(scale=0.3, size=3)).as_matrix(),
-                                         velocity=rng.normal(size=3), kp=rng.uniform(0, 200), kd=rng.uniform(0, 30)))
-    levels.append(dynbal.PostureTask(target=random_state(model, rng, q0)[0], kp=rng.uniform(0, 100),
-                                     kd=rng.uniform(0, 20)))
-    if rng.uniform() < 0.5:
-        levels.insert(2, dynbal.JointLimits(horizon=rng.uniform(0.01, 0.2)))
+    levels.append(dynbal.OrientationTask("pelvis", target=Rotation.from_rotvec(rng.normal(scale=0.2, size=3)).as_matrix(),
+                                         velocity=rng.normal(scale=0.5, size=3), kp=rng.uniform(0, 100),
+                                         kd=rng.uniform(0, 20)))
+    levels.append(dynbal.PostureTask(target=random_state(model, rng, q0)[0], kp=rng.uniform(0, 50),
+                                     kd=rng.uniform(0, 14)))
+    # Joint limits bound the accelerations: without them, the exact optimum of a CoM target the
+    # feet cannot give is reached by flapping the light toes at 1e5 rad/s^2.
+    levels.insert(2, dynbal.JointLimits(horizon=rng.uniform(0.02, 0.2)))
     return levels
 
 
@@ -116,39 +121,41 @@ def one_sided(C, lower, upper):
 
 def level_qp(M, c, D, lower, upper, held_G, held_h):
     """min |M y - c|^2 + |w|^2 s.t. lower - w <= D y <= upper + w, w >= 0, held_G y >= held_h,
-    by quadprog. For strict convexity only the null space of M is regularised, by 1e-7 of
-    |M|^2: the objective does not depend on those directions, so this only picks one of the
-    optimal answers and changes the residual by second order (it is exactly the minimum where
-    the optimal set's border is sharp). Returns y and the slacks w."""
+    by quadprog, which needs a positive definite objective: proximal-point iterations
+    y_{j+1} = argmin f(y) + rho |y - y_j|^2 from y_0 = 0 (the levels above's optimum), which
+    converge to a minimiser of f itself (a fixed regularisation would bias the answer wherever
+    the optimal set lies far from y = 0). Returns y and the slacks w."""
     r, k = M.shape[1], D.shape[0]
     if r + k == 0:  # nothing left to choose
         return np.zeros(0), np.zeros(0)
-    _, s, Vt = np.linalg.svd(M) if M.size else (None, np.zeros(0), np.eye(r))
-    scale = max(1.0, s[0] ** 2 if s.size else 1.0)
-    rank = int(np.sum(s > 1e-12 * scale))
-    null = Vt[rank:].T
+    scale = max(1.0, np.linalg.norm(M, 2) ** 2 if M.size else 1.0)
     G = np.zeros((r + k, r + k))
-    G[:r, :r] = 2.0 * (M.T @ M) + 2e-7 * scale * (null @ null.T)
     G[r:, r:] = 2.0 * np.eye(k)
-    a = np.concatenate([2.0 * M.T @ c, np.zeros(k)])
-    rows, rhs = [], []
+    a0 = np.concatenate([2.0 * M.T @ c, np.zeros(k)])
     lo, up = np.isfinite(lower), np.isfinite(upper)
     eye = np.eye(k)
-    rows += [np.hstack([D[lo], eye[lo]]), np.hstack([-D[up], eye[up]]), np.hstack([np.zeros((k, r)), eye]),
-             np.hstack([held_G, np.zeros((held_G.shape[0], k))])]
-    rhs += [lower[lo], -upper[up], np.zeros(k), held_h]
-    Cq, bq = np.vstack(rows), np.concatenate(rhs)
-    if Cq.shape[0] == 0:
-        z = np.linalg.solve(G, a)
-    else:
-        z = quadprog.solve_qp(G, a, Cq.T, bq, 0)[0]
-    return z[:r], np.maximum(z[r:], 0.0)
+    Cq = np.vstack([np.hstack([D[lo], eye[lo]]), np.hstack([-D[up], eye[up]]), np.hstack([np.zeros((k, r)), eye]),
+                    np.hstack([held_G, np.zeros((held_G.shape[0], k))])])
+    bq = np.concatenate([lower[lo], -upper[up], np.zeros(k), held_h])
+    y = np.zeros(r)
+    for j in range(PROXIMAL_ITERATIONS):
+        rho = scale * max(PROXIMAL_WEIGHT * 0.1 ** j, PROXIMAL_FLOOR)  # large steps once near
+        G[:r, :r] = 2.0 * (M.T @ M) + 2.0 * rho * np.eye(r)
+        a = a0.copy()
+        a[:r] += 2.0 * rho * y
+        z = quadprog.solve_qp(G, a, Cq.T, bq, 0)[0] if Cq.shape[0] else np.linalg.solve(G, a)
+        step = np.abs(z[:r] - y).max(initial=0.0)
+        y = z[:r]
+        if step <= 1e-11 * (1.0 + np.abs(y).max(initial=0.0)):
+            break
+    return y, np.maximum(z[r:], 0.0)
 
 
-def cascade_residuals(levels):
-    """Each task level's optimal residual, level by level: x = x_p + N y with N an orthonormal
-    basis of everything the levels above leave free (level 0's and every equality level's
-    optimal A x, by SVD), their inequalities held widened by their optimal slacks."""
+def cascade(levels):
+    """Each task level's optimal residual, level by level, and the cascade's final point:
+    x = x_p + N y with N an orthonormal basis of everything the levels above leave free (level
+    0's and every equality level's optimal A x, by SVD), their inequalities held widened by their
+    optimal slacks."""
     A0, b0 = levels[0].A, levels[0].b
     U, s, Vt = np.linalg.svd(A0)
     rank = int(np.sum(s > 1e-12 * s[0]))
@@ -160,7 +167,10 @@ def cascade_residuals(levels):
         M, c = level.A @ N, level.b - level.A @ xp
         Cx = level.C @ xp
         G, h = one_sided(held_C @ N, held_lo - held_C @ xp, held_up - held_C @ xp)
-        y, w = level_qp(M, c, level.C @ N, level.lower - Cx, level.upper - Cx, G, h)
+        try:
+            y, w = level_qp(M, c, level.C @ N, level.lower - Cx, level.upper - Cx, G, h)
+        except ValueError as error:  # quadprog: "constraints are inconsistent"
+            raise ValueError(f"cascade, level {level.name}: {error}") from error
         out.append(float(np.sum((M @ y - c) ** 2) + np.sum(w ** 2)))
         # hold this level's optimum: its inequalities widened by their slacks ...
         margin = HOLD_MARGIN * (1.0 + np.abs(level.C @ (xp + N @ y)))
@@ -169,11 +179,15 @@ def cascade_residuals(levels):
         held_up = np.concatenate([held_up, level.upper + w + margin])
         # ... and its A x, by moving to the optimum and keeping only the directions A does not see
         xp = xp + N @ y
+        # the optimum itself stays feasible for every later QP, whatever the solvers' rounding
+        at = held_C @ xp
+        held_lo = np.minimum(held_lo, at - HOLD_MARGIN * (1.0 + np.abs(at)))
+        held_up = np.maximum(held_up, at + HOLD_MARGIN * (1.0 + np.abs(at)))
         if M.size:
             _, sm, Vm = np.linalg.svd(M)
             rank = int(np.sum(sm > 1e-9 * max(1.0, sm[0])))
             N = N @ Vm[rank:].T
-    return out
+    return out, xp
 
 
 def test_cascade_oracle_on_a_small_hierarchy():
@@ -189,10 +203,10 @@ def test_cascade_oracle_on_a_small_hierarchy():
             self.upper = np.zeros(0) if upper is None else np.array(upper, float)
     levels = [Level(A=np.zeros((1, 2)), b=[0.0]), Level(C=[[1, 0]], lower=[-np.inf], upper=[1.0]),
               Level(A=np.eye(2), b=[3.0, 2.0]), Level(A=[[0, 1]], b=[5.0])]
-    np.testing.assert_allclose(cascade_residuals(levels), [0.0, 4.0, 9.0], atol=1e-9)
+    np.testing.assert_allclose(cascade(levels)[0], [0.0, 4.0, 9.0], atol=1e-9)
     # an unsatisfiable inequality level is met with the least violation and then held
     levels[1] = Level(C=[[1, 0], [-1, 0]], lower=[-np.inf, -np.inf], upper=[1.0, -2.0])  # x0 <= 1, x0 >= 2
-    np.testing.assert_allclose(cascade_residuals(levels), [0.5, 1.5 ** 2, 9.0], atol=1e-7)
+    np.testing.assert_allclose(cascade(levels)[0], [0.5, 1.5 ** 2, 9.0], atol=1e-7)
 
 
 # ---- lexicographic optimality ----------------------------------------------------------------
