@@ -41,15 +41,19 @@ standing::Scene sceneOf(const benchmark::State& state) {
   return scene;
 }
 
-// The states of one closed loop of the scene: kTicks ticks of the CoM sway, integrated.
+// The states of one closed loop of the scene with all six levels (fewer would let the robot
+// fall: the variants with fewer levels are timed on these states): kTicks ticks of the CoM sway,
+// integrated.
 struct Trajectory {
   std::vector<Eigen::VectorXd> q, v;
   Eigen::Vector3d com_center;
+  std::string error;  ///< why the loop could not be recorded (it diverged), if it could not
 };
 
-const Trajectory& trajectory(const standing::Scene& scene) {
-  static std::map<std::tuple<int, int, int, int>, Trajectory> cache;
-  const auto key = std::make_tuple(scene.faces, scene.feet, scene.hands, scene.levels);
+const Trajectory& trajectory(standing::Scene scene) {
+  scene.levels = 6;
+  static std::map<std::tuple<int, int, int>, Trajectory> cache;
+  const auto key = std::make_tuple(scene.faces, scene.feet, scene.hands);
   auto found = cache.find(key);
   if (found != cache.end()) return found->second;
   const dbm::Model& model = humanoid();
@@ -60,11 +64,15 @@ const Trajectory& trajectory(const standing::Scene& scene) {
   t.com_center = dbm::centerOfMass(model, data, q);
   const standing::ComSway sway{t.com_center, 0.03, 0.5};
   standing::Integrator integrator(model, kDt);
-  for (int k = 0; k < kTicks; ++k) {
+  for (int k = 0; k < kTicks && t.error.empty(); ++k) {
     t.q.push_back(q);
     t.v.push_back(v);
-    if (scene.levels >= 3) sway.apply(k * kDt, ctrl.task<ctl::ComTask>("com"));
-    integrator.step(ctrl.compute(q, v).qdd, q, v);
+    sway.apply(k * kDt, ctrl.task<ctl::ComTask>("com"));
+    try {
+      integrator.step(ctrl.compute(q, v).qdd, q, v);
+    } catch (const std::exception& e) {
+      t.error = "the closed loop diverged at tick " + std::to_string(k) + ": " + e.what();
+    }
   }
   return cache.emplace(key, std::move(t)).first->second;
 }
@@ -83,6 +91,10 @@ void reportTicks(benchmark::State& state, std::vector<double>& seconds) {
 void BM_ControlTick(benchmark::State& state) {
   const standing::Scene scene = sceneOf(state);
   const Trajectory& t = trajectory(scene);
+  if (!t.error.empty()) {
+    state.SkipWithError(t.error.c_str());
+    return;
+  }
   const dbm::Model& model = humanoid();
   ctl::WholeBodyController ctrl = standing::controller(model, t.q[0], scene);
   const standing::ComSway sway{t.com_center, 0.03, 0.5};
@@ -236,6 +248,10 @@ class NaiveCascade {
 void BM_OwnQpCascade(benchmark::State& state) {
   const standing::Scene scene = sceneOf(state);
   const Trajectory& t = trajectory(scene);
+  if (!t.error.empty()) {
+    state.SkipWithError(t.error.c_str());
+    return;
+  }
   const dbm::Model& model = humanoid();
   ctl::WholeBodyController ctrl = standing::controller(model, t.q[0], scene);
   const standing::ComSway sway{t.com_center, 0.03, 0.5};

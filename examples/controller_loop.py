@@ -42,9 +42,10 @@ def main(duration):
     ticks, calls, violation = [], [], 0.0
     for k in range(int(round(duration / dt))):
         t = k * dt
-        com.target = center + [0.0, amplitude * math.sin(w * t), 0.0]
-        com.velocity = [0.0, amplitude * w * math.cos(w * t), 0.0]
-        com.acceleration = [0.0, -amplitude * w * w * math.sin(w * t), 0.0]
+        # a sinusoid about center + amplitude (to the left) that starts at rest at center
+        com.target = center + [0.0, amplitude * (1.0 - math.cos(w * t)), 0.0]
+        com.velocity = [0.0, amplitude * w * math.sin(w * t), 0.0]
+        com.acceleration = [0.0, amplitude * w * w * math.cos(w * t), 0.0]
         start = time.perf_counter()
         out = ctrl.compute(q, v)
         calls.append(time.perf_counter() - start)

@@ -99,7 +99,8 @@ inline dbm::control::WholeBodyController controller(const dbm::Model& model, con
   return ctrl;
 }
 
-/// A lateral CoM sway about `center`: amplitude (m) and frequency (Hz).
+/// A lateral CoM sway: c(t) = center + amplitude (1 - cos(2 pi frequency t)) e_y, a sinusoid
+/// about center + amplitude e_y that starts at rest at center (metres, Hz).
 struct ComSway {
   Eigen::Vector3d center;
   double amplitude = 0.03;
@@ -108,9 +109,9 @@ struct ComSway {
   /// The CoM task's target, velocity and feed-forward acceleration at time t.
   void apply(double t, dbm::control::ComTask& task) const {
     const double w = 2.0 * kPi * frequency, s = std::sin(w * t), c = std::cos(w * t);
-    task.target = center + Eigen::Vector3d(0.0, amplitude * s, 0.0);
-    task.velocity = Eigen::Vector3d(0.0, amplitude * w * c, 0.0);
-    task.acceleration = Eigen::Vector3d(0.0, -amplitude * w * w * s, 0.0);
+    task.target = center + Eigen::Vector3d(0.0, amplitude * (1.0 - c), 0.0);
+    task.velocity = Eigen::Vector3d(0.0, amplitude * w * s, 0.0);
+    task.acceleration = Eigen::Vector3d(0.0, amplitude * w * w * c, 0.0);
   }
 };
 

@@ -74,17 +74,20 @@ def dbm_violation(stance, wrenches):
 
 
 def com_sinusoid(center, t, amplitude, frequency, axis=1):
-    """Target position, velocity and acceleration of a CoM swaying along `axis` about center."""
+    """Target position, velocity and acceleration of a CoM swaying along `axis`:
+    c(t) = center + amplitude (1 - cos(2 pi f t)) e, a sinusoid about center + amplitude e that
+    starts at rest at center (a sine would ask for a velocity at once)."""
     w = 2.0 * math.pi * frequency
     e = np.zeros(3)
     e[axis] = 1.0
-    return (center + amplitude * math.sin(w * t) * e, amplitude * w * math.cos(w * t) * e,
-            -amplitude * w * w * math.sin(w * t) * e)
+    return (center + amplitude * (1.0 - math.cos(w * t)) * e, amplitude * w * math.sin(w * t) * e,
+            amplitude * w * w * math.cos(w * t) * e)
 
 
 def run_closed_loop(model, ctrl, q, v=None, *, duration=2.0, rate=1000.0, amplitude=0.03, frequency=0.5,
                     check_dbm=True):
-    """Ticks the controller along a lateral CoM sinusoid for `duration` seconds at `rate` Hz,
+    """Ticks the controller along a lateral CoM sinusoid (com_sinusoid, to the left) for
+    `duration` seconds at `rate` Hz,
     integrating its q̈; returns a dict of arrays: tick (C++ seconds per tick), call (seconds per
     compute() call from Python), dbm_violation (per tick, when check_dbm), com_error (|c - c_target|,
     metres), and the final q and v."""
