@@ -38,6 +38,15 @@ if(NOT DBM_SANITIZE)
         -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
     set_tests_properties(consumer_find_package_${kind} PROPERTIES TIMEOUT 1200)
   endforeach()
+  # examples/: the controller loop, built the same way against an install of this build and run.
+  add_test(NAME example_controller_loop
+    COMMAND ${CMAKE_COMMAND}
+      -DDBM_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DDBM_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples
+      -DCONSUMER_EXECUTABLE=controller_loop
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/example_test
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 endif()
 
 # The Python suite, against the dynbal installed in the interpreter given by DBM_PYTHON.

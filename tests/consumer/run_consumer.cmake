@@ -7,6 +7,10 @@
 #   DBM_GENERATOR    ... with this generator
 #   DBM_LIBRARY_TYPE what the consumer must find dbm::dbm to be: SHARED_LIBRARY or STATIC_LIBRARY
 #   CONSUMER_SOURCE_DIR, WORK_DIR (scratch, wiped first)
+#   CONSUMER_EXECUTABLE  the consumer's program to run (default: consumer)
+if(NOT CONSUMER_EXECUTABLE)
+  set(CONSUMER_EXECUTABLE consumer)
+endif()
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 
@@ -31,5 +35,5 @@ run("cmake --install" ${CMAKE_COMMAND} --install ${DBM_BINARY_DIR} --prefix ${pr
 run("configuring the consumer" ${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build
   -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${DBM_BUILD_TYPE} -DDBM_LIBRARY_TYPE=${DBM_LIBRARY_TYPE})
 run("building the consumer" ${CMAKE_COMMAND} --build ${WORK_DIR}/build)
-run("running the consumer" ${WORK_DIR}/build/consumer)
+run("running the consumer" ${WORK_DIR}/build/${CONSUMER_EXECUTABLE})
 message(STATUS "${out}")
