@@ -26,6 +26,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Qhull REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(urdfdom REQUIRED)
+# Ipopt (Debian: coinor-libipopt-dev) for the posture generator of dbm::planning; it ships a
+# pkg-config file, no CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # One library; every source under src/ belongs to it (each module keeps its own folder).
 file(GLOB_RECURSE DBM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
@@ -37,8 +41,8 @@ target_include_directories(dbm PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(dbm PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r CGAL::CGAL ${urdfdom_LIBRARIES})
-target_include_directories(dbm SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(dbm PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r CGAL::CGAL ${urdfdom_LIBRARIES} PkgConfig::IPOPT)
+target_include_directories(dbm SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS})
 
 # Where the built-in robot description lives: in the source tree for builds, under share/ once installed.
 set(DBM_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/dbm)
