@@ -7,4 +7,5 @@ void bindGeometry(pybind11::module_& m);     // friction cones, contacts, DBM, s
 void bindDynamics(pybind11::module_& m);     // robot model and rigid-body algorithms (bind_dynamics.cpp)
 void bindQp(pybind11::module_& m);           // the active-set QP solver (bind_qp.cpp)
 void bindFeasibility(pybind11::module_& m);  // motion feasibility on stances (bind_feasibility.cpp)
+void bindPlanning(pybind11::module_& m);     // postures and contact sequences (bind_planning.cpp)
 }  // namespace dynbal_bindings

@@ -6,4 +6,5 @@ PYBIND11_MODULE(_dynbal, m) {
   dynbal_bindings::bindDynamics(m);
   dynbal_bindings::bindQp(m);
   dynbal_bindings::bindFeasibility(m);
+  dynbal_bindings::bindPlanning(m);
 }

@@ -1,5 +1,7 @@
 #include <dbm/planning/contact_target.hpp>
 
+#include <Eigen/LU>
+
 #include "../common/validate.hpp"
 
 namespace dbm::planning {
