@@ -122,6 +122,9 @@ class Planner {
     MotionChecker checker(makeStance(targets));
     return checker.checkWithout(limb, staticDemand(model_, com())).margin;
   }
+  double margin(const std::vector<ContactTarget>& targets) {
+    return checkMotion(makeStance(targets), staticDemand(model_, com())).margin;
+  }
   bool canBreak(const std::vector<ContactTarget>& targets, int limb) {
     MotionChecker checker(makeStance(targets));
     return checker.canBreak(limb, staticDemand(model_, com()));
@@ -384,18 +387,20 @@ ContactPlan planPhases(const Model& model, const World& world, const std::vector
   }
   std::vector<ContactTarget> previous = start;
   for (const Phase& phase : phases) {
-    // The limb: the first site whose target changed or appeared, else the first that went away.
+    // The limb: the first site placed anew (moved or appearing), else the first whose contact
+    // changed in place (e.g. a sole reduced to its edge), else the first that went away.
     const ContactTarget* changed = nullptr;
-    for (const ContactTarget& t : phase.contacts) {
-      const int k = indexOfSite(previous, t.site);
-      const bool same = k >= 0 && previous[static_cast<std::size_t>(k)].position == t.position &&
-                        previous[static_cast<std::size_t>(k)].rotation == t.rotation &&
-                        previous[static_cast<std::size_t>(k)].contact.vertices() == t.contact.vertices();
-      if (!same) {
-        changed = &t;
-        break;
+    for (int pass = 0; pass < 2 && !changed; ++pass)
+      for (const ContactTarget& t : phase.contacts) {
+        const int k = indexOfSite(previous, t.site);
+        const ContactTarget* before = k >= 0 ? &previous[static_cast<std::size_t>(k)] : nullptr;
+        const bool moved = !before || before->position != t.position || before->rotation != t.rotation;
+        const bool reshaped = before && before->contact.vertices() != t.contact.vertices();
+        if (pass == 0 ? moved : reshaped) {
+          changed = &t;
+          break;
+        }
       }
-    }
     if (!changed)
       for (const ContactTarget& t : previous)
         if (indexOfSite(phase.contacts, t.site) < 0) {
@@ -413,9 +418,10 @@ ContactPlan planPhases(const Model& model, const World& world, const std::vector
       plan.reason = "no posture for phase '" + phase.description + "': " + posture.reason;
       break;
     }
+    // Before the step: the margin of the previous stance without the limb when it was in it (a
+    // lift), else of the whole previous stance; at the previous posture.
     const int k = indexOfSite(previous, changed->site);
-    const double marginBefore =
-        k >= 0 && previous.size() > 1 ? planner.marginWithout(previous, k) : -kInf;
+    const double marginBefore = k >= 0 && previous.size() > 1 ? planner.marginWithout(previous, k) : planner.margin(previous);
     const std::optional<std::size_t> on = world.surfaceAt(changed->referencePoint(), options.landing_tolerance);
     const bool present = indexOfSite(phase.contacts, changed->site) >= 0;
     PlanStep step{changed->site, on && present ? world.surfaces()[*on].name : std::string(), *changed, posture.q,

@@ -4,8 +4,6 @@
 #include <IpSolveStatistics.hpp>
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -138,9 +136,7 @@ PostureResult PostureGenerator::solve(const PostureRequest& request) {
   opt.SetStringValue("warm_start_init_point", warm ? "yes" : "no");
   opt.SetNumericValue("mu_init", warm ? s.options.warm_mu : 0.1);
   if (warm) adapter->setStartingMultipliers(s.warmZLower, s.warmZUpper, s.warmLambda);
-  const auto t1 = std::chrono::steady_clock::now();
   const Ipopt::ApplicationReturnStatus status = s.app->OptimizeTNLP(nlp);
-  const auto t2 = std::chrono::steady_clock::now();
   PostureResult result;
   result.status = statusName(status);
   if (Ipopt::IsValid(s.app->Statistics())) result.iterations = s.app->Statistics()->IterationCount();
@@ -156,7 +152,6 @@ PostureResult PostureGenerator::solve(const PostureRequest& request) {
     s.warmStructure.clear();
   }
   result.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (std::getenv("DBM_PROFILE")) fprintf(stderr, "setup %.3f ipopt %.3f check %.3f ms\n", std::chrono::duration<double>(t1 - start).count()*1e3, std::chrono::duration<double>(t2 - t1).count()*1e3, std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count()*1e3);
   return result;
 }
 

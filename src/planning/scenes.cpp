@@ -88,7 +88,42 @@ Scene rampScene(const Model& model) {
   Scene scene;
   scene.name = "ramp";
   scene.description = "section 5.1: climbing a 45-degree ramp with the help of handlebars";
-  (void)model;
+  const double mu = 0.8, rampFoot = 0.3, height = 0.3;
+  const Eigen::Matrix3d flat = Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d ramp = rotationY(-kPi / 4);  // z axis (-1, 0, 1)/sqrt 2: rising along +x
+  const Eigen::Matrix3d bar = rotationY(kPi / 2);    // z axis +x: the bar pushes the fingers forward
+  scene.world.addSurface("ground", rectangle(-1.0, rampFoot, -1.0, 1.0), flat, Eigen::Vector3d::Zero(), mu);
+  scene.world.addSurface("ramp", rectangle(0.0, height * std::sqrt(2.0), -1.0, 1.0), ramp,
+                         Eigen::Vector3d(rampFoot, 0.0, 0.0), mu);
+  scene.world.addSurface("top", rectangle(rampFoot + height, 1.5, -1.0, 1.0), flat, Eigen::Vector3d(0.0, 0.0, height),
+                         mu);
+  // The bars' forward-facing side, 2 cm high, as a surface whose normal is +x (local x is -z).
+  scene.world.addSurface("handlebars", rectangle(-0.02, 0.02, -0.4, 0.4), bar, Eigen::Vector3d(0.7, 0.0, 0.7), mu);
+
+  const Contact leftSole = siteContact(model, "left_sole", mu), rightSole = siteContact(model, "right_sole", mu);
+  const ContactTarget leftGround("left_sole", leftSole, flat, Eigen::Vector3d(0.0, 0.1, 0.0));
+  const ContactTarget rightGround("right_sole", rightSole, flat, Eigen::Vector3d(0.0, -0.1, 0.0));
+  // The left sole 0.15 m up the ramp, and the same placement loaded on its front edge only.
+  const Eigen::Vector3d onRamp(rampFoot + 0.15 / std::sqrt(2.0), 0.1, 0.15 / std::sqrt(2.0));
+  const ContactTarget leftRamp("left_sole", leftSole, ramp, onRamp);
+  const ContactTarget leftEdge("left_sole", leftSole.partial({1, 2}), ramp, onRamp);
+  const ContactTarget leftHand("left_hand_contact", siteContact(model, "left_hand_contact", mu), bar,
+                               Eigen::Vector3d(0.7, 0.2, 0.7));
+  const ContactTarget rightHand("right_hand_contact", siteContact(model, "right_hand_contact", mu), bar,
+                                Eigen::Vector3d(0.7, -0.2, 0.7));
+  const ContactTarget rightTop("right_sole", rightSole, flat, Eigen::Vector3d(0.75, -0.1, height));
+  const ContactTarget leftTop("left_sole", leftSole, flat, Eigen::Vector3d(0.75, 0.1, height));
+
+  scene.start = {leftGround, rightGround};
+  scene.phases = {
+      {"the left foot lifted: single support on the right foot", {rightGround}},
+      {"left foot on the ramp", {leftRamp, rightGround}},
+      {"hands on the handlebars (point contacts)", {leftRamp, rightGround, leftHand, rightHand}},
+      {"the right foot lifted: the left foot and the hands hold the robot", {leftRamp, leftHand, rightHand}},
+      {"right foot on top, the left foot reduced to its front-edge line contact", {leftEdge, rightTop, leftHand, rightHand}},
+      {"the left foot lifted: the right foot and the hands hold the robot", {rightTop, leftHand, rightHand}},
+      {"left foot on top", {leftTop, rightTop, leftHand, rightHand}}};
+  scene.options.reference = crouch(model, 0.3, -0.15, 0.0, 0.0, -0.3, 0.0);
   return scene;
 }
 

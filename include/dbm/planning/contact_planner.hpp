@@ -90,8 +90,11 @@ ContactPlan planContacts(const Model& model, const World& world, const std::vect
 
 /// A scripted plan: one step per stance of `phases` (each the whole stance after the step),
 /// solved in order, warm-started from the previous posture. The step's limb is the first contact
-/// site whose target changed (or appeared), its surface the world surface under it (empty when
-/// none), its reason the phase's description. Stops early when a posture cannot be found.
+/// site placed anew (moved or appearing), else the first whose contact changed in place, else the
+/// first that went away; its surface the world surface under it (empty for a lift); its
+/// margin_before that of the previous stance without the limb (a lift or a move) or whole (a new
+/// contact), at the previous posture; its reason the phase's description. Stops early when a
+/// posture cannot be found.
 struct Phase {
   std::string description;
   std::vector<ContactTarget> contacts;

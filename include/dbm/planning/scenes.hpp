@@ -48,15 +48,21 @@ struct Scene {
 /// patch_mu not finite and > 0.
 Scene slopeScene(const Model& model, double patch_mu = 0.2);
 
-/// Section 5.1, climbing a 45-degree ramp with the help of handlebars. World (metres):
-///  - "ground": z = 0 for x <= 0.35 (mu = 0.8);
-///  - "ramp": rising along +x at 45 degrees from (0.35, 0, 0) to (0.65, 0, 0.30) (mu = 0.8);
-///  - "top": z = 0.30 for x >= 0.65 (mu = 0.8);
-///  - "handlebars": a horizontal bar at x = 0.95, z = 1.20, y in [-0.4, 0.4], whose forward-facing
-///    side the fingers push (point contacts, normal (-1, 0, 1)/sqrt 2... see the phases, mu = 1.0).
-/// The phases of the paper: left foot lifted (single support), left foot on the ramp, hands on the
-/// handlebars, right foot on top with the left foot reduced to its front-edge line contact, left
-/// foot on top.
+/// Section 5.1, climbing a 45-degree ramp with the help of handlebars. World (metres; x forward):
+///  - "ground": z = 0 for x in [-1, 0.3], y in [-1, 1];
+///  - "ramp": rising along +x at 45 degrees from (0.3, 0, 0) to (0.6, 0, 0.3), y in [-1, 1];
+///  - "top": z = 0.3 for x in [0.6, 1.5];
+///  - "handlebars": a bar at x = 0.7, z = 0.7, y in [-0.4, 0.4]; the fingers push against its
+///    forward-facing side, so the hands are point contacts whose normal is +x (they pull the
+///    robot forward; friction carries weight);
+///  all with mu = 0.8 and the paper's 4-faced pyramid (type A).
+/// The robot starts standing on the ground, feet at (0, +-0.1, 0), facing the ramp. Phases (the
+/// paper's, with the single supports of the swings made explicit): the left foot lifted (single
+/// support); the left foot on the ramp, 0.15 m up it; hands on the handlebars at (0.7, +-0.2,
+/// 0.7); the right foot lifted; the right foot on top at (0.75, -0.1, 0.3) with the left foot
+/// reduced to its front-edge line contact (its two front corners); the left foot lifted; the
+/// left foot on top at (0.75, 0.1, 0.3). The reference posture is a slight crouch.
+/// Throws std::invalid_argument when the model lacks the humanoid's sites or joints.
 Scene rampScene(const Model& model);
 
 }  // namespace dbm::planning
