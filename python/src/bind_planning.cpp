@@ -103,8 +103,9 @@ void bindContactPlanning(py::module_& m) {
       .def_readwrite("direction", &PlannerOptions::direction, "world direction of travel; zeros: the robot's right")
       .def_readwrite("reference", &PlannerOptions::reference, "posture to stay close to (empty: the start posture)")
       .def_readwrite("start_q", &PlannerOptions::start_q, "posture of the start stance (empty: solved)")
-      .def_readwrite("com_offset", &PlannerOptions::com_offset,
-                     "(x, y) offset of the CoM target from the next lift's supporting contacts; NaN: free CoM")
+      .def_readwrite("com_lean", &PlannerOptions::com_lean,
+                     "the CoM task: (lean across, lean along) the direction of travel, m, from the next lift's\n"
+                     "support (along) and all contacts (across); NaN: free CoM")
       .def_readwrite("landing_tolerance", &PlannerOptions::landing_tolerance)
       .def_readwrite("max_reorders", &PlannerOptions::max_reorders)
       .def_readwrite("posture", &PlannerOptions::posture);
