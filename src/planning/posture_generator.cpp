@@ -60,6 +60,10 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> makeApplication(const PostureOptions& o
   opt.SetNumericValue("warm_start_bound_push", 1e-6);
   opt.SetNumericValue("warm_start_mult_bound_push", 1e-6);
   opt.SetNumericValue("warm_start_slack_bound_push", 1e-6);
+  // The KKT systems are small (~400 rows): MUMPS's AMD ordering and a tighter workspace estimate
+  // cost less than its defaults (about 15 % of a solve, bench_planning).
+  opt.SetIntegerValue("mumps_pivot_order", 0);
+  opt.SetIntegerValue("mumps_mem_percent", 10);
   // An empty stream: never read an ipopt.opt lying in the working directory.
   std::istringstream none;
   if (app->Initialize(none) != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt failed to initialise");

@@ -3,6 +3,7 @@
 #include <dbm/dynamics/center_of_mass.hpp>
 #include <dbm/dynamics/configuration.hpp>
 #include <dbm/dynamics/kinematics.hpp>
+#include <dbm/feasibility/motion_checker.hpp>
 #include <dbm/spatial/transform.hpp>
 
 #include <Eigen/Geometry>
@@ -206,6 +207,42 @@ void PostureProblem::setup(const PostureRequest& request) {
   for (int c = 6; c < nv_; ++c)
     x0_(c) = std::min(std::max(start(c + 1), model_.lower_position_limit(c + 1)), model_.upper_position_limit(c + 1));
   for (int k = 0; k < targets; ++k) x0_.segment<3>(nv_ + stance_.rowRange(k).wrench_offset) = -gUnit_ / targets;
+  placeOnTargets(x0_);
+  balancedWrenches(x0_);
+}
+
+void PostureProblem::placeOnTargets(Eigen::VectorXd& x) {
+  // Damped Gauss-Newton on the placement residuals alone: the smallest change of the posture
+  // that puts the contacts on their targets, joints kept inside their limits. A start that
+  // already makes the contacts lets Ipopt spend its iterations on balance and cost.
+  const int rows = placementRows_;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    evaluateKinematics(x);
+    evaluate(x);
+    const Eigen::VectorXd r = g_.head(rows);
+    if (r.lpNorm<Eigen::Infinity>() < 1e-10) break;
+    const Eigen::MatrixXd A = jac_.topLeftCorner(rows, nv_);
+    const Eigen::MatrixXd AAt = A * A.transpose() + 1e-6 * Eigen::MatrixXd::Identity(rows, rows);
+    Eigen::VectorXd step = -A.transpose() * AAt.ldlt().solve(r);
+    const double longest = step.cwiseAbs().maxCoeff();
+    if (longest > 0.5) step *= 0.5 / longest;  // small steps: the linearisation is local
+    x.head(nv_) += step;
+    x.segment<3>(3) = x.segment<3>(3).cwiseMax(-kRotationVectorBound).cwiseMin(kRotationVectorBound);
+    for (int c = 6; c < nv_; ++c)
+      x(c) = std::min(std::max(x(c), model_.lower_position_limit(c + 1)), model_.upper_position_limit(c + 1));
+  }
+}
+
+void PostureProblem::balancedWrenches(Eigen::VectorXd& x) {
+  // The wrenches of check_motion's margin LP at the start's CoM: balanced and as deep inside the
+  // DBM as they can be, an interior start for the force variables (kept as is when infeasible).
+  evaluateKinematics(x);
+  MotionDemand demand;
+  demand.mass = model_.total_mass;
+  demand.com = com_;
+  demand.gravity = model_.gravity;
+  const MotionCheck check = checkMotion(stance_, demand);
+  if (check.feasible) x.tail(w_) = check.wrenches / weight_;
 }
 
 Eigen::VectorXd PostureProblem::referenceOnTargets() {

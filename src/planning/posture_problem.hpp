@@ -89,6 +89,8 @@ class PostureProblem {
   void objectiveGradientInVelocity(Eigen::Ref<Eigen::VectorXd> grad) const;  // base entries in v coordinates
   void toVariables(Eigen::Ref<Eigen::VectorXd> grad) const;  // base entries: v coordinates -> x
   Eigen::VectorXd referenceOnTargets();  // the default starting point
+  void placeOnTargets(Eigen::VectorXd& x);    // the start's contacts moved onto their targets
+  void balancedWrenches(Eigen::VectorXd& x);  // the start's wrenches from check_motion
   void configurationInto(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd& q) const;
 
   const Model& model_;
