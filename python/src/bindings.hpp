@@ -8,4 +8,5 @@ void bindDynamics(pybind11::module_& m);     // robot model and rigid-body algor
 void bindQp(pybind11::module_& m);           // the active-set QP solver (bind_qp.cpp)
 void bindFeasibility(pybind11::module_& m);  // motion feasibility on stances (bind_feasibility.cpp)
 void bindControl(pybind11::module_& m);      // the whole-body controller and its tasks (bind_control.cpp)
+void bindPlanning(pybind11::module_& m);     // postures and contact sequences (bind_planning.cpp)
 }  // namespace dynbal_bindings

@@ -7,4 +7,5 @@ PYBIND11_MODULE(_dynbal, m) {
   dynbal_bindings::bindQp(m);
   dynbal_bindings::bindFeasibility(m);
   dynbal_bindings::bindControl(m);
+  dynbal_bindings::bindPlanning(m);
 }
