@@ -61,7 +61,7 @@ const Trajectory& trajectory(standing::Scene scene) {
   Eigen::VectorXd q = standing::configuration(model, scene), v = Eigen::VectorXd::Zero(model.nv);
   ctl::WholeBodyController ctrl = standing::controller(model, q, scene);
   dbm::Data data(model);
-  t.com_center = dbm::centerOfMass(model, data, q);
+  t.com_center = dbm::computeCenterOfMass(model, data, q);
   const standing::ComSway sway{t.com_center, 0.03, 0.5};
   standing::Integrator integrator(model, kDt);
   for (int k = 0; k < kTicks && t.error.empty(); ++k) {
@@ -186,9 +186,19 @@ class NaiveCascade {
       lb.head(n).setConstant(-dbm::kInf);
       lb.tail(nw).setZero();
       const Eigen::Index rows_in = ineq + 2 * nw;
-      const dbm::QPResult& r = solvers_[k - 1].solve(
-          H.topLeftCorner(nz, nz), g.head(nz), A.topLeftCorner(eq, nz), eqb_.head(eq), C.topLeftCorner(rows_in, nz),
-          lo.head(rows_in), up.head(rows_in), lb.head(nz), ub_[k - 1].head(nz), dbm::QPStart::Warm);
+      dbm::QPProblem& problem = problems_[k - 1];
+      if (problem.variables() != nz || problem.equalities() != eq || problem.inequalities() != rows_in)
+        problem = dbm::QPProblem(static_cast<int>(nz), static_cast<int>(eq), static_cast<int>(rows_in));
+      problem.H = H.topLeftCorner(nz, nz);
+      problem.g = g.head(nz);
+      problem.A = A.topLeftCorner(eq, nz);
+      problem.b = eqb_.head(eq);
+      problem.C = C.topLeftCorner(rows_in, nz);
+      problem.lower = lo.head(rows_in);
+      problem.upper = up.head(rows_in);
+      problem.lb = lb.head(nz);
+      problem.ub = ub_[k - 1].head(nz);
+      const dbm::QPResult& r = solvers_[k - 1].solve(problem, dbm::QPChange::All, dbm::QPStart::Warm);
       if (r.status != dbm::QPStatus::Optimal) throw std::runtime_error("naive cascade: a level's QP failed");
       if (tie_break) break;
       const Eigen::VectorXd x = r.x.head(n);
@@ -224,6 +234,7 @@ class NaiveCascade {
       dbm::QPSettings settings;
       settings.least_violation = false;  // the slacks are explicit
       solvers_.emplace_back(nz, static_cast<int>(above_eq), static_cast<int>(rows), settings);
+      problems_.emplace_back(nz, static_cast<int>(above_eq), static_cast<int>(rows));
       H_.emplace_back(nz, nz);
       g_.emplace_back(nz);
       A_.emplace_back(above_eq, nz);
@@ -238,6 +249,7 @@ class NaiveCascade {
 
   double force_weight_;
   std::vector<dbm::QPSolver> solvers_;
+  std::vector<dbm::QPProblem> problems_;  // one per level, reshaped only when its rows change
   std::vector<Eigen::MatrixXd> H_, A_, C_;
   std::vector<Eigen::VectorXd> g_, lo_, up_, lb_, ub_;
   Eigen::MatrixXd eqA_, heldC_;

@@ -21,7 +21,7 @@ int main() try {
   const double dt = 1e-3;
   const int ticks = 2000;
   dbm::Data data(model);
-  const standing::ComSway sway{dbm::centerOfMass(model, data, q), 0.03, 0.5};
+  const standing::ComSway sway{dbm::computeCenterOfMass(model, data, q), 0.03, 0.5};
   auto& com = ctrl.task<dbm::control::ComTask>("com");  // changed in place at every tick
   standing::Integrator integrator(model, dt);
   Eigen::MatrixXd Z, E;
@@ -35,7 +35,7 @@ int main() try {
     const dbm::control::ControlOutput& out = ctrl.compute(q, v);
     tick_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     violation = std::max(violation, standing::dbmViolation(ctrl.stance(), out.wrenches, Z, E));
-    if (k >= 100) com_error = std::max(com_error, (dbm::centerOfMass(model, data, q) - com.target).norm());
+    if (k >= 100) com_error = std::max(com_error, (dbm::computeCenterOfMass(model, data, q) - com.target).norm());
     integrator.step(out.qdd, q, v);
   }
 

@@ -46,7 +46,7 @@ inline Eigen::VectorXd configuration(const dbm::Model& model, const Scene& scene
   }
   dbm::Data data(model);
   dbm::forwardKinematics(model, data, q);
-  q[2] -= dbm::framePlacement(model, data, model.frameId(kFeet[0])).translation.z();
+  q[2] -= dbm::getFramePlacement(model, data, model.frameId(kFeet[0])).translation.z();
   return q;
 }
 
@@ -74,17 +74,17 @@ inline dbm::control::WholeBodyController controller(const dbm::Model& model, con
   dbm::Data data(model);
   dbm::forwardKinematics(model, data, q);
   ctl::ComTask com;
-  com.target = dbm::centerOfMass(model, data, q);
+  com.target = dbm::computeCenterOfMass(model, data, q);
   com.kp = 100.0;
   com.kd = 20.0;
   ctl::FrameTask left_hand;
   left_hand.frame = kHands[0];
-  left_hand.target = dbm::framePlacement(model, data, model.frameId(kHands[0]));
+  left_hand.target = dbm::getFramePlacement(model, data, model.frameId(kHands[0]));
   left_hand.kp = 100.0;
   left_hand.kd = 20.0;
   ctl::OrientationTask trunk;
   trunk.frame = "pelvis";
-  trunk.target = dbm::framePlacement(model, data, model.frameId("pelvis")).rotation;
+  trunk.target = dbm::getFramePlacement(model, data, model.frameId("pelvis")).rotation;
   trunk.kp = 100.0;
   trunk.kd = 20.0;
   ctl::PostureTask posture;

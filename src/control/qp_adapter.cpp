@@ -14,16 +14,64 @@ QPSettings withoutLeastViolation(QPSettings settings) {
 QpAdapter::QpAdapter(int n, int n_eq, int n_ineq, QPSettings settings)
     : solver_(n, n_eq, n_ineq, withoutLeastViolation(settings)) {}
 
-QPStatus QpAdapter::solve(const QpProblem& p, unsigned /*changes*/, const Eigen::VectorXi* warm) {
-  // Today's solver finds out for itself what changed (it compares the matrices bit for bit).
+QPProblem& QpAdapter::problemFor(const QpProblem& p) {
+  const Eigen::Index n = solver_.variables(), nEq = p.A.rows(), nIneq = p.C.rows();
+  for (const auto& kept : problems_)
+    if (kept->A.rows() == nEq && kept->C.rows() == nIneq) return *kept;
+  problems_.push_back(std::make_unique<QPProblem>(static_cast<int>(n), static_cast<int>(nEq), static_cast<int>(nIneq)));
+  return *problems_.back();
+}
+
+QPChange QpAdapter::solverChanges(unsigned changes, bool sameShape) const {
+  if (!sameShape) return QPChange::All;  // the solver's copies are of another problem
+  QPChange out = QPChange::None;
+  if (changes & kQpObjectiveMatrix) out |= QPChange::H;
+  if (changes & kQpObjectiveVector) out |= QPChange::G;
+  if (changes & kQpEqualities) out |= QPChange::A | QPChange::B;
+  if (changes & kQpInequalityMatrix) out |= QPChange::C;
+  if (changes & kQpBounds) out |= QPChange::Bounds | QPChange::B;
+  return out;
+}
+
+namespace {
+// Copies the caller's views into the solver's problem (no allocation: the shapes match).
+void copyInto(const QpProblem& p, QPProblem& out) {
+  out.H = p.H;
+  out.g = p.g;
+  out.A = p.A;
+  out.b = p.b;
+  out.C = p.C;
+  out.lower = p.lower;
+  out.upper = p.upper;
+  if (p.lb.size() != 0) {
+    out.lb = p.lb;
+  } else {
+    out.lb.setConstant(-kInf);
+  }
+  if (p.ub.size() != 0) {
+    out.ub = p.ub;
+  } else {
+    out.ub.setConstant(kInf);
+  }
+}
+}  // namespace
+
+QPStatus QpAdapter::solve(const QpProblem& p, unsigned changes, const Eigen::VectorXi* warm) {
+  QPProblem& problem = problemFor(p);
+  const bool sameShape = &problem == last_;
+  copyInto(p, problem);
+  last_ = &problem;
   if (warm != nullptr) solver_.setActiveSet(*warm);
-  return solver_.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub,
-                       warm != nullptr ? QPStart::Warm : QPStart::Cold)
+  return solver_.solve(problem, solverChanges(changes, sameShape), warm != nullptr ? QPStart::Warm : QPStart::Cold)
       .status;
 }
 
-QPStatus QpAdapter::resolve(const QpProblem& p, unsigned /*changes*/) {
-  return solver_.solve(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper, p.lb, p.ub, QPStart::Warm).status;
+QPStatus QpAdapter::resolve(const QpProblem& p, unsigned changes) {
+  QPProblem& problem = problemFor(p);
+  const bool sameShape = &problem == last_;
+  copyInto(p, problem);
+  last_ = &problem;
+  return solver_.solve(problem, solverChanges(changes, sameShape), QPStart::Warm).status;
 }
 
 }  // namespace dbm::control::detail

@@ -8,6 +8,8 @@
 #include <dbm/qp/solver.hpp>
 
 #include <Eigen/Core>
+#include <memory>
+#include <vector>
 
 namespace dbm::control::detail {
 
@@ -58,7 +60,13 @@ class QpAdapter {
   double solveTime() const { return solver_.result().solve_time; }
 
  private:
+  // The solver takes a QPProblem it copies from; one is kept per row count the cascade uses (the
+  // count of fixed directions varies), each allocated the first time its count occurs.
+  QPProblem& problemFor(const QpProblem& p);
+  QPChange solverChanges(unsigned changes, bool sameShape) const;
   QPSolver solver_;
+  std::vector<std::unique_ptr<QPProblem>> problems_;
+  const QPProblem* last_ = nullptr;  // the problem of the previous solve
 };
 
 }  // namespace dbm::control::detail

@@ -12,12 +12,12 @@ void RobotTerms::compute(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen
   computeAllTerms(model_, data_, q, v);
 }
 
-Transform RobotTerms::placement(int frame) const { return framePlacement(model_, data_, frame); }
+Transform RobotTerms::placement(int frame) const { return getFramePlacement(model_, data_, frame); }
 
 PointMotion RobotTerms::point(int frame, const Eigen::Vector3d& offset, Eigen::Ref<Eigen::MatrixXd> J) const {
-  frameJacobian(model_, data_, frame, Reference::WorldAligned, J);
-  const Vector6d velocity = frameVelocity(model_, data_, frame, Reference::WorldAligned);
-  const Vector6d bias = frameAccelerationBias(model_, data_, frame, Reference::WorldAligned);
+  getFrameJacobian(model_, data_, frame, Reference::WorldAligned, J);
+  const Vector6d velocity = getFrameVelocity(model_, data_, frame, Reference::WorldAligned);
+  const Vector6d bias = getFrameAccelerationBias(model_, data_, frame, Reference::WorldAligned);
   PointMotion out{velocity, bias};
   if (offset.isZero(0.0)) return out;
   for (Eigen::Index c = 0; c < J.cols(); ++c) {

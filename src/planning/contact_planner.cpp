@@ -115,7 +115,7 @@ class Planner {
     return true;
   }
 
-  Eigen::Vector3d com() { return centerOfMass(model_, data_, q_); }
+  Eigen::Vector3d com() { return computeCenterOfMass(model_, data_, q_); }
 
   // The margin of the contacts other than `limb` at the current posture (-inf: hopeless).
   double marginWithout(const std::vector<ContactTarget>& targets, int limb) {

@@ -63,7 +63,7 @@ void checkPosture(const Model& model, Data& data, const PostureRequest& request,
   for (int k = 0; k < targets; ++k) {
     const ContactTarget& t = request.contacts[static_cast<std::size_t>(k)];
     const int frame = targetFrame(model, t.site);
-    const Transform placement = framePlacement(model, data, frame);
+    const Transform placement = getFramePlacement(model, data, frame);
     const bool point = t.contact.kind() == ContactKind::Point;
     const Eigen::Vector3d local = point ? Eigen::Vector3d(t.contact.vertices()(0, 0), t.contact.vertices()(0, 1), 0.0)
                                         : t.contact.reference();
@@ -79,7 +79,7 @@ void checkPosture(const Model& model, Data& data, const PostureRequest& request,
     if (result.contact_errors(k, 1) > kPlacementAngleTolerance)
       verdict.fail("contact '" + t.site + "' is turned " + number(result.contact_errors(k, 1)) +
                    " rad from its target");
-    frameJacobian(model, data, frame, Reference::WorldAligned, J);
+    getFrameJacobian(model, data, frame, Reference::WorldAligned, J);
     J.topRows<3>() -= spatial::skew(offset) * J.bottomRows<3>();
     const StanceRows s = stance.rowRange(k);
     torques.noalias() -= J.topRows(s.wrench_size).transpose() * wrenches.segment(s.wrench_offset, s.wrench_size);
@@ -93,7 +93,7 @@ void checkPosture(const Model& model, Data& data, const PostureRequest& request,
   }
 
   // Balance: G_C F = -m g about the CoM, and the composite DBM.
-  result.com = centerOfMass(model, data, q);
+  result.com = computeCenterOfMass(model, data, q);
   Vector6d residual = stance.contactMatrix(result.com) * wrenches;
   residual.head<3>() += model.total_mass * model.gravity;
   if (residual.lpNorm<Eigen::Infinity>() > kBalanceTolerance * weight)

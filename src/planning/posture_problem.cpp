@@ -255,7 +255,7 @@ Eigen::VectorXd PostureProblem::referenceOnTargets() {
   const int targets = static_cast<int>(request_.contacts.size());
   for (int k = 0; k < targets; ++k) {
     const ContactTarget& t = request_.contacts[static_cast<std::size_t>(k)];
-    const Transform placement = framePlacement(model_, data_, frame_[k]);
+    const Transform placement = getFramePlacement(model_, data_, frame_[k]);
     fromMean += placement.act(wrenchPointInFrame(t)) / targets;
     toMean += t.referencePoint() / targets;
     if (t.contact.kind() == ContactKind::Point) continue;
@@ -321,7 +321,7 @@ void PostureProblem::evaluateKinematics(const Eigen::Ref<const Eigen::VectorXd>&
   xk_ = x;
   configurationInto(x, q_);
   forwardKinematics(model_, data_, q_);
-  computeCenterOfMassFromKinematics(model_, data_);
+  computeCenterOfMass(model_, data_);
   com_ = data_.com;
   rotation_ = rotation0_ * rotationExp(x.segment<3>(3));
   jr_ = rightJacobian(x.segment<3>(3));
@@ -329,9 +329,9 @@ void PostureProblem::evaluateKinematics(const Eigen::Ref<const Eigen::VectorXd>&
   for (std::size_t k = 0; k < request_.contacts.size(); ++k) {
     const ContactTarget& t = request_.contacts[k];
     const StanceRows s = stance_.rowRange(static_cast<int>(k));
-    placements_[k] = framePlacement(model_, data_, frame_[k]);
+    placements_[k] = getFramePlacement(model_, data_, frame_[k]);
     auto J = frameJ_.middleRows(6 * static_cast<Eigen::Index>(k), 6);
-    frameJacobian(model_, data_, frame_[k], Reference::WorldAligned, J);
+    getFrameJacobian(model_, data_, frame_[k], Reference::WorldAligned, J);
     const bool point = t.contact.kind() == ContactKind::Point;
     const Eigen::Vector3d offset = placements_[k].rotation * wrenchPointInFrame(t);
     // The Jacobian of the point the wrench acts at (the frame origin moved by offset).

@@ -39,7 +39,7 @@ class StaticTorques {
   bool supports(int j, int i) const { return supports_(j, i) != 0; }
 
   /// tau (nv) and the CoM Jacobian (3 x nv, from the same subtree sums) for the kinematics in
-  /// data (after forwardKinematics and computeCenterOfMassFromKinematics, which place the body
+  /// data (after forwardKinematics and computeCenterOfMass, which place the body
   /// inertias). No allocation once sized.
   void compute(const Model& model, const Data& data, const std::vector<WrenchLoad>& loads, Eigen::VectorXd& tau,
                Eigen::MatrixXd& jcom);

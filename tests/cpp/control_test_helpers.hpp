@@ -27,7 +27,7 @@ inline Eigen::VectorXd standingConfiguration(const Model& model) {
   }
   Data data(model);
   forwardKinematics(model, data, q);
-  q[2] = -framePlacement(model, data, model.frameId("left_sole")).translation.z();
+  q[2] = -getFramePlacement(model, data, model.frameId("left_sole")).translation.z();
   return q;
 }
 
@@ -62,7 +62,7 @@ inline std::vector<control::Level> benchmarkTasks(const Model& model) {
   com.kd = 12.0;
   Data data(model);
   const Eigen::VectorXd q = standingConfiguration(model);
-  com.target = centerOfMass(model, data, q);
+  com.target = computeCenterOfMass(model, data, q);
   control::FrameTask hand;
   hand.frame = "left_hand_contact";
   hand.mask = control::FrameMask::Linear;

@@ -34,15 +34,15 @@ LoopReport runLoop(WholeBodyController& ctrl, int ticks) {
   const double dt = 1e-3, amplitude = 0.02, omega = 2 * M_PI * 0.5;
   Eigen::VectorXd q = test::standingConfiguration(model), v = Eigen::VectorXd::Zero(model.nv);
   Data data(model);
-  const Eigen::Vector3d c0 = centerOfMass(model, data, q);
+  const Eigen::Vector3d c0 = computeCenterOfMass(model, data, q);
   forwardKinematics(model, data, q);
   std::vector<Eigen::Vector3d> contactStart;
-  for (const auto& c : ctrl.layout()) contactStart.push_back(framePlacement(model, data, model.frameId(c.name)).translation);
+  for (const auto& c : ctrl.layout()) contactStart.push_back(getFramePlacement(model, data, model.frameId(c.name)).translation);
   auto& com = ctrl.task<control::ComTask>("com");
   // The hand holds where it starts (the benchmark's constant hand acceleration would stretch the
   // free arm into its singularity within the 2 s).
   auto& hand = ctrl.task<control::FrameTask>("left_hand_contact");
-  hand.target = framePlacement(model, data, model.frameId("left_hand_contact"));
+  hand.target = getFramePlacement(model, data, model.frameId("left_hand_contact"));
   hand.acceleration.setZero();
   hand.kp = 100.0;
   hand.kd = 20.0;
@@ -57,7 +57,7 @@ LoopReport runLoop(WholeBodyController& ctrl, int ticks) {
     report.tickTimes.push_back(out.solve_time);
     const CompositeMatrix zbar = ctrl.stance().compositeMatrix();
     if (zbar.Z.rows() > 0) report.worstDbm = std::min(report.worstDbm, (zbar.Z * out.wrenches).minCoeff());
-    report.worstComError = std::max(report.worstComError, (centerOfMass(model, data, q) - com.target).norm());
+    report.worstComError = std::max(report.worstComError, (computeCenterOfMass(model, data, q) - com.target).norm());
     // Semi-implicit Euler: the contacts hold because qdd keeps their accelerations at zero.
     v += dt * out.qdd;
     q = integrate(model, q, dt * v);
@@ -66,7 +66,7 @@ LoopReport runLoop(WholeBodyController& ctrl, int ticks) {
   for (std::size_t i = 0; i < contactStart.size(); ++i)
     report.worstContactDrift = std::max(
         report.worstContactDrift,
-        (framePlacement(model, data, model.frameId(ctrl.layout()[i].name)).translation - contactStart[i]).norm());
+        (getFramePlacement(model, data, model.frameId(ctrl.layout()[i].name)).translation - contactStart[i]).norm());
   return report;
 }
 

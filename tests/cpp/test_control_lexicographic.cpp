@@ -75,6 +75,14 @@ Eigen::VectorXd proximalLevel(const Eigen::MatrixXd& Az, const Eigen::VectorXd& 
   Eigen::VectorXd lb = Eigen::VectorXd::Constant(n, -kInf), ub = Eigen::VectorXd::Constant(n, kInf);
   lb.tail(m).setZero();
 
+  QPProblem problem(n, static_cast<int>(A.rows()), static_cast<int>(C.rows()));
+  problem.A = A;
+  problem.b = heldB;
+  problem.C = C;
+  problem.lower = lower;
+  problem.upper = upper;
+  problem.lb = lb;
+  problem.ub = ub;
   const double scaleH = std::max(1.0, H.diagonal().maxCoeff());
   QPSettings settings;
   settings.least_violation = false;
@@ -86,18 +94,20 @@ Eigen::VectorXd proximalLevel(const Eigen::MatrixXd& Az, const Eigen::VectorXd& 
     Hk.topLeftCorner(nz, nz) = H.topLeftCorner(nz, nz);
     Hk.topLeftCorner(nz, nz).diagonal().array() += rho;
     gk.head(nz) = g.head(nz) - rho * centre;
-    const QPResult* r = &solver.solve(Hk, gk, A, heldB, C, lower, upper, lb, ub, step == 0 ? QPStart::Cold : QPStart::Warm);
+    problem.H = Hk;
+    problem.g = gk;
+    const QPResult* r = &solver.solve(problem, QPChange::All, step == 0 ? QPStart::Cold : QPStart::Warm);
     if (r->status == QPStatus::Infeasible) {
       // The solver can misjudge these degenerate problems (many rows tight) infeasible when rho
       // is small: try once more from scratch, else go on with a larger rho (slower, as exact).
       solver = QPSolver(n, static_cast<int>(A.rows()), static_cast<int>(C.rows()), settings);
-      r = &solver.solve(Hk, gk, A, heldB, C, lower, upper, lb, ub);
+      r = &solver.solve(problem, QPChange::All);
       if (r->status == QPStatus::Infeasible) {  // and from the rows tight at the last feasible point
         Eigen::VectorXd z0(n);
         z0.head(nz) = centre;
         z0.tail(m) = (Cz * centre - uz).cwiseMax(lz - Cz * centre).cwiseMax(0.0);
-        solver.setInitialPoint(z0, C, lower, upper, lb, ub);
-        r = &solver.solve(Hk, gk, A, heldB, C, lower, upper, lb, ub, QPStart::Warm);
+        solver.setInitialPoint(z0, problem);
+        r = &solver.solve(problem, QPChange::All, QPStart::Warm);
       }
       if (r->status == QPStatus::Infeasible && rho < scaleH) {
         floor = rho = 10.0 * rho;

@@ -22,7 +22,7 @@ struct ContactPoint {
 ContactPoint contactPoint(const Model& model, const Eigen::VectorXd& q, const PlacedContact& c) {
   Data data(model);
   forwardKinematics(model, data, q);
-  const Transform X = framePlacement(model, data, model.frameId(c.name));
+  const Transform X = getFramePlacement(model, data, model.frameId(c.name));
   const Eigen::Vector3d local = c.contact.kind() == ContactKind::Point
                                     ? Eigen::Vector3d(c.contact.vertices()(0, 0), c.contact.vertices()(0, 1), 0.0)
                                     : c.contact.reference();

@@ -34,7 +34,7 @@ std::vector<dbm::planning::detail::WrenchLoad> randomLoads(const dbm::Model& mod
     const int f = model.frameId(frame);
     dbm::planning::detail::WrenchLoad load;
     load.joint = model.frames[f].joint;
-    load.point = dbm::framePlacement(model, data, f).act(Eigen::Vector3d(0.03, -0.02, 0.01));
+    load.point = dbm::getFramePlacement(model, data, f).act(Eigen::Vector3d(0.03, -0.02, 0.01));
     load.force << n(rng), n(rng), n(rng);
     load.moment << 0.1 * n(rng), 0.1 * n(rng), 0.1 * n(rng);
     loads.push_back(load);
@@ -52,7 +52,7 @@ TEST_CASE("static torques equal g(q) - J'F and their derivative matches finite d
   for (unsigned seed = 0; seed < 5; ++seed) {
     const Eigen::VectorXd q = insideConfiguration(model, seed);
     dbm::forwardKinematics(model, data, q);
-    dbm::computeCenterOfMassFromKinematics(model, data);
+    dbm::computeCenterOfMass(model, data);
     auto loads = randomLoads(model, data, rng);
     Eigen::VectorXd tau;
     Eigen::MatrixXd dtau, jcom;
@@ -71,13 +71,13 @@ TEST_CASE("static torques equal g(q) - J'F and their derivative matches finite d
       int frame = -1;
       for (const char* f : {"left_sole", "right_sole", "left_hand_contact", "right_hand_contact"})
         if (model.frames[model.frameId(f)].joint == load.joint) frame = model.frameId(f);
-      dbm::frameJacobian(model, other, frame, dbm::Reference::WorldAligned, J);
-      const Eigen::Vector3d offset = load.point - dbm::framePlacement(model, other, frame).translation;
+      dbm::getFrameJacobian(model, other, frame, dbm::Reference::WorldAligned, J);
+      const Eigen::Vector3d offset = load.point - dbm::getFramePlacement(model, other, frame).translation;
       J.topRows<3>() -= dbm::spatial::skew(offset) * J.bottomRows<3>();
       expected -= J.topRows<3>().transpose() * load.force + J.bottomRows<3>().transpose() * load.moment;
     }
     CHECK((tau - expected).cwiseAbs().maxCoeff() < 1e-9 * std::max(1.0, expected.cwiseAbs().maxCoeff()));
-    CHECK((jcom - dbm::centerOfMassJacobian(model, other, q)).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK((jcom - dbm::computeCenterOfMassJacobian(model, other, q)).cwiseAbs().maxCoeff() < 1e-12);
 
     // dtau along each velocity column, by central differences with the loads' world vectors fixed
     // and their points carried by their bodies.
@@ -92,7 +92,7 @@ TEST_CASE("static torques equal g(q) - J'F and their derivative matches finite d
         dv(j) = s == 0 ? h : -h;
         const Eigen::VectorXd qs = dbm::integrate(model, q, dv);
         dbm::forwardKinematics(model, other, qs);
-        dbm::computeCenterOfMassFromKinematics(model, other);
+        dbm::computeCenterOfMass(model, other);
         auto moved = loads;
         for (std::size_t k = 0; k < moved.size(); ++k) moved[k].point = other.oMi[moved[k].joint].act(local[k]);
         Eigen::MatrixXd unused;

@@ -29,7 +29,7 @@ inline Contact siteContact(const Model& model, const std::string& site, double m
 inline planning::ContactTarget targetAt(const Model& model, const Eigen::VectorXd& q, const std::string& site, double mu) {
   Data data(model);
   forwardKinematics(model, data, q);
-  const Transform placement = framePlacement(model, data, model.frameId(model.contactSite(site).frame));
+  const Transform placement = getFramePlacement(model, data, model.frameId(model.contactSite(site).frame));
   return planning::ContactTarget(site, siteContact(model, site, mu), placement.rotation, placement.translation);
 }
 
@@ -82,12 +82,12 @@ inline Eigen::VectorXd randomStandingPosture(const Model& model, std::mt19937& r
     forwardKinematics(model, data, q);
     Stance stance;
     for (const char* site : {"left_sole", "right_sole"}) {
-      const Transform p = framePlacement(model, data, model.frameId(site));
+      const Transform p = getFramePlacement(model, data, model.frameId(site));
       stance.add(site, siteContact(model, site, mu), p.rotation, p.translation);
     }
     MotionDemand demand;
     demand.mass = model.total_mass;
-    demand.com = centerOfMass(model, data, q);
+    demand.com = computeCenterOfMass(model, data, q);
     const MotionCheck check = checkMotion(stance, demand);
     if (check.feasible && check.margin >= 5.0) return q;
   }

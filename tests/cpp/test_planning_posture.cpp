@@ -25,7 +25,7 @@ void checkClaims(const dbm::Model& model, const PostureRequest& request, const P
   dbm::forwardKinematics(model, data, r.q);
   for (std::size_t k = 0; k < request.contacts.size(); ++k) {
     const ContactTarget& t = request.contacts[k];
-    const dbm::Transform placement = dbm::framePlacement(model, data, model.frameId(model.contactSite(t.site).frame));
+    const dbm::Transform placement = dbm::getFramePlacement(model, data, model.frameId(model.contactSite(t.site).frame));
     CHECK((placement.translation - t.position).norm() < 1e-6);
     if (t.contact.kind() != dbm::ContactKind::Point)
       CHECK(Eigen::AngleAxisd(t.rotation.transpose() * placement.rotation).angle() < 1e-6);
@@ -37,7 +37,7 @@ void checkClaims(const dbm::Model& model, const PostureRequest& request, const P
   for (int c = 6; c < model.nv; ++c) CHECK(std::abs(r.torques(c)) <= model.effort_limit(c) * (1 + 1e-6));
   dbm::MotionDemand demand;
   demand.mass = model.total_mass;
-  demand.com = dbm::centerOfMass(model, data, r.q);
+  demand.com = dbm::computeCenterOfMass(model, data, r.q);
   const dbm::Stance stance = dbm::planning::makeStance(request.contacts);
   const dbm::MotionCheck check = dbm::checkMotion(stance, demand);
   CHECK(check.feasible);
