@@ -12,7 +12,7 @@ void LevelZero::allocate(const Sizes& sizes, bool floating_base) {
   m_.setZero(rows);
   qr_ = Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(ny, rows);
   c_.setZero(rows);
-  s_.setZero(ny);
+  s_.setZero(ny, 1);
   y0_.setZero(ny);
   work_.setZero(ny);
   x0_.setZero(sizes.nx());
@@ -53,8 +53,8 @@ void LevelZero::compute(const Eigen::MatrixXd& H, const Eigen::VectorXd& h0, con
     c_.noalias() = qr_.colsPermutation().transpose() * m_;
     const auto R = qr_.matrixQR().topLeftCorner(rank, rows);
     if (rank == rows) {
-      s_.head(rank) = c_;
-      R.leftCols(rank).triangularView<Eigen::Upper>().transpose().solveInPlace(s_.head(rank));
+      s_.col(0).head(rank) = c_;
+      R.leftCols(rank).triangularView<Eigen::Upper>().transpose().solveInPlace(s_.col(0).head(rank));
     } else {
       // min |R' s - c|: R' = [R11'; R12'] has full column rank (normal equations: rare case).
       if (trapezoid_.rows() != rank) {
@@ -63,15 +63,15 @@ void LevelZero::compute(const Eigen::MatrixXd& H, const Eigen::VectorXd& h0, con
       }
       trapezoid_ = R.triangularView<Eigen::Upper>();
       normal_.noalias() = trapezoid_ * trapezoid_.transpose();
-      s_.head(rank).noalias() = trapezoid_ * c_;
+      s_.col(0).head(rank).noalias() = trapezoid_ * c_;
       llt_.compute(normal_);
-      llt_.solveInPlace(s_.head(rank));
+      llt_.solveInPlace(s_.col(0).head(rank));
     }
   }
   if (rows > 0) {
     applyQ(qr_, s_, work_);
   }
-  y0_ = s_;
+  y0_ = s_.col(0);
 
   // Null-space basis: the last d columns of Q.
   N_.setZero();

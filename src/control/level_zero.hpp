@@ -36,7 +36,8 @@ class LevelZero {
   Eigen::MatrixXd Mt_;  // M', ny x (unactuated + nf)
   Eigen::VectorXd m_;
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
-  Eigen::VectorXd c_, s_, y0_, work_;
+  Eigen::VectorXd c_, y0_, work_;
+  Eigen::MatrixXd s_;  // ny x 1: Eigen applies reflectors to a vector block through a temporary
   Eigen::MatrixXd N_, phi_;
   Eigen::VectorXd x0_;
   // Least squares when M is rank deficient: the normal equations of the r pivoted columns.
