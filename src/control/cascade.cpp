@@ -17,6 +17,11 @@ constexpr int kMaxProximalSteps = 24;
 // The smallest level regularisation proximal steps go down to (relative, as
 // ControllerSettings::level_regularization): the QP solver still sees the Hessian as definite.
 constexpr double kMinRegularization = 1e-10;
+// A row joins a QP when it is within this of a bound at the current answer (N or Nm: the rows of
+// torque limits and DBMs have norm <= 1 on u), or was active at the same QP's last answer.
+constexpr double kWorkingMargin = 1.0;
+// Rounds of appending violated rows before a QP gets all of them.
+constexpr int kMaxRounds = 8;
 constexpr double kProximalTolerance = 1e-10;
 }
 
@@ -56,6 +61,7 @@ void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings)
   int maxSlackRows = 1;
   for (const ReducedLevel& level : p.levels()) maxSlackRows = std::max(maxSlackRows, level.rows);
   rowScratch_.setZero(std::max(maxRows, maxSlackRows));
+  working_.allocate(nineq_, d_);
   scratch_.setZero(d_, maxRows);
   work_.setZero(std::max(d_, maxRows) + 1);
   empty_.resize(0);
@@ -70,6 +76,7 @@ void Cascade::solve(const ReducedProblem& p) {
   trialLower_.setConstant(-kInf);
   trialUpper_.setConstant(kInf);
   if (d_ == 0) return;  // level 0 alone decides x
+  working_.newMatrix(p.C());
   u_.setZero();  // the first level's proximal centre (any point would do): x0
   for (int k = 0; k < static_cast<int>(p.levels().size()); ++k) {
     if (!p.levels()[static_cast<std::size_t>(k)].equality) {
@@ -90,27 +97,39 @@ void Cascade::enableRows(const ReducedProblem& p, int k, Eigen::VectorXd& lower,
 
 bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing) {
-  const QpProblem problem{H, g, Q_.topRows(fixed_), c_.head(fixed_), p.C(), lower, upper, empty_, empty_};
-  // The solver can misjudge a degenerate problem (many rows tight at once) infeasible from one
-  // start and solve it from another: an infeasible verdict is retried from the slot's active set,
-  // then cold.
-  QPStatus status = QPStatus::Infeasible;
-  for (int attempt = continuing ? 0 : 1; attempt < 3 && status != QPStatus::Optimal; ++attempt) {
-    if (attempt == 0)
-      status = main_->resolve(problem, kQpObjectiveVector);
-    else if (attempt == 1 && slot.valid)
-      status = main_->solve(problem, kNewMatrices, &slot.active);
-    else if (attempt == 2 || !slot.valid)
-      status = main_->solve(problem, kNewMatrices, nullptr);
-    ++stats_.qp_solves;
-    stats_.iterations += main_->iterations();
-    stats_.qp_time += main_->solveTime();
-    if (status != QPStatus::Infeasible) break;
-    if (attempt == 1 && !slot.valid) break;  // that was the cold start already
+  if (!continuing) {
+    working_.select(p.C(), lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin);
   }
-  if (status != QPStatus::Optimal) return false;
+  for (int round = 0;; ++round) {
+    const QpProblem problem{H, g, Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(),
+                            empty_, empty_};
+    // The solver can misjudge a degenerate problem (many rows tight at once) infeasible from one
+    // start and solve it from another: an infeasible verdict is retried warm, then cold.
+    QPStatus status = QPStatus::Infeasible;
+    for (int attempt = continuing ? 0 : 1; attempt < 3; ++attempt) {
+      if (attempt == 0)
+        status = main_->resolve(problem, kQpObjectiveVector);
+      else if (attempt == 1)
+        status = main_->solve(problem, kNewMatrices, &working_.warm());
+      else
+        status = main_->solve(problem, kNewMatrices, nullptr);
+      ++stats_.qp_solves;
+      stats_.iterations += main_->iterations();
+      stats_.qp_time += main_->solveTime();
+      stats_.rows += working_.count();
+      if (status != QPStatus::Infeasible) break;
+    }
+    if (status != QPStatus::Optimal) return false;
+    // Optimal on the selected rows: done when no other row is violated.
+    const int added = round < kMaxRounds ? working_.addViolated(p.C(), lower, upper, main_->x(), settings_.qp.feasibility_tolerance)
+                                         : (working_.selectAll(p.C(), lower, upper), -1);
+    if (added == 0) break;
+    ++stats_.rounds;
+    working_.warm() = main_->activeSet();  // the appended rows start inactive
+    continuing = false;
+  }
   u_ = main_->x();
-  slot.active = main_->activeSet();
+  working_.toAll(main_->activeSet(), slot.active);
   slot.valid = true;
   return true;
 }
@@ -142,7 +161,8 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
   auto rows = rowScratch_.head(level.rows);
   // Proximal steps. Directions along which |G u - r|^2 curves less than eps move by a fraction of
   // their way per step: when a step moves G u almost as far as the one before, eps falls a
-  // hundredfold (a new factorisation), down to kMinRegularization.
+  // hundredfold (a new factorisation), down to kMinRegularization, where such a step means that
+  // only rounding moves G u any more.
   double lastMove = kInf, epsNow = eps;
   refactor_ = false;
   const double epsFloor = kMinRegularization * (H_.trace() - d_ * eps) / d_;
@@ -157,7 +177,8 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
     rows.noalias() = level.G * u_;
     const double scale = rows.norm() + level.r.norm();
     if (moved <= kProximalTolerance * scale) break;
-    if (moved > 0.3 * lastMove && epsNow > epsFloor) {
+    if (moved > 0.3 * lastMove) {
+      if (epsNow <= epsFloor) break;  // stalled at the smallest eps: rounding is all that moves
       const double next = std::max(0.01 * epsNow, epsFloor);
       H_.diagonal().array() -= epsNow - next;
       epsNow = next;

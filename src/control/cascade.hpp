@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "qp_adapter.hpp"
+#include "working_rows.hpp"
 #include "reduced_problem.hpp"
 
 namespace dbm::control::detail {
@@ -41,6 +42,8 @@ struct CascadeStats {
   int failures = 0;  ///< QPs that ended without an optimum (the level was then skipped)
   int iterations = 0;
   double qp_time = 0.0;  ///< seconds inside the QP solver
+  int rows = 0;          ///< inequality rows given to the QPs, summed over the solves
+  int rounds = 0;        ///< re-solves after rows were appended (see WorkingRows)
 };
 
 class Cascade {
@@ -95,6 +98,7 @@ class Cascade {
   std::vector<int> pending_;
   Eigen::MatrixXd H_;
   Eigen::VectorXd g_, u_, Gtr_, previous_, rowScratch_;
+  WorkingRows working_;
   std::vector<Slot> levelSlots_, checkSlots_;
   Slot tieBreakSlot_;
   std::vector<SlackWorkspace> slack_;

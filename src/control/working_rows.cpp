@@ -1,0 +1,110 @@
+#include "working_rows.hpp"
+
+#include <dbm/spatial/types.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace dbm::control::detail {
+
+void WorkingRows::allocate(int rows, int d) {
+  rows_ = rows;
+  d_ = d;
+  index_.assign(static_cast<std::size_t>(rows), 0);
+  member_.assign(static_cast<std::size_t>(rows), 0);
+  C_.setZero(rows, d);
+  lower_.setZero(rows);
+  upper_.setZero(rows);
+  warm_.setZero(rows + d);
+  values_.setZero(rows);
+  norms_.setZero(rows);
+  gap_.setZero(rows);
+  reference_.setZero(d);
+  step_.setZero(d);
+  haveValues_ = false;
+  count_ = 0;
+}
+
+namespace {
+// Values are refreshed once u has moved so far that rows may have moved by this much (N or Nm).
+constexpr double kRefreshDistance = 0.02;
+}  // namespace
+
+void WorkingRows::newMatrix(const Eigen::MatrixXd& C) {
+  norms_ = C.rowwise().norm();
+  maxNorm_ = rows_ > 0 ? norms_.maxCoeff() : 0.0;
+  haveValues_ = false;
+}
+
+double WorkingRows::distance(const Eigen::MatrixXd& C, const Eigen::VectorXd& u) {
+  double moved = kInf;
+  if (haveValues_) {
+    step_ = u - reference_;
+    moved = step_.norm();
+  }
+  if (!(moved * maxNorm_ <= kRefreshDistance)) {
+    values_.noalias() = C * u;
+    reference_ = u;
+    haveValues_ = true;
+    moved = 0.0;
+  }
+  return moved;
+}
+
+void WorkingRows::append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                         int row, int side) {
+  const std::size_t r = static_cast<std::size_t>(row);
+  member_[r] = 1;
+  index_[static_cast<std::size_t>(count_)] = row;
+  C_.row(count_) = C.row(row);
+  lower_[count_] = lower[row];
+  upper_[count_] = upper[row];
+  warm_[count_] = side;
+  ++count_;
+}
+
+void WorkingRows::select(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                         const Eigen::VectorXd& u, const Eigen::VectorXi* active, double margin) {
+  const double moved = distance(C, u);
+  std::fill(member_.begin(), member_.end(), 0);
+  count_ = 0;
+  warm_.setZero();
+  // Distance of each row from its nearer bound at u, at least: the reference values' distance
+  // less how far u may have moved them (infinite for a row without bounds).
+  gap_ = (values_ - lower).cwiseMin(upper - values_) - moved * norms_;
+  for (int i = 0; i < rows_; ++i) {
+    const int side = active != nullptr ? (*active)[i] : 0;
+    if (gap_[i] <= margin || (side != 0 && (lower[i] > -kInf || upper[i] < kInf))) append(C, lower, upper, i, side);
+  }
+}
+
+void WorkingRows::selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  for (int i = 0; i < rows_; ++i)
+    if (!member_[static_cast<std::size_t>(i)] && (lower[i] > -kInf || upper[i] < kInf)) append(C, lower, upper, i, 0);
+}
+
+int WorkingRows::addViolated(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                             const Eigen::VectorXd& u, double tolerance) {
+  const double moved = distance(C, u);
+  // A row may be violated beyond tolerance only where its reference value's violation exceeds
+  // tolerance less how far u may have moved it; only those rows are evaluated at u.
+  gap_ = (lower - values_).cwiseMax(values_ - upper) - (tolerance + moved) * norms_;
+  int added = 0;
+  for (int i = 0; i < rows_; ++i) {
+    if (!(gap_[i] > 0.0) || member_[static_cast<std::size_t>(i)]) continue;
+    const double value = moved > 0.0 ? C.row(i).dot(u) : values_[i], allowed = tolerance * norms_[i];
+    if (lower[i] - value > allowed || value - upper[i] > allowed) {
+      append(C, lower, upper, i, 0);
+      ++added;
+    }
+  }
+  return added;
+}
+
+void WorkingRows::toAll(const Eigen::VectorXi& selected, Eigen::VectorXi& all) const {
+  all.head(rows_).setZero();
+  for (int k = 0; k < count_; ++k) all[index_[static_cast<std::size_t>(k)]] = selected[k];
+  all.tail(d_) = selected.tail(d_);
+}
+
+}  // namespace dbm::control::detail
