@@ -1,4 +1,4 @@
-"""The ``dynbal`` command: ``dbm``, ``table`` and ``heatmap``.
+"""The ``dynbal`` command: ``dbm``, ``table``, ``heatmap`` and ``plan``.
 
 Each sub-command works with no options on the built-in rectangular foot (dynbal.feet).
 Bad options end with a one-line message on stderr and exit code 2; nothing here should
@@ -223,6 +223,67 @@ def cmd_heatmap(args):
     return 0
 
 
+# ----------------------------------------------------------------------------- plan
+
+def _progress(done, total, label):
+    """A one-line progress bar on stderr, redrawn in place."""
+    stream = sys.stderr
+    width = 30
+    filled = int(round(width * done / max(total, 1)))
+    stream.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {label[:40]:<40}")
+    if done == total:
+        stream.write("\n")
+    stream.flush()
+
+
+def cmd_plan(args):
+    from . import plan_figure, scenes
+    if args.steps is not None and args.steps < 0:
+        raise UsageError(f"--steps must be >= 0, got {args.steps}")
+    if args.scene == "ramp" and (args.steps is not None or args.patch_mu is not None):
+        raise UsageError("--steps and --patch-mu apply to the slope scene only")
+    model = core.Model.humanoid()
+    scene = scenes.ramp(model=model) if args.scene == "ramp" else scenes.slope(
+        patch_mu=0.2 if args.patch_mu is None else args.patch_mu, model=model)
+    if args.steps is not None:
+        scene.steps = args.steps
+    os.makedirs(args.output, exist_ok=True)
+    say = (lambda *a: None) if args.quiet else _progress
+    total = len(scene.phases) if scene.phases else scene.steps
+    say(0, total + (0 if args.no_png else total + 1), "planning")
+    t0 = time.perf_counter()
+    plan = scene.plan(model)
+    planned = time.perf_counter() - t0
+    json_path = os.path.join(args.output, "plan.json")
+    plan.to_json(json_path)
+    pictures = 0
+    if not args.no_png:
+        targets = {t.site: t for t in plan.start}
+        frames = [("start", dict(targets), plan.start_q)]
+        for i, step in enumerate(plan.steps, 1):
+            if step.surface:
+                targets[step.limb] = step.target
+            else:  # a lift: the limb leaves its contact
+                targets.pop(step.limb, None)
+            label = f"step {i}: {step.limb} -> {step.surface or 'lifted'}" + (" (reordered)" if step.reordered else "")
+            frames.append((label, dict(targets), step.q))
+        for k, (label, stance, q) in enumerate(frames):
+            say(len(plan.steps) + k, len(plan.steps) + len(frames), label)
+            plan_figure.draw_step(os.path.join(args.output, f"step_{k:02d}.png"), model, scene.world,
+                                  list(stance.values()), q, title=f"{scene.name}: {label}", dpi=args.dpi)
+            pictures += 1
+        say(len(plan.steps) + len(frames), len(plan.steps) + len(frames), "done")
+    else:
+        say(total, total, "done")
+    print(f"{scene.description}")
+    print(f"{len(plan.steps)} steps in {planned:.2f} s" + ("" if plan.complete else f", stopped: {plan.reason}"))
+    for i, step in enumerate(plan.steps, 1):
+        flag = "  reordered: " + step.reason if step.reordered else ""
+        print(f"{i:3d} {step.limb:<20} -> {step.surface or '(lifted)':<12} margin before {step.margin_before:8.2f} N{flag}")
+    print(f"wrote {json_path}" + (f" and {pictures} pictures in {args.output}" if pictures else ""))
+    return 0 if plan.complete else 1
+
+
 # ----------------------------------------------------------------------------- parser
 
 def _add_common(p, mu):
@@ -276,6 +337,19 @@ def build_parser():
     p.add_argument("--dpi", type=int, default=150, help="resolution (default 150)")
     _add_common(p, 0.9)
     p.set_defaults(func=cmd_heatmap)
+
+    p = sub.add_parser("plan", help="the section 5 scenes planned: JSON and a picture per step",
+                       description="Plan a scene of the paper's section 5 (slope: 5.2, walking sideways "
+                                   "with a low-friction patch; ramp: 5.1, climbing with handlebars) and write "
+                                   "DIR/plan.json and DIR/step_NN.png.")
+    p.add_argument("scene", choices=["slope", "ramp"])
+    p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder (created if missing)")
+    p.add_argument("--steps", type=int, help="slope: number of steps (default the scene's, 14)")
+    p.add_argument("--patch-mu", type=float, help="slope: friction of the patch (default 0.2)")
+    p.add_argument("--no-png", action="store_true", help="write the JSON only")
+    p.add_argument("--dpi", type=int, default=100, help="resolution of the pictures (default 100)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_plan)
     return parser
 
 
