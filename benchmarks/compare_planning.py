@@ -14,7 +14,8 @@ peer's choice). Both solvers start from the same posture: "cold", the reference 
 onto the targets; "warm", the posture dynbal found for the previous stance (as along a plan). A
 solve counts as a success only when its answer passes the same checks (placements 1e-6 m and
 rad, balance 1e-6 W, Zbar F >= -1e-6 W, torques within (1 + 1e-6) effort). Medians of --repeats
-runs, wall clock, on a shared machine.
+runs of the process's CPU time (both solvers run single-threaded in this process, so a shared,
+loaded machine inflates CPU time far less than wall time), with Ipopt's / SLSQP's iterations.
 """
 import argparse
 import math
@@ -241,12 +242,12 @@ class PinocchioPostureProblem:
 
 
 def slsqp(problem, x0):
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     r = minimize(problem.objective, x0, jac=problem.gradient, method="SLSQP", bounds=problem.bounds(),
                  constraints=[{"type": "eq", "fun": problem.equalities, "jac": problem.equality_jacobian},
                               {"type": "ineq", "fun": problem.inequalities, "jac": problem.inequality_jacobian}],
                  options={"maxiter": 500, "ftol": 1e-12})
-    return time.perf_counter() - t0, r.nit, problem.verified(r.x)
+    return time.process_time() - t0, r.nit, problem.verified(r.x)
 
 
 def reference_on_targets(model, reference, targets):
@@ -296,7 +297,8 @@ def main():
     model = dynbal.Model.humanoid()
     pmodel = pin.buildModelFromUrdf(humanoid_urdf_path(), pin.JointModelFreeFlyer())
     options = dynbal.PostureOptions()
-    print("| stance | dbm cold ms (its) | SLSQP cold ms (its) | dbm warm ms (its) | SLSQP warm ms (its) |")
+    print("CPU ms per solve, median of", args.repeats, "(iterations); FAILED: an answer that does not verify")
+    print("| stance | dbm cold | SLSQP cold | dbm warm | SLSQP warm |")
     print("|---|---|---|---|---|")
     for name, before, stance, reference in cases(model):
         cold_start = reference_on_targets(model, reference, stance)
@@ -309,9 +311,9 @@ def main():
                 gen.solve(contacts=before, reference=reference, q_init=previous.q)  # as along a plan
                 if kind == "cold":
                     gen.solve(contacts=[stance[0]], reference=reference)  # another layout: no multipliers
-                t0 = time.perf_counter()
+                t0 = time.process_time()
                 sol = gen.solve(contacts=stance, reference=reference, q_init=start)
-                ours.append((time.perf_counter() - t0, sol.iterations, sol.success))
+                ours.append((time.process_time() - t0, sol.iterations, sol.success))
                 problem = PinocchioPostureProblem(model, pmodel, stance, reference, start, options)
                 peer.append(slsqp(problem, problem.start(start)))
             row[kind] = (ours, peer)

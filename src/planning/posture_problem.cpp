@@ -30,7 +30,11 @@ Eigen::Vector3d rotationLog(const Eigen::Matrix3d& M) {
 // M [R_f' w]x), with Jr^-1 = I + [phi]x / 2 + (1/t^2 - (1 + cos t) / (2 t sin t)) [phi]x^2, t = |phi|.
 Eigen::Matrix3d orientationRate(const Eigen::Vector3d& phi, const Eigen::Matrix3d& frameRotation) {
   const double t = phi.norm();
-  const double c = t < 1e-4 ? 1.0 / 12.0 + t * t / 720.0 : 1.0 / (t * t) - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t));
+  // Series near 0; at a half turn (sin t = 0) the second term's limit is 0.
+  const double s = std::sin(t);
+  const double c = t < 1e-4               ? 1.0 / 12.0 + t * t / 720.0
+                   : std::abs(s) < 1e-12 ? 1.0 / (t * t)
+                                         : 1.0 / (t * t) - (1.0 + std::cos(t)) / (2.0 * t * s);
   const Eigen::Matrix3d k = spatial::skew(phi);
   return (Eigen::Matrix3d::Identity() + 0.5 * k + c * (k * k)) * frameRotation.transpose();
 }

@@ -84,7 +84,7 @@ struct PostureResult {
 /// Finds static postures of one model; keeps its Ipopt instance and workspaces between calls.
 /// Not thread-safe: one generator per thread.
 ///
-/// Formulation (documented in full in posture_problem.hpp): variables are the base position,
+/// Formulation (in full in src/planning/posture_problem.hpp): variables are the base position,
 /// a rotation vector about the starting point's base orientation (R = R0 exp([w]x), so no
 /// quaternion constraint is needed and the tangent space is exact), the joint angles (bounded
 /// by the joint limits) and F_ext / W. Constraints: contact placements, CoM box, Zbar F >=
