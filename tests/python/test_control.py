@@ -164,7 +164,9 @@ def test_threads(model, q0):
         for t in threads:
             t.join()
         for r in results:
-            np.testing.assert_array_equal(r, expected)
+            # Warm ticks at one state agree to rounding (the solver's kept factorisations differ
+            # from tick to tick in the last bits); a race would show as far more than that.
+            np.testing.assert_allclose(r, expected, rtol=0, atol=1e-8 * max(1.0, np.abs(expected).max()))
 
 
 def unchanged_by(make, bad_call, error, match=None):
