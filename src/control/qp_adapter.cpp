@@ -15,10 +15,13 @@ QpAdapter::QpAdapter(int n, int n_eq, int n_ineq, QPSettings settings)
     : solver_(n, n_eq, n_ineq, withoutLeastViolation(settings)) {}
 
 QPProblem& QpAdapter::problemFor(const QpProblem& p) {
-  const Eigen::Index n = solver_.variables(), nEq = p.A.rows(), nIneq = p.C.rows();
+  // Keyed by the equality count only (it changes with the number of fixed directions, a few
+  // values); the inequalities are padded up to the solver's room with inert rows (x_0 within
+  // +-inf), since the cascade hands over a different number of working rows at most ticks.
+  const Eigen::Index n = solver_.variables(), nEq = p.A.rows();
   for (const auto& kept : problems_)
-    if (kept->A.rows() == nEq && kept->C.rows() == nIneq) return *kept;
-  problems_.push_back(std::make_unique<QPProblem>(static_cast<int>(n), static_cast<int>(nEq), static_cast<int>(nIneq)));
+    if (kept->A.rows() == nEq) return *kept;
+  problems_.push_back(std::make_unique<QPProblem>(static_cast<int>(n), static_cast<int>(nEq), solver_.maxInequalities()));
   return *problems_.back();
 }
 
@@ -40,9 +43,14 @@ void copyInto(const QpProblem& p, QPProblem& out) {
   out.g = p.g;
   out.A = p.A;
   out.b = p.b;
-  out.C = p.C;
-  out.lower = p.lower;
-  out.upper = p.upper;
+  const Eigen::Index rows = p.C.rows(), pad = out.C.rows() - rows;
+  out.C.topRows(rows) = p.C;
+  out.lower.head(rows) = p.lower;
+  out.upper.head(rows) = p.upper;
+  out.C.bottomRows(pad).setZero();  // unit rows (a zero row has no direction to measure by)
+  out.C.bottomRows(pad).col(0).setOnes();
+  out.lower.tail(pad).setConstant(-kInf);
+  out.upper.tail(pad).setConstant(kInf);
   if (p.lb.size() != 0) {
     out.lb = p.lb;
   } else {
@@ -58,7 +66,8 @@ void copyInto(const QpProblem& p, QPProblem& out) {
 
 QPStatus QpAdapter::solve(const QpProblem& p, unsigned changes, const Eigen::VectorXi* warm) {
   QPProblem& problem = problemFor(p);
-  const bool sameShape = &problem == last_;
+  const bool sameShape = &problem == last_ && p.C.rows() == lastInequalities_;
+  lastInequalities_ = p.C.rows();
   copyInto(p, problem);
   last_ = &problem;
   if (warm != nullptr) solver_.setActiveSet(*warm);
@@ -68,7 +77,8 @@ QPStatus QpAdapter::solve(const QpProblem& p, unsigned changes, const Eigen::Vec
 
 QPStatus QpAdapter::resolve(const QpProblem& p, unsigned changes) {
   QPProblem& problem = problemFor(p);
-  const bool sameShape = &problem == last_;
+  const bool sameShape = &problem == last_ && p.C.rows() == lastInequalities_;
+  lastInequalities_ = p.C.rows();
   copyInto(p, problem);
   last_ = &problem;
   return solver_.solve(problem, solverChanges(changes, sameShape), QPStart::Warm).status;

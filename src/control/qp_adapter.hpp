@@ -60,13 +60,14 @@ class QpAdapter {
   double solveTime() const { return solver_.result().solve_time; }
 
  private:
-  // The solver takes a QPProblem it copies from; one is kept per row count the cascade uses (the
-  // count of fixed directions varies), each allocated the first time its count occurs.
+  // The solver takes a QPProblem it copies from; one is kept per equality count the cascade uses
+  // (the count of fixed directions varies), each allocated the first time its count occurs.
   QPProblem& problemFor(const QpProblem& p);
   QPChange solverChanges(unsigned changes, bool sameShape) const;
   QPSolver solver_;
   std::vector<std::unique_ptr<QPProblem>> problems_;
   const QPProblem* last_ = nullptr;  // the problem of the previous solve
+  Eigen::Index lastInequalities_ = -1;  // and its count of (unpadded) inequality rows
 };
 
 }  // namespace dbm::control::detail
