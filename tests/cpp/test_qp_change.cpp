@@ -22,14 +22,11 @@ using dbm::test::run;
 
 namespace {
 
-// The answer of a solver that never saw an earlier problem.
-dbm::QPResult freshAnswer(const dbm::QPProblem& p) {
-  dbm::QPSolver fresh(p.variables(), p.equalities(), p.inequalities());
-  return run(fresh, p);
-}
-
-void requireFreshAnswer(const dbm::QPResult& got, const dbm::QPProblem& p) {
-  const dbm::QPResult ref = freshAnswer(p);
+// got is the answer of a solver sized like `solver`'s: it must be that of a solver of the same
+// size that never saw an earlier problem.
+void requireFreshAnswer(const dbm::QPResult& got, const dbm::QPProblem& p, const dbm::QPSolver& solver) {
+  dbm::QPSolver fresh(solver.variables(), solver.maxEqualities(), solver.maxInequalities());
+  const dbm::QPResult ref = run(fresh, p);
   REQUIRE(got.status == ref.status);
   CHECK(got.objective == Approx(ref.objective).epsilon(1e-10).margin(1e-10));
   CHECK((got.x - ref.x).lpNorm<Eigen::Infinity>() <= 1e-8);
@@ -90,9 +87,9 @@ TEST_CASE("a mask naming the changed part gives the answer of a cold solve", "[q
               p.lower = p.lower.cwiseMin(p.upper);
               p.lb.array() -= 0.1;
           }
-          requireFreshAnswer(run(s, p, start, part), p);
+          requireFreshAnswer(run(s, p, start, part), p, s);
           // And again with nothing changed: the kept copies are this problem's.
-          requireFreshAnswer(run(s, p, start, QPChange::None), p);
+          requireFreshAnswer(run(s, p, start, QPChange::None), p, s);
         }
       }
 }
@@ -102,7 +99,7 @@ TEST_CASE("the first solve, and a call after a rejected one, read every part the
   const QPData p = randomProblem(rng, 12, 4, 30, 12);
   SECTION("nothing is held before the first solve, whatever the mask says") {
     dbm::QPSolver s(12, 4, 30);
-    requireFreshAnswer(run(s, p, QPStart::Warm, QPChange::None), p);
+    requireFreshAnswer(run(s, p, QPStart::Warm, QPChange::None), p, s);
   }
   SECTION("a call that threw leaves nothing it read counted as checked") {
     dbm::QPSolver s(12, 4, 30);
@@ -112,8 +109,9 @@ TEST_CASE("the first solve, and a call after a rejected one, read every part the
     bad.g(2) += 1.0;
     REQUIRE_THROWS_WITH(run(s, bad, QPStart::Warm, QPChange::H | QPChange::G), Catch::Contains("H must be symmetric"));
     // Back to p with "nothing changed": H and g are read again (and checked), so the answer is p's.
-    requireFreshAnswer(run(s, p, QPStart::Warm, QPChange::None), p);
-    REQUIRE_THROWS_WITH(run(s, bad, QPStart::Cold, QPChange::H), Catch::Contains("H must be symmetric"));
+    requireFreshAnswer(run(s, p, QPStart::Warm, QPChange::None), p, s);
+    REQUIRE_THROWS_WITH(run(s, bad, QPStart::Cold, QPChange::H | QPChange::G), Catch::Contains("H must be symmetric"));
+    // The rejected H and g are read again, so still rejected, though the mask names nothing.
     REQUIRE_THROWS_WITH(run(s, bad, QPStart::Cold, QPChange::None), Catch::Contains("H must be symmetric"));
   }
   SECTION("a different number of rows must be named") {
@@ -130,7 +128,7 @@ TEST_CASE("the first solve, and a call after a rejected one, read every part the
     noEqualities.b.resize(0);
     REQUIRE_THROWS_WITH(run(s, noEqualities, QPStart::Cold, QPChange::A),
                         Catch::Contains("QPChange must include A and B"));
-    requireFreshAnswer(run(s, fewer, QPStart::Warm, QPChange::C | QPChange::Bounds), fewer);
+    requireFreshAnswer(run(s, fewer, QPStart::Warm, QPChange::C | QPChange::Bounds), fewer, s);
   }
 }
 
