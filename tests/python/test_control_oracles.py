@@ -18,14 +18,22 @@ from dynbal.standing import FEET, HANDS, standing_configuration
 quadprog = pytest.importorskip("quadprog")
 pin = pytest.importorskip("pinocchio")
 
-#: Residuals agree to this, relative to max(1, residual): the cascade's own regularisation
-#: (second order, see level_qp) and the solvers' rounding stay well below it.
-RESIDUAL_RTOL = 1e-6
+#: Residuals agree to this, relative to max(1, residual). It is the cascade's own accuracy: the
+#: rows it holds are widened by HOLD_MARGINS (quadprog needs some room on the degenerate vertices
+#: these problems have), and on such ticks the next level's optimum moves by up to 22 per 1e-9 of
+#: widening on a residual of 2e4, i.e. 1e-5 relative at 1e-11.
+RESIDUAL_RTOL = 1e-5
+#: Below a level where the controller and the independent cascade differ by more than this
+#: (relative to max(1, residual)), their lower levels are not compared: a lexicographic problem
+#: can be ill-conditioned there (seen: a CoM level 6e-8 apart, the next level 4 % apart, each
+#: answer optimal below its own CoM answer, as the conditioned cascade confirms).
+TIE_RTOL = 1e-8
 #: Level 0 (the physics) holds to this, relative to max(1, the size of its terms).
 PHYSICS_TOL = 1e-8
-#: The cascade widens the inequalities it holds by this (besides their optimal slack), so that
-#: rounding in its own earlier answers never makes a later QP infeasible.
-HOLD_MARGIN = 1e-9
+#: The cascade widens the inequalities it holds by the first of these (relative to 1 + |C x|;
+#: besides their optimal slack) with which quadprog finds every level feasible, so that rounding
+#: in its own earlier answers never makes a later QP infeasible.
+HOLD_MARGINS = (1e-11, 1e-10, 1e-9)
 #: The cascade's proximal-point weights (relative to |M|^2: the first, divided by 10 at every
 #: iteration down to the floor) and its cap on iterations.
 PROXIMAL_WEIGHT, PROXIMAL_FLOOR, PROXIMAL_ITERATIONS = 1e-3, 1e-9, 500
@@ -151,15 +159,20 @@ def level_qp(M, c, D, lower, upper, held_G, held_h):
     return y, np.maximum(z[r:], 0.0)
 
 
-def cascade(levels):
-    """Each task level's optimal residual, level by level, and the cascade's final point:
-    x = x_p + N y with N an orthonormal basis of everything the levels above leave free (level
-    0's and every equality level's optimal A x, by SVD), their inequalities held widened by their
-    optimal slacks."""
+def cascade(levels, along=None, margin=HOLD_MARGINS[0]):
+    """Each task level's optimal residual, level by level, and the final point. x = x_p + N y with
+    N an orthonormal basis of everything the levels above leave free (level 0's and every
+    equality level's A x, by SVD), their inequalities held widened by their slacks.
+
+    Without `along`, each level is held at the cascade's own optimum (a fully independent
+    answer). With along=x (the controller's answer), each level is held at x's own values
+    instead: the residuals are then each level's optimum among the points that keep every level
+    above exactly as x does, and x is lexicographically optimal exactly when it reaches every
+    one of them (by induction from level 1, whose problem is the same in both)."""
     A0, b0 = levels[0].A, levels[0].b
     U, s, Vt = np.linalg.svd(A0)
     rank = int(np.sum(s > 1e-12 * s[0]))
-    xp = Vt[:rank].T @ ((U[:, :rank].T @ b0) / s[:rank])
+    xp = Vt[:rank].T @ ((U[:, :rank].T @ b0) / s[:rank]) if along is None else np.asarray(along, float)
     N = Vt[rank:].T
     held_C, held_lo, held_up = np.zeros((0, A0.shape[1])), np.zeros(0), np.zeros(0)
     out = []
@@ -172,17 +185,20 @@ def cascade(levels):
         except ValueError as error:  # quadprog: "constraints are inconsistent"
             raise ValueError(f"cascade, level {level.name}: {error}") from error
         out.append(float(np.sum((M @ y - c) ** 2) + np.sum(w ** 2)))
+        if along is not None:  # hold the level as x has it: x's own slacks
+            y = np.zeros_like(y)
+            w = np.maximum(0.0, np.maximum(Cx - level.upper, level.lower - Cx))
         # hold this level's optimum: its inequalities widened by their slacks ...
-        margin = HOLD_MARGIN * (1.0 + np.abs(level.C @ (xp + N @ y)))
+        widen = margin * (1.0 + np.abs(level.C @ (xp + N @ y)))
         held_C = np.vstack([held_C, level.C])
-        held_lo = np.concatenate([held_lo, level.lower - w - margin])
-        held_up = np.concatenate([held_up, level.upper + w + margin])
+        held_lo = np.concatenate([held_lo, level.lower - w - widen])
+        held_up = np.concatenate([held_up, level.upper + w + widen])
         # ... and its A x, by moving to the optimum and keeping only the directions A does not see
         xp = xp + N @ y
         # the optimum itself stays feasible for every later QP, whatever the solvers' rounding
         at = held_C @ xp
-        held_lo = np.minimum(held_lo, at - HOLD_MARGIN * (1.0 + np.abs(at)))
-        held_up = np.maximum(held_up, at + HOLD_MARGIN * (1.0 + np.abs(at)))
+        held_lo = np.minimum(held_lo, at - margin * (1.0 + np.abs(at)))
+        held_up = np.maximum(held_up, at + margin * (1.0 + np.abs(at)))
         if M.size:
             _, sm, Vm = np.linalg.svd(M)
             rank = int(np.sum(sm > 1e-9 * max(1.0, sm[0])))
@@ -211,22 +227,48 @@ def test_cascade_oracle_on_a_small_hierarchy():
 
 # ---- lexicographic optimality ----------------------------------------------------------------
 
+def robust_cascade(levels, along=None):
+    """cascade() with the smallest of HOLD_MARGINS that quadprog accepts."""
+    for margin in HOLD_MARGINS:
+        try:
+            return cascade(levels, along, margin)
+        except ValueError:
+            if margin == HOLD_MARGINS[-1]:
+                raise
+
+
 def test_every_level_is_lexicographically_optimal(model):
-    saturated = 0
+    """Two oracles, both cascades of quadprog solves on hierarchy()'s matrices: conditioned on
+    the controller's own answer for the levels above (every level is checked; by induction this
+    is lexicographic optimality), and fully independent (compared down to the first level where
+    the two answers part by more than TIE_RTOL, below which the problem may be ill-conditioned)."""
+    saturated = compared = total = 0
     for _, ctrl, q, v, out in ticks(model, seed=11, count=8):
         levels = ctrl.hierarchy(q, v)
         assert len(levels) == 1 + len(out.levels)
         assert residual(levels[0], out.x) <= PHYSICS_TOL * max(1.0, np.abs(levels[0].b).max()) ** 2
-        oracle = cascade_residuals(levels)
-        for report, level, best in zip(out.levels, levels[1:], oracle):
+        conditioned, _ = robust_cascade(levels, along=out.x)
+        independent, final = robust_cascade(levels)
+        assert residual(levels[0], final) <= PHYSICS_TOL * max(1.0, np.abs(levels[0].b).max()) ** 2
+        tied = True
+        for report, level, best, theirs in zip(out.levels, levels[1:], conditioned, independent):
             assert report.name == level.name
             assert report.residual == pytest.approx(residual(level, out.x), rel=1e-9, abs=1e-12)
-            assert report.residual == pytest.approx(best, rel=RESIDUAL_RTOL, abs=RESIDUAL_RTOL), \
-                f"level {level.name}: {report.residual!r} against the cascade's {best!r}"
             assert report.satisfied == (report.residual <= ctrl.settings.satisfied_tolerance)
+            # the cascade's own final point has the residuals it claims
+            assert residual(level, final) == pytest.approx(theirs, rel=RESIDUAL_RTOL, abs=RESIDUAL_RTOL)
+            assert report.residual == pytest.approx(best, rel=RESIDUAL_RTOL, abs=RESIDUAL_RTOL), \
+                f"level {level.name}: {report.residual!r}, the best with the levels above as they are {best!r}"
+            total += 1
+            if tied:
+                compared += 1
+                assert report.residual == pytest.approx(theirs, rel=RESIDUAL_RTOL, abs=RESIDUAL_RTOL), \
+                    f"level {level.name}: {report.residual!r} against the independent cascade's {theirs!r}"
+                tied = abs(report.residual - theirs) <= TIE_RTOL * max(1.0, theirs)
         tau_rows = levels[1]
         saturated += np.any(np.abs(tau_rows.C @ out.x) >= tau_rows.upper - 1e-9)
     assert saturated >= 8, "the random targets should saturate the torque limits on many ticks"
+    assert compared >= 0.8 * total, f"only {compared} of {total} levels compared with the independent cascade"
 
 
 def test_a_lower_level_never_changes_a_higher_one(model):
