@@ -25,14 +25,15 @@ constexpr double kPi = 3.14159265358979323846;
 struct Scene {
   int faces = 8;  ///< sides of every friction pyramid
   int feet = 2;   ///< 2: both soles; 1: the left sole alone, the legs leaning so the CoM is above it
-  int hands = 2;  ///< point hands on supports facing up (their frames' z), left first
+  int hands = 2;  ///< point hands on a horizontal support (a table, normal +z), left first
   bool right_hand_on_wall = false;  ///< the right hand on a wall on its right instead (normal +y)
   int levels = 6;  ///< the first `levels` of: torque limits, stability, CoM, left hand, trunk, posture
 };
 
-/// Knees bent by 0.6 rad (hips and ankles by -0.3, soles flat); for a one-foot scene, both legs
-/// also lean by 0.115 rad of hip and ankle roll, which puts the CoM above the left sole. The
-/// base height puts the left sole on the floor z = 0.
+/// Knees bent by 0.6 rad (hips and ankles by -0.3, soles flat), arms forward (shoulders -0.4 rad,
+/// elbows -0.8: the hands 0.43 m ahead, 0.97 m high, away from a straight arm's singularity); for
+/// a one-foot scene, both legs also lean by 0.115 rad of hip and ankle roll, which puts the CoM
+/// above the left sole. The base height puts the left sole on the floor z = 0.
 inline Eigen::VectorXd configuration(const dbm::Model& model, const Scene& scene = {}) {
   Eigen::VectorXd q = dbm::neutralConfiguration(model);
   const double lean = scene.feet == 1 ? -0.115 : 0.0;
@@ -43,6 +44,8 @@ inline Eigen::VectorXd configuration(const dbm::Model& model, const Scene& scene
     q[model.jointQIndex(s + "_ankle_pitch")] = -0.3;
     q[model.jointQIndex(s + "_hip_roll")] = lean;
     q[model.jointQIndex(s + "_ankle_roll")] = -lean;
+    q[model.jointQIndex(s + "_shoulder_pitch")] = -0.4;
+    q[model.jointQIndex(s + "_elbow")] = -0.8;
   }
   dbm::Data data(model);
   dbm::forwardKinematics(model, data, q);
@@ -68,7 +71,7 @@ inline dbm::control::WholeBodyController controller(const dbm::Model& model, con
     ctrl.addContact(kFeet[i], dbm::Contact::fromSite(model.contactSite(kFeet[i]), foot_cone));
   const dbm::Contact hand = dbm::Contact::point(dbm::FrictionCone::typeA(kHandMu, scene.faces));
   for (int i = 0; i < scene.hands; ++i)
-    if (!(scene.right_hand_on_wall && i == 1)) ctrl.addContact(kHands[i], hand);
+    if (!(scene.right_hand_on_wall && i == 1)) ctrl.addContact(kHands[i], hand, Eigen::Matrix3d::Identity());
   if (scene.right_hand_on_wall) ctrl.addContact(kHands[1], hand, rightWall());
 
   dbm::Data data(model);

@@ -25,19 +25,23 @@ RIGHT_WALL = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
 
 
 def standing_configuration(model):
-    """Knees bent by 0.6 rad (hips and ankles by -0.3, soles flat), soles on the floor z = 0."""
+    """Knees bent by 0.6 rad (hips and ankles by -0.3, soles flat), soles on the floor z = 0;
+    arms forward (shoulders -0.4 rad, elbows -0.8: the hands 0.43 m ahead, 0.97 m high), so that a
+    hand on a support or a wall is not at a straight arm's singularity."""
     q = model.neutral()
     for side in ("left", "right"):
         q[model.joint_q_index(f"{side}_hip_pitch")] = -0.3
         q[model.joint_q_index(f"{side}_knee")] = 0.6
         q[model.joint_q_index(f"{side}_ankle_pitch")] = -0.3
+        q[model.joint_q_index(f"{side}_shoulder_pitch")] = -0.4
+        q[model.joint_q_index(f"{side}_elbow")] = -0.8
     q[2] -= core.frame_placement(model, model.data(), q, FEET[0])[2, 3]
     return q
 
 
 def standing_controller(model, q, *, faces=8, hands=2, right_hand_on_wall=False, hand_task=True, settings=None):
     """A controller holding both soles (5-sided, `faces`-sided pyramids) and `hands` point hands
-    (left first) on supports facing up (their frames' z), with the six levels of the benchmark;
+    (left first) on a horizontal support (a table: normal +z), with the six levels of the benchmark;
     targets are those of the pose q. right_hand_on_wall puts the right hand on a wall on its
     right (RIGHT_WALL) instead, whatever `hands` says. hand_task=False drops level 4 (the left
     hand's frame task).
@@ -49,7 +53,7 @@ def standing_controller(model, q, *, faces=8, hands=2, right_hand_on_wall=False,
     hand_cone = core.FrictionCone(mu=HAND_MU, faces=faces)
     for hand in HANDS[:hands]:
         if not (right_hand_on_wall and hand == HANDS[1]):
-            ctrl.add_contact(hand, core.PointContact(cone=hand_cone))
+            ctrl.add_contact(hand, core.PointContact(cone=hand_cone), surface_rotation=np.eye(3))
     if right_hand_on_wall:
         ctrl.add_contact(HANDS[1], core.PointContact(cone=hand_cone), surface_rotation=RIGHT_WALL)
     data = model.data()

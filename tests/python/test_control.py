@@ -145,10 +145,11 @@ def test_contacts_change_at_the_next_tick(model, q0):
 
 def test_threads(model, q0):
     """compute() runs without the GIL: two threads on two controllers, and two on one (its
-    calls are serialised), all get the answer of a lone controller's warm ticks."""
+    calls are serialised), all get the answer of a lone controller's warm ticks (to the rounding
+    by which warm ticks at one state differ, ~1e-11 here)."""
     v = np.zeros(model.nv)
     lone = standing_controller(model, q0)
-    expected = [lone.compute(q0, v).x.copy() for _ in range(3)][-1]  # from the second tick on, the same
+    expected = [lone.compute(q0, v).x.copy() for _ in range(3)][-1]
     ctrls = [standing_controller(model, q0), standing_controller(model, q0)]
     results = [None, None]
 
@@ -164,7 +165,7 @@ def test_threads(model, q0):
         for t in threads:
             t.join()
         for r in results:
-            np.testing.assert_array_equal(r, expected)
+            np.testing.assert_allclose(r, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
 
 
 def unchanged_by(make, bad_call, error, match=None):
