@@ -121,8 +121,11 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
     }
     if (status != QPStatus::Optimal) return false;
     // Optimal on the selected rows: done when no other row is violated.
-    const int added = round < kMaxRounds ? working_.addViolated(p.C(), lower, upper, main_->x(), settings_.qp.feasibility_tolerance)
-                                         : (working_.selectAll(p.C(), lower, upper), -1);
+    int added = 0;  // after kMaxRounds, the QP gets every row at once
+    if (round < kMaxRounds)
+      added = working_.addViolated(p.C(), lower, upper, main_->x(), settings_.qp.feasibility_tolerance);
+    else if (round == kMaxRounds)
+      added = working_.selectAll(p.C(), lower, upper);
     if (added == 0) break;
     ++stats_.rounds;
     working_.warm() = main_->activeSet();  // the appended rows start inactive

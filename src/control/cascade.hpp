@@ -16,6 +16,11 @@
 //   min |w|^2 + eps |u - u_c|^2  s.t. Q u = c,  held rows,  C_k u - w <= upper_k,  C_k u + w >= lower_k,  w >= 0
 // (with the same proximal steps) and is then held widened by its unique optimal slack w*.
 // After the last level: min R(u) under everything held.
+// Every QP gets the rows WorkingRows selects (near their bounds, or active at the same QP's
+// last answer) and more until its answer violates none. An infeasible verdict of the QP solver
+// is retried warm and then cold (it can misjudge degenerate problems, with many rows tight at
+// once, from one start and not from another); a QP that still fails leaves its level out (the
+// answer so far stands) and is counted in CascadeStats::failures.
 #include <dbm/qp/settings.hpp>
 
 #include <Eigen/Core>

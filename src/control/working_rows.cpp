@@ -78,9 +78,14 @@ void WorkingRows::select(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower,
   }
 }
 
-void WorkingRows::selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+int WorkingRows::selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  int added = 0;
   for (int i = 0; i < rows_; ++i)
-    if (!member_[static_cast<std::size_t>(i)] && (lower[i] > -kInf || upper[i] < kInf)) append(C, lower, upper, i, 0);
+    if (!member_[static_cast<std::size_t>(i)] && (lower[i] > -kInf || upper[i] < kInf)) {
+      append(C, lower, upper, i, 0);
+      ++added;
+    }
+  return added;
 }
 
 int WorkingRows::addViolated(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,

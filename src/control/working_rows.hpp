@@ -28,8 +28,8 @@ class WorkingRows {
   /// the row's norm; returns their count.
   int addViolated(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                   const Eigen::VectorXd& u, double tolerance);
-  /// Selects every row with a finite bound.
-  void selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+  /// Also selects every other row with a finite bound; returns their count.
+  int selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
 
   int count() const { return count_; }
   Eigen::Block<const Eigen::MatrixXd> C() const { return C_.topRows(count_); }

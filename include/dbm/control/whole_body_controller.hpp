@@ -35,21 +35,30 @@
 //      inequalities can all hold (w* = 0, the usual case) no slack problem is solved: a level of
 //      inequalities only is held as hard constraints by the next QP, and only when that QP is
 //      infeasible are the pending levels checked one by one (Algorithm 1, lines 11-17).
-//    Each equality level's QP minimises |A x - b|^2 + eps * R(x) with R the tie-break below and
-//    eps = level_regularization * |A Phi|^2 / |R| (so the QP is strictly convex although A has
-//    few rows). This changes no level's optimal set: it only picks which of the level's optimal
-//    answers the QP returns, and raises the level's residual by at most eps * R(x*) (second
-//    order in practice), far below any tolerance.
+//    u is scaled so that |tau|^2 + |F_ext|^2 = |u|^2 + (linear terms) (a Cholesky factor of that
+//    metric on level 0's basis), which keeps every QP well conditioned and gives each row of
+//    torque limits or of a DBM norm <= 1 on u. An equality level's QP minimises
+//    |A x - b|^2 + eps |u - u_c|^2 (eps = level_regularization |A Phi|^2 / dim u), strictly
+//    convex although A has few rows; the centre u_c starts at the answer so far and then moves to
+//    each answer (proximal-point steps, on the solver's kept factorisation; eps falls a
+//    hundredfold when steps stall), so the pull vanishes and the level's optimum is met to
+//    rounding. The pull never changes a level's optimal set, only which of its answers a QP
+//    returns.
+//    Each QP is given the rows near their bounds (and those active at the same QP's last answer);
+//    rows its answer violates are appended and it is solved again, until none is: a KKT point of
+//    the rows given that satisfies all rows is optimal with all of them.
 // 3. Among the answers left after the last level: the minimiser of
-//    R(x) = |tau|^2 + force_weight * |F_ext|^2 (strictly convex on level 0's solutions).
+//    R(x) = |tau|^2 + force_weight * |F_ext|^2 (strictly convex on level 0's solutions; the
+//    force term decides what tau cannot, such as internal forces between redundant contacts).
 // Algorithm 1's H^{1/2} metric only changes which answer each pseudo-inverse picks among a
 // level's optimal ones; the optimal sets, hence every level's residual, are the same.
 //
 // Per tick: one forward dynamics pass, the contact Jacobians, the QR of M', the levels' rows
-// mapped onto u, and one QP per equality level plus the tie-break's, each warm-started from the
-// active set the same level had at the previous tick. No heap allocation once the contact set and
-// the task list are unchanged (workspaces are sized by the first tick after a change; a change of
-// Jbar's rank sizes one more set, once).
+// mapped onto u, and one QP (plus its proximal steps) per equality level and one for the
+// tie-break, each warm-started from the active set the same QP had at the previous tick. No heap
+// allocation once the contact set and the task list are unchanged: workspaces are shaped by the
+// first tick after a change, and again (allocating) at a tick where Jbar's rank changes; a
+// level's slack problem gets its workspace the first time that level cannot hold.
 #include <dbm/control/output.hpp>
 #include <dbm/control/settings.hpp>
 #include <dbm/control/tasks.hpp>
