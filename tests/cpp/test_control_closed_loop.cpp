@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <vector>
 
 #include "control_test_helpers.hpp"
@@ -23,8 +24,15 @@ struct LoopReport {
   double worstDbm = 0.0;          // most negative Zbar F (composite DBM), 0 if none
   double worstComError = 0.0;     // largest |c - c_ref| (m)
   double worstContactDrift = 0.0; // how far a contact point moved (m)
-  std::vector<double> tickTimes;  // seconds
+  std::vector<double> tickTimes;  // seconds (wall clock, ControlOutput::solve_time)
+  std::vector<double> tickCpu;    // seconds of this thread's CPU time (immune to preemption)
 };
+
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // Runs `ticks` ticks at 1 kHz of a lateral CoM sinusoid (2 cm amplitude, 0.5 Hz, starting at rest:
 // y = A (1 - cos wt)) from the standing CoM. The CoM task gets the reference's acceleration as
@@ -48,12 +56,15 @@ LoopReport runLoop(WholeBodyController& ctrl, int ticks) {
   hand.kd = 20.0;
   LoopReport report;
   report.tickTimes.reserve(static_cast<std::size_t>(ticks));
+  report.tickCpu.reserve(static_cast<std::size_t>(ticks));
   for (int k = 0; k < ticks; ++k) {
     const double t = k * dt;
     com.target = c0 + Eigen::Vector3d(0.0, amplitude * (1.0 - std::cos(omega * t)), 0.0);
     com.velocity = Eigen::Vector3d(0.0, amplitude * omega * std::sin(omega * t), 0.0);
     com.acceleration = Eigen::Vector3d(0.0, amplitude * omega * omega * std::cos(omega * t), 0.0);
+    const double cpu0 = threadCpuSeconds();
     const control::ControlOutput& out = ctrl.compute(q, v);
+    report.tickCpu.push_back(threadCpuSeconds() - cpu0);
     report.tickTimes.push_back(out.solve_time);
     const CompositeMatrix zbar = ctrl.stance().compositeMatrix();
     if (zbar.Z.rows() > 0) report.worstDbm = std::min(report.worstDbm, (zbar.Z * out.wrenches).minCoeff());
@@ -109,14 +120,21 @@ TEST_CASE("closed loop, a short stretch", "[control][closed_loop]") {
 }
 
 // The benchmark case (2 feet with 5-sided soles, 2 point hands, m = 8, six levels) along
-// the 1 kHz loop. Run: dbm_tests "[.bench]" (Release).
+// the 1 kHz loop, and its m = 4 and m = 12 variants and 2 or 3 contacts. Wall-clock times include
+// the machine's preemptions; CPU times do not. Run: dbm_tests "[.bench]" (Release).
 TEST_CASE("benchmark: full tick along the closed loop", "[.bench]") {
-  for (const int faces : {4, 8, 12}) {
-    WholeBodyController ctrl = standingController(4, faces);
+  struct Case {
+    int faces, contacts;
+  };
+  for (const Case c : {Case{4, 4}, Case{8, 4}, Case{12, 4}, Case{8, 2}, Case{8, 3}}) {
+    WholeBodyController ctrl = standingController(c.contacts, c.faces);
     const LoopReport r = runLoop(ctrl, 3000);
-    const std::vector<double> warm(r.tickTimes.begin() + 10, r.tickTimes.end());
-    std::printf("m = %2d: median %.1f us, p99 %.1f us, max %.1f us (%zu warm ticks); worst DBM %.2e, CoM error %.2e m\n",
-                faces, 1e6 * percentile(warm, 0.5), 1e6 * percentile(warm, 0.99), 1e6 * percentile(warm, 1.0),
-                warm.size(), r.worstDbm, r.worstComError);
+    const std::vector<double> wall(r.tickTimes.begin() + 10, r.tickTimes.end()),
+        cpu(r.tickCpu.begin() + 10, r.tickCpu.end());
+    std::printf("m = %2d, %d contacts: wall median %.1f us, p99 %.1f us, max %.1f us; CPU median %.1f us, p99 %.1f us, "
+                "max %.1f us (%zu warm ticks); worst DBM %.2e, CoM error %.2e m\n",
+                c.faces, c.contacts, 1e6 * percentile(wall, 0.5), 1e6 * percentile(wall, 0.99), 1e6 * percentile(wall, 1.0),
+                1e6 * percentile(cpu, 0.5), 1e6 * percentile(cpu, 0.99), 1e6 * percentile(cpu, 1.0), wall.size(),
+                r.worstDbm, r.worstComError);
   }
 }
