@@ -285,8 +285,8 @@ void BM_OwnQpCascade(benchmark::State& state) {
     if (k % 100 == 0) {  // now and then, the controller's own answer on the same tick (not timed)
       const ctl::ControlOutput& out = ctrl.compute(t.q[k], t.v[k]);
       for (std::size_t i = 0; i < residuals.size(); ++i)
-        worst_gap = std::max(worst_gap, std::abs(residuals[i] - out.levels[i].residual) /
-                                            std::max(1.0, out.levels[i].residual));
+        worst_gap = std::max(worst_gap,
+                             std::abs(residuals[i] - out.levels[i].residual) / std::max(1.0, out.levels[i].residual));
     }
     k = (k + 1) % kTicks;
   }
@@ -300,8 +300,8 @@ void issueCase(benchmark::internal::Benchmark* b) {
 
 void variants(benchmark::internal::Benchmark* b) {
   issueCase(b);
-  b->Args({8, 2, 2, 6});                          // the issue's case
-  b->Args({4, 2, 2, 6})->Args({12, 2, 2, 6});     // pyramid faces
+  b->Args({8, 2, 2, 6});                                          // the issue's case
+  b->Args({4, 2, 2, 6})->Args({12, 2, 2, 6});                     // pyramid faces
   b->Args({8, 1, 0, 6})->Args({8, 2, 0, 6})->Args({8, 2, 1, 6});  // 1, 2, 3 contacts (4: above)
   for (int levels = 2; levels <= 5; ++levels) b->Args({8, 2, 2, levels});
 }

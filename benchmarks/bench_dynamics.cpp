@@ -127,8 +127,7 @@ BENCHMARK(BM_FrameJacobians);
 void BM_CenterOfMassJacobian(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(dbm::computeCenterOfMassJacobian(f.model, f.data, f.q(i++)).data());
+  for (auto _ : state) benchmark::DoNotOptimize(dbm::computeCenterOfMassJacobian(f.model, f.data, f.q(i++)).data());
 }
 BENCHMARK(BM_CenterOfMassJacobian);
 

@@ -94,14 +94,16 @@ void BM_SlopePlan(benchmark::State& state) {
   for (auto _ : state) plan = scene.plan(humanoid());
   if (!plan.complete) state.SkipWithError(("incomplete plan: " + plan.reason).c_str());
   state.counters["per_step"] =
-      benchmark::Counter(static_cast<double>(plan.steps.size()), benchmark::Counter::kIsIterationInvariantRate |
-                                                                    benchmark::Counter::kInvert);
+      benchmark::Counter(static_cast<double>(plan.steps.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 const bool registered = [] {
   for (const Case& c : cases()) {
-    benchmark::RegisterBenchmark(("BM_PostureCold/" + c.name).c_str(), BM_PostureCold, c)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("BM_PostureWarm/" + c.name).c_str(), BM_PostureWarm, c)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_PostureCold/" + c.name).c_str(), BM_PostureCold, c)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_PostureWarm/" + c.name).c_str(), BM_PostureWarm, c)
+        ->Unit(benchmark::kMillisecond);
   }
   benchmark::RegisterBenchmark("BM_SlopePlan", BM_SlopePlan)->Arg(8)->Unit(benchmark::kMillisecond);
   return true;

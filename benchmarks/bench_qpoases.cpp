@@ -59,11 +59,10 @@ class Oases {
   // solution and working set), or -1 on failure.
   int solve(const OasesProblem& p, bool hotstart) {
     int nWSR = 10000;  // a cap never reached here
-    const qpOASES::returnValue r =
-        hotstart ? qp_.hotstart(p.H.data(), p.g.data(), p.A.data(), p.lb.data(), p.ub.data(), p.lbA.data(),
-                                p.ubA.data(), nWSR)
-                 : qp_.init(p.H.data(), p.g.data(), p.A.data(), p.lb.data(), p.ub.data(), p.lbA.data(),
-                            p.ubA.data(), nWSR);
+    const qpOASES::returnValue r = hotstart ? qp_.hotstart(p.H.data(), p.g.data(), p.A.data(), p.lb.data(), p.ub.data(),
+                                                           p.lbA.data(), p.ubA.data(), nWSR)
+                                            : qp_.init(p.H.data(), p.g.data(), p.A.data(), p.lb.data(), p.ub.data(),
+                                                       p.lbA.data(), p.ubA.data(), nWSR);
     return r == qpOASES::SUCCESSFUL_RETURN ? nWSR : -1;
   }
   double objective() const { return qp_.getObjVal(); }
@@ -112,8 +111,10 @@ bool sameOptima() {
       coldGap = solved ? std::max(coldGap, std::abs(cold.objective() - r.objective) / scale) : INFINITY;
       hotGap = solved ? std::max(hotGap, std::abs(hot.objective() - r.objective) / scale) : INFINITY;
     }
-    std::printf("qpOASES vs dbm, n=%d n_eq=%d n_ineq=%d: largest relative objective difference %.1e cold, "
-                "%.1e hotstart\n", n, ne, m, coldGap, hotGap);
+    std::printf(
+        "qpOASES vs dbm, n=%d n_eq=%d n_ineq=%d: largest relative objective difference %.1e cold, "
+        "%.1e hotstart\n",
+        n, ne, m, coldGap, hotGap);
     if (!(std::max(coldGap, hotGap) <= 1e-6)) return false;
   }
   return true;

@@ -41,8 +41,8 @@ int main() try {
 
   std::sort(tick_ms.begin(), tick_ms.end());
   const double median = tick_ms[ticks / 2], p99 = tick_ms[ticks * 99 / 100], worst = tick_ms.back();
-  std::printf("controller_loop: %d ticks at 1 kHz; tick median %.3f ms, p99 %.3f ms, max %.3f ms\n", ticks, median,
-              p99, worst);
+  std::printf("controller_loop: %d ticks at 1 kHz; tick median %.3f ms, p99 %.3f ms, max %.3f ms\n", ticks, median, p99,
+              worst);
   std::printf("controller_loop: largest DBM violation %.3g N, largest CoM error %.3f mm (after 0.1 s)\n", violation,
               1e3 * com_error);
   return violation <= 1e-6 && com_error < 3e-3 ? 0 : 1;

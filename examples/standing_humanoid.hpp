@@ -23,11 +23,11 @@ constexpr double kHandMu = 0.5;  // hands on their supports
 constexpr double kPi = 3.14159265358979323846;
 
 struct Scene {
-  int faces = 8;  ///< sides of every friction pyramid
-  int feet = 2;   ///< 2: both soles; 1: the left sole alone, the legs leaning so the CoM is above it
-  int hands = 2;  ///< point hands on a horizontal support (a table, normal +z), left first
+  int faces = 8;                    ///< sides of every friction pyramid
+  int feet = 2;                     ///< 2: both soles; 1: the left sole alone, the legs leaning so the CoM is above it
+  int hands = 2;                    ///< point hands on a horizontal support (a table, normal +z), left first
   bool right_hand_on_wall = false;  ///< the right hand on a wall on its right instead (normal +y)
-  int levels = 6;  ///< the first `levels` of: torque limits, stability, CoM, left hand, trunk, posture
+  int levels = 6;                   ///< the first `levels` of: torque limits, stability, CoM, left hand, trunk, posture
 };
 
 /// Knees bent by 0.6 rad (hips and ankles by -0.3, soles flat), arms forward (shoulders -0.4 rad,
@@ -94,8 +94,11 @@ inline dbm::control::WholeBodyController controller(const dbm::Model& model, con
   posture.target = q;
   posture.kp = 50.0;
   posture.kd = 14.0;
-  std::vector<ctl::Level> levels = {ctl::Task(ctl::TorqueLimits{}), ctl::Task(ctl::ContactStability{}),
-                                    ctl::Task(com), ctl::Level{ctl::Task(left_hand)}, ctl::Task(trunk),
+  std::vector<ctl::Level> levels = {ctl::Task(ctl::TorqueLimits{}),
+                                    ctl::Task(ctl::ContactStability{}),
+                                    ctl::Task(com),
+                                    ctl::Level{ctl::Task(left_hand)},
+                                    ctl::Task(trunk),
                                     ctl::Task(posture)};
   levels.resize(static_cast<std::size_t>(std::clamp(scene.levels, 1, 6)));
   ctrl.setTasks(levels);

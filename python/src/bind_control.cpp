@@ -52,7 +52,8 @@ bool copyTask(const py::handle& object, TaskHandle& out, std::variant<T...>* /*a
 TaskHandle copiedTask(const py::handle& object, const std::string& where) {
   TaskHandle out;
   if (!copyTask(object, out, static_cast<ctl::Task*>(nullptr)))
-    throw py::type_error(where + " must be a task (TorqueLimits, ContactStability, ComTask, FrameTask, "
+    throw py::type_error(where +
+                         " must be a task (TorqueLimits, ContactStability, ComTask, FrameTask, "
                          "OrientationTask, PostureTask or JointLimits) or a list of tasks, got " +
                          std::string(py::str(py::type::of(object).attr("__name__"))));
   return out;
@@ -66,7 +67,9 @@ std::string nameOf(const T& task) {
   return ctl::taskName(ctl::Task(task));
 }
 
-bool isSequence(const py::handle& object) { return py::isinstance<py::list>(object) || py::isinstance<py::tuple>(object); }
+bool isSequence(const py::handle& object) {
+  return py::isinstance<py::list>(object) || py::isinstance<py::tuple>(object);
+}
 
 // TorqueLimits.limit: None (the model's effort limits), one number (every joint) or one per joint.
 Eigen::VectorXd limitFrom(const py::object& limit) {
@@ -151,7 +154,8 @@ class PyController {
     const auto guard = lock();
     ctrl_.setTasks(levels);  // throws, keeping the previous list (and bound_), for a bad one
     bound_.clear();
-    for (const TaskHandle& handle : handles) bound_.push_back({handle, &ctrl_.task(std::visit([](const auto& t) { return nameOf(*t); }, handle))});
+    for (const TaskHandle& handle : handles)
+      bound_.push_back({handle, &ctrl_.task(std::visit([](const auto& t) { return nameOf(*t); }, handle))});
   }
 
   py::object task(const std::string& name) {
@@ -225,7 +229,8 @@ void defineGains(TaskClass<T>& c) {
 
 template <class T>
 void defineName(TaskClass<T>& c, const char* type) {
-  c.def_property_readonly("name", [](const T& t) { return nameOf(t); }, "the task's name (ctrl.task(name))");
+  c.def_property_readonly(
+      "name", [](const T& t) { return nameOf(t); }, "the task's name (ctrl.task(name))");
   c.def("__repr__", [type](const T& t) { return std::string(type) + "(name='" + nameOf(t) + "')"; });
 }
 
@@ -234,13 +239,14 @@ void bindTasks(py::module_& m) {
                                       "|tau| <= limit for every actuated joint (an inequality on tau, eq. 24).\n"
                                       "limit: None (the model's effort limits), one number for every joint, or one\n"
                                       "entry per actuated joint; entries > 0 (inf = no limit).");
-  torque.def(py::init([](const py::object& limit, std::optional<std::string> name) {
-               ctl::TorqueLimits t;
-               t.limit = limitFrom(limit);
-               if (name) t.name = *name;
-               return t;
-             }),
-             py::kw_only(), py::arg("limit") = py::none(), py::arg("name") = py::none())
+  torque
+      .def(py::init([](const py::object& limit, std::optional<std::string> name) {
+             ctl::TorqueLimits t;
+             t.limit = limitFrom(limit);
+             if (name) t.name = *name;
+             return t;
+           }),
+           py::kw_only(), py::arg("limit") = py::none(), py::arg("name") = py::none())
       .def_property(
           "limit", [](const ctl::TorqueLimits& t) { return t.limit; },
           [](ctl::TorqueLimits& t, const py::object& limit) { t.limit = limitFrom(limit); },
@@ -248,7 +254,8 @@ void bindTasks(py::module_& m) {
   defineName(torque, "TorqueLimits");
 
   TaskClass<ctl::ContactStability> stability(m, "ContactStability",
-                                             "Zbar F_ext >= 0 and Ebar F_ext = 0 with the composite DBM of the current\n"
+                                             "Zbar F_ext >= 0 and Ebar F_ext = 0 with the composite DBM of the "
+                                             "current\n"
                                              "contacts (eq. 16): every contact stays stable.");
   stability.def(py::init([](std::optional<std::string> name) {
                   ctl::ContactStability t;
@@ -305,8 +312,9 @@ void bindTasks(py::module_& m) {
            py::arg("target") = py::none(), py::arg("velocity") = py::none(), py::arg("kp") = 0.0, py::arg("kd") = 0.0,
            py::arg("name") = py::none())
       .def_readonly("frame", &ctl::FrameTask::frame)
-      .def_property_readonly("mask", [](const ctl::FrameTask& t) { return std::string(ctl::toString(t.mask)); },
-                             "'full', 'linear' or 'angular'")
+      .def_property_readonly(
+          "mask", [](const ctl::FrameTask& t) { return std::string(ctl::toString(t.mask)); },
+          "'full', 'linear' or 'angular'")
       .def_property(
           "acceleration", [](const ctl::FrameTask& t) { return t.acceleration; },
           [](ctl::FrameTask& t, const OptVector& a) { t.acceleration = a ? *a : Eigen::VectorXd(0); },
@@ -408,7 +416,8 @@ void bindResults(py::module_& m) {
                ", satisfied=" + (r.satisfied ? "True" : "False") + ")";
       });
 
-  py::class_<ctl::ControlOutput>(m, "ControlOutput", "The answer of one tick (a copy, safe to keep); x = [qdd; tau; F_ext].")
+  py::class_<ctl::ControlOutput>(m, "ControlOutput",
+                                 "The answer of one tick (a copy, safe to keep); x = [qdd; tau; F_ext].")
       .def_readonly("tau", &ctl::ControlOutput::tau, "actuated joint torques (nv - 6, or nv for a fixed base)")
       .def_readonly("qdd", &ctl::ControlOutput::qdd, "joint-space accelerations (nv)")
       .def_readonly("wrenches", &ctl::ControlOutput::wrenches, "F_ext in add_contact order (see layout)")
@@ -416,8 +425,8 @@ void bindResults(py::module_& m) {
       .def_readonly("levels", &ctl::ControlOutput::levels, "one LevelReport per task level (level 0 not listed)")
       .def_readonly("solve_time", &ctl::ControlOutput::solve_time, "seconds for the whole tick (C++)")
       .def("__repr__", [](const ctl::ControlOutput& o) {
-        return "ControlOutput(levels=" + std::to_string(o.levels.size()) + ", solve_time=" +
-               py::str(py::float_(o.solve_time)).cast<std::string>() + ")";
+        return "ControlOutput(levels=" + std::to_string(o.levels.size()) +
+               ", solve_time=" + py::str(py::float_(o.solve_time)).cast<std::string>() + ")";
       });
 
   py::class_<ctl::HierarchyLevel>(m, "HierarchyLevel",
@@ -436,8 +445,8 @@ void bindResults(py::module_& m) {
 }
 
 void bindSettings(py::module_& m) {
-  py::class_<ctl::ControllerSettings>(m, "ControllerSettings",
-                                      "Tolerances and weights of WholeBodyController (include/dbm/control/settings.hpp).")
+  py::class_<ctl::ControllerSettings>(
+      m, "ControllerSettings", "Tolerances and weights of WholeBodyController (include/dbm/control/settings.hpp).")
       .def(py::init<>())
       .def_readwrite("satisfied_tolerance", &ctl::ControllerSettings::satisfied_tolerance,
                      "a level is satisfied when its residual is at most this")
@@ -475,9 +484,12 @@ void bindControl(py::module_& m) {
              return std::make_unique<PyController>(model, settings ? *settings : ctl::ControllerSettings());
            }),
            py::arg("model"), py::arg("settings") = py::none(), "Copies the model.")
-      .def_property_readonly("model", [](PyController& c) { return c.read([](const auto& w) { return w.model(); }); }, "a copy of the model")
-      .def_property_readonly("settings", [](PyController& c) { return c.read([](const auto& w) { return w.settings(); }); },
-                             "a copy of the settings")
+      .def_property_readonly(
+          "model", [](PyController& c) { return c.read([](const auto& w) { return w.model(); }); },
+          "a copy of the model")
+      .def_property_readonly(
+          "settings", [](PyController& c) { return c.read([](const auto& w) { return w.settings(); }); },
+          "a copy of the settings")
       .def("add_contact", &PyController::addContact, py::arg("frame"), py::arg("contact"),
            py::arg("surface_rotation") = py::none(),
            "Adds a contact held by the model frame `frame` (also its name), at that frame's placement\n"
@@ -511,12 +523,15 @@ void bindControl(py::module_& m) {
            "The problem compute(q, v) solves, as a list of HierarchyLevel (level 0, the dynamics, then\n"
            "one per task-list entry) on x = [qdd; tau; F_ext]. Changes neither the answer nor the warm\n"
            "starts.")
-      .def_property_readonly("acceleration_size", [](PyController& c) { return c.read([](const auto& w) { return w.accelerationSize(); }); },
-                             "len(qdd) = nv")
-      .def_property_readonly("torque_size", [](PyController& c) { return c.read([](const auto& w) { return w.torqueSize(); }); },
-                             "len(tau): nv - 6 (floating base) or nv")
-      .def_property_readonly("wrench_size", [](PyController& c) { return c.read([](const auto& w) { return w.wrenchSize(); }); },
-                             "len(F_ext)")
+      .def_property_readonly(
+          "acceleration_size",
+          [](PyController& c) { return c.read([](const auto& w) { return w.accelerationSize(); }); }, "len(qdd) = nv")
+      .def_property_readonly(
+          "torque_size", [](PyController& c) { return c.read([](const auto& w) { return w.torqueSize(); }); },
+          "len(tau): nv - 6 (floating base) or nv")
+      .def_property_readonly(
+          "wrench_size", [](PyController& c) { return c.read([](const auto& w) { return w.wrenchSize(); }); },
+          "len(F_ext)")
       .def("__repr__", [](PyController& c) {
         return c.read([](const ctl::WholeBodyController& w) {
           return "WholeBodyController('" + w.model().name + "', contacts=" + std::to_string(w.layout().size()) +

@@ -4,15 +4,15 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
-#include <dbm/dynamics/data.hpp>
 #include <dbm/dynamics/all_terms.hpp>
 #include <dbm/dynamics/center_of_mass.hpp>
 #include <dbm/dynamics/configuration.hpp>
+#include <dbm/dynamics/data.hpp>
 #include <dbm/dynamics/inertia_matrix.hpp>
 #include <dbm/dynamics/inverse_dynamics.hpp>
 #include <dbm/dynamics/kinematics.hpp>
-#include <dbm/dynamics/robots.hpp>
 #include <dbm/dynamics/model.hpp>
+#include <dbm/dynamics/robots.hpp>
 
 #include <stdexcept>
 #include <string>
@@ -66,8 +66,8 @@ dbm::Vector6d accelerationBias(const dbm::Model& model, const dbm::Data& data, c
 // An old name kept working: calls `replacement` with the same arguments after a DeprecationWarning.
 void defineDeprecatedAlias(py::module_& m, const char* name, const char* replacement) {
   const py::object target = m.attr(replacement);
-  const std::string message =
-      std::string("dynbal.") + name + " is deprecated, use dynbal." + replacement + " (same arguments)";
+  const std::string message = std::string("dynbal.") + name + " is deprecated, use dynbal." + replacement +
+                              " (same arguments)";
   m.def(
       name,
       [target, message](py::args args, py::kwargs kwargs) {
@@ -92,8 +92,9 @@ void bindDynamics(py::module_& m) {
                                "One vertex means a point contact.")
       .def_readonly("name", &dbm::ContactSite::name)
       .def_readonly("frame", &dbm::ContactSite::frame)
-      .def_property_readonly("vertices", [](const dbm::ContactSite& s) { return Eigen::MatrixXd(s.vertices); },
-                             "(n, 2) array of vertices in the frame's x-y plane, metres.")
+      .def_property_readonly(
+          "vertices", [](const dbm::ContactSite& s) { return Eigen::MatrixXd(s.vertices); },
+          "(n, 2) array of vertices in the frame's x-y plane, metres.")
       .def("__repr__", [](const dbm::ContactSite& s) {
         return "ContactSite('" + s.name + "', frame='" + s.frame + "', " + std::to_string(s.vertices.rows()) +
                " vertices)";
@@ -104,12 +105,15 @@ void bindDynamics(py::module_& m) {
   py::class_<dbm::Data>(m, "Data",
                         "Preallocated workspace of the algorithms for one model (one per thread). Its array "
                         "properties are read-only views of what the last pass wrote (the next pass overwrites them).")
-      .def_property_readonly("H", [](const dbm::Data& d) -> const Eigen::MatrixXd& { return d.H; },
-                             "Joint-space inertia of the last crba / compute_inertia_matrix / compute_all_terms.")
-      .def_property_readonly("nle", [](const dbm::Data& d) -> const Eigen::VectorXd& { return d.nle; },
-                             "h0 of the last nonlinear_effects / compute_all_terms.")
-      .def_property_readonly("tau", [](const dbm::Data& d) -> const Eigen::VectorXd& { return d.tau; },
-                             "Result of the last rnea / gravity_torques.")
+      .def_property_readonly(
+          "H", [](const dbm::Data& d) -> const Eigen::MatrixXd& { return d.H; },
+          "Joint-space inertia of the last crba / compute_inertia_matrix / compute_all_terms.")
+      .def_property_readonly(
+          "nle", [](const dbm::Data& d) -> const Eigen::VectorXd& { return d.nle; },
+          "h0 of the last nonlinear_effects / compute_all_terms.")
+      .def_property_readonly(
+          "tau", [](const dbm::Data& d) -> const Eigen::VectorXd& { return d.tau; },
+          "Result of the last rnea / gravity_torques.")
       .def_property_readonly("com", [](const dbm::Data& d) -> const Eigen::Vector3d& { return d.com; })
       .def_property_readonly("com_velocity",
                              [](const dbm::Data& d) -> const Eigen::Vector3d& { return d.com_velocity; })
@@ -173,10 +177,12 @@ void bindDynamics(py::module_& m) {
           py::arg("name"), py::arg("parent_frame"), py::arg("translation") = Eigen::Vector3d::Zero(),
           py::arg("rotation") = Eigen::Matrix3d::Identity(),
           "Add a frame rigidly attached to parent_frame at (rotation, translation); returns its index.")
-      .def("neutral", &dbm::neutralConfiguration, "Base at the origin, identity orientation, joints at 0 (within limits).")
+      .def("neutral", &dbm::neutralConfiguration,
+           "Base at the origin, identity orientation, joints at 0 (within limits).")
       .def("random_configuration", &dbm::randomConfiguration, py::arg("seed") = 0,
            "Joints uniform within limits, uniform base orientation, base position in [-1, 1]^3.")
-      .def("data", [](const dbm::Model& mo) { return dbm::Data(mo); }, "A new workspace for this model.")
+      .def(
+          "data", [](const dbm::Model& mo) { return dbm::Data(mo); }, "A new workspace for this model.")
       .def("__repr__", [](const dbm::Model& mo) {
         return "Model('" + mo.name + "', nq=" + std::to_string(mo.nq) + ", nv=" + std::to_string(mo.nv) + ")";
       });
@@ -193,24 +199,31 @@ void bindDynamics(py::module_& m) {
   m.def("compute_all_terms", &dbm::computeAllTerms, py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
         "One tick: forward_kinematics(q, v), then data.H, data.nle, data.com*, data.centroidal_* from it; the "
         "get_* functions read any frame afterwards.");
-  m.def("crba", [](const dbm::Model& mo, dbm::Data& d, const Vector& q) { return Eigen::MatrixXd(dbm::crba(mo, d, q)); },
-        py::arg("model"), py::arg("data"), py::arg("q"), "Joint-space inertia H(q), full and symmetric.");
-  m.def("compute_inertia_matrix",
-        [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeInertiaMatrix(mo, d)); },
-        py::arg("model"), py::arg("data"), "H from the last forward_kinematics pass (crba without the pass).");
-  m.def("nonlinear_effects",
-        [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-          return Eigen::VectorXd(dbm::nonlinearEffects(mo, d, q, v));
-        },
-        py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "h0(q, v) = C(q, v) v + g(q).");
-  m.def("rnea",
-        [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v, const Vector& a) {
-          return Eigen::VectorXd(dbm::rnea(mo, d, q, v, a));
-        },
-        py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"), "Inverse dynamics H a + h0.");
-  m.def("gravity_torques",
-        [](const dbm::Model& mo, dbm::Data& d, const Vector& q) { return Eigen::VectorXd(dbm::gravityTorques(mo, d, q)); },
-        py::arg("model"), py::arg("data"), py::arg("q"), "g(q).");
+  m.def(
+      "crba", [](const dbm::Model& mo, dbm::Data& d, const Vector& q) { return Eigen::MatrixXd(dbm::crba(mo, d, q)); },
+      py::arg("model"), py::arg("data"), py::arg("q"), "Joint-space inertia H(q), full and symmetric.");
+  m.def(
+      "compute_inertia_matrix",
+      [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeInertiaMatrix(mo, d)); },
+      py::arg("model"), py::arg("data"), "H from the last forward_kinematics pass (crba without the pass).");
+  m.def(
+      "nonlinear_effects",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
+        return Eigen::VectorXd(dbm::nonlinearEffects(mo, d, q, v));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "h0(q, v) = C(q, v) v + g(q).");
+  m.def(
+      "rnea",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v, const Vector& a) {
+        return Eigen::VectorXd(dbm::rnea(mo, d, q, v, a));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"), "Inverse dynamics H a + h0.");
+  m.def(
+      "gravity_torques",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
+        return Eigen::VectorXd(dbm::gravityTorques(mo, d, q));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), "g(q).");
 
   // ---- frames: get_* read the last pass; compute_frame_* run forward_kinematics first ----
   // reference: 'world_aligned' (world axes at the frame origin) or 'local' (the frame's axes).
@@ -281,55 +294,66 @@ void bindDynamics(py::module_& m) {
   // ---- centre of mass and centroidal momentum: with q (and v) they run forward_kinematics
   // first, without they start from the last pass ----
   m.def("total_mass", &dbm::totalMass, py::arg("model"));
-  m.def("compute_center_of_mass",
-        [](const dbm::Model& mo, dbm::Data& d) { return Eigen::Vector3d(dbm::computeCenterOfMass(mo, d)); },
-        py::arg("model"), py::arg("data"),
-        "Centre of mass in the world from the last pass (with v, also data.com_velocity).");
-  m.def("compute_center_of_mass",
-        [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
-          return Eigen::Vector3d(dbm::computeCenterOfMass(mo, d, q));
-        },
-        py::arg("model"), py::arg("data"), py::arg("q"), "Centre of mass in the world.");
-  m.def("compute_center_of_mass_velocity",
-        [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-          return Eigen::Vector3d(dbm::computeCenterOfMassVelocity(mo, d, q, v));
-        },
-        py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "Velocity of the centre of mass.");
-  m.def("compute_center_of_mass_jacobian",
-        [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeCenterOfMassJacobian(mo, d)); },
-        py::arg("model"), py::arg("data"), "3 x nv Jacobian of the centre of mass, from the last pass.");
-  m.def("compute_center_of_mass_jacobian",
-        [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
-          return Eigen::MatrixXd(dbm::computeCenterOfMassJacobian(mo, d, q));
-        },
-        py::arg("model"), py::arg("data"), py::arg("q"), "3 x nv Jacobian of the centre of mass.");
-  m.def("compute_center_of_mass_acceleration_bias",
-        [](const dbm::Model& mo, dbm::Data& d) {
-          return Eigen::Vector3d(dbm::computeCenterOfMassAccelerationBias(mo, d));
-        },
-        py::arg("model"), py::arg("data"), "J̇_C v from the last pass with v.");
-  m.def("compute_center_of_mass_acceleration_bias",
-        [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-          return Eigen::Vector3d(dbm::computeCenterOfMassAccelerationBias(mo, d, q, v));
-        },
-        py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "J̇_C v: CoM acceleration when q̈ = 0.");
-  m.def("compute_centroidal_momentum",
-        [](const dbm::Model& mo, dbm::Data& d) { return dbm::Vector6d(dbm::computeCentroidalMomentum(mo, d)); },
-        py::arg("model"), py::arg("data"), "Centroidal momentum from the last pass with v.");
-  m.def("compute_centroidal_momentum",
-        [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-          return dbm::Vector6d(dbm::computeCentroidalMomentum(mo, d, q, v));
-        },
-        py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
-        "[linear; angular about the CoM] momentum in world axes.");
-  m.def("compute_centroidal_momentum_matrix",
-        [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeCentroidalMomentumMatrix(mo, d)); },
-        py::arg("model"), py::arg("data"), "6 x nv A_G from the last pass.");
-  m.def("compute_centroidal_momentum_matrix",
-        [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
-          return Eigen::MatrixXd(dbm::computeCentroidalMomentumMatrix(mo, d, q));
-        },
-        py::arg("model"), py::arg("data"), py::arg("q"), "6 x nv A_G with centroidal momentum = A_G v.");
+  m.def(
+      "compute_center_of_mass",
+      [](const dbm::Model& mo, dbm::Data& d) { return Eigen::Vector3d(dbm::computeCenterOfMass(mo, d)); },
+      py::arg("model"), py::arg("data"),
+      "Centre of mass in the world from the last pass (with v, also data.com_velocity).");
+  m.def(
+      "compute_center_of_mass",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
+        return Eigen::Vector3d(dbm::computeCenterOfMass(mo, d, q));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), "Centre of mass in the world.");
+  m.def(
+      "compute_center_of_mass_velocity",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
+        return Eigen::Vector3d(dbm::computeCenterOfMassVelocity(mo, d, q, v));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "Velocity of the centre of mass.");
+  m.def(
+      "compute_center_of_mass_jacobian",
+      [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeCenterOfMassJacobian(mo, d)); },
+      py::arg("model"), py::arg("data"), "3 x nv Jacobian of the centre of mass, from the last pass.");
+  m.def(
+      "compute_center_of_mass_jacobian",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
+        return Eigen::MatrixXd(dbm::computeCenterOfMassJacobian(mo, d, q));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), "3 x nv Jacobian of the centre of mass.");
+  m.def(
+      "compute_center_of_mass_acceleration_bias",
+      [](const dbm::Model& mo, dbm::Data& d) {
+        return Eigen::Vector3d(dbm::computeCenterOfMassAccelerationBias(mo, d));
+      },
+      py::arg("model"), py::arg("data"), "J̇_C v from the last pass with v.");
+  m.def(
+      "compute_center_of_mass_acceleration_bias",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
+        return Eigen::Vector3d(dbm::computeCenterOfMassAccelerationBias(mo, d, q, v));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "J̇_C v: CoM acceleration when q̈ = 0.");
+  m.def(
+      "compute_centroidal_momentum",
+      [](const dbm::Model& mo, dbm::Data& d) { return dbm::Vector6d(dbm::computeCentroidalMomentum(mo, d)); },
+      py::arg("model"), py::arg("data"), "Centroidal momentum from the last pass with v.");
+  m.def(
+      "compute_centroidal_momentum",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
+        return dbm::Vector6d(dbm::computeCentroidalMomentum(mo, d, q, v));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
+      "[linear; angular about the CoM] momentum in world axes.");
+  m.def(
+      "compute_centroidal_momentum_matrix",
+      [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeCentroidalMomentumMatrix(mo, d)); },
+      py::arg("model"), py::arg("data"), "6 x nv A_G from the last pass.");
+  m.def(
+      "compute_centroidal_momentum_matrix",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
+        return Eigen::MatrixXd(dbm::computeCentroidalMomentumMatrix(mo, d, q));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), "6 x nv A_G with centroidal momentum = A_G v.");
 
   // The names before the compute/get rule: each ran a pass without saying so.
   for (const auto& [old_name, new_name] : {std::pair{"frame_placement", "compute_frame_placement"},

@@ -111,10 +111,13 @@ Vec3 boxFrom(const py::object& bound) {
   return bound.cast<Vec3>();
 }
 
-#define DYNBAL_DEMAND_ARGS                                                                           \
-  py::kw_only(), py::arg("mass"), py::arg("com"), py::arg("com_acc") = Vec3Arg{Vec3::Zero()},      \
-      py::arg("angmom_rate") = Vec3Arg{Vec3::Zero()}
-#define DYNBAL_GRAVITY_ARG py::arg("gravity") = Vec3Arg{Vec3(0, 0, -9.81)}
+#define DYNBAL_DEMAND_ARGS                                                                    \
+  py::kw_only(), py::arg("mass"), py::arg("com"), py::arg("com_acc") = Vec3Arg{Vec3::Zero()}, \
+                                                  py::arg("angmom_rate") = Vec3Arg {          \
+    Vec3::Zero()                                                                              \
+  }
+#define DYNBAL_GRAVITY_ARG \
+  py::arg("gravity") = Vec3Arg { Vec3(0, 0, -9.81) }
 }  // namespace
 
 void bindFeasibility(py::module_& m) {
@@ -163,9 +166,8 @@ void bindFeasibility(py::module_& m) {
       .def(
           "com_offset",
           [](dbm::MotionChecker& c, double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
-             const py::object& bound, const Vec3Arg& g) {
-            return c.comOffset(demandFrom(mass, com, acc, ldot, g), boxFrom(bound));
-          },
+             const py::object& bound,
+             const Vec3Arg& g) { return c.comOffset(demandFrom(mass, com, acc, ldot, g), boxFrom(bound)); },
           DYNBAL_DEMAND_ARGS, py::arg("bound") = py::none(), DYNBAL_GRAVITY_ARG);
 
   m.def(
@@ -183,9 +185,8 @@ void bindFeasibility(py::module_& m) {
   m.def(
       "com_offset",
       [](const dbm::Stance& s, double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
-         const py::object& bound, const Vec3Arg& g) {
-        return dbm::comOffset(s, demandFrom(mass, com, acc, ldot, g), boxFrom(bound));
-      },
+         const py::object& bound,
+         const Vec3Arg& g) { return dbm::comOffset(s, demandFrom(mass, com, acc, ldot, g), boxFrom(bound)); },
       py::arg("stance"), DYNBAL_DEMAND_ARGS, py::arg("bound") = py::none(), DYNBAL_GRAVITY_ARG,
       "The smallest CoM shift making the motion feasible (eq. 21); bound: None, a number or 3 numbers\n"
       "(|delta_i| <= bound_i).");

@@ -59,10 +59,12 @@ void bindContactPlanning(py::module_& m) {
   using dbm::planning::Surface;
   using dbm::planning::World;
 
-  py::class_<Surface>(m, "Surface", "A convex polygon in the x-y plane of its frame (z: its normal), with a friction coefficient.")
+  py::class_<Surface>(m, "Surface",
+                      "A convex polygon in the x-y plane of its frame (z: its normal), with a friction coefficient.")
       .def_readonly("name", &Surface::name)
-      .def_property_readonly("vertices", [](const Surface& s) { return Eigen::MatrixXd(s.vertices); },
-                             "(n, 2) corners, counter-clockwise, surface frame")
+      .def_property_readonly(
+          "vertices", [](const Surface& s) { return Eigen::MatrixXd(s.vertices); },
+          "(n, 2) corners, counter-clockwise, surface frame")
       .def_readonly("rotation", &Surface::rotation)
       .def_readonly("position", &Surface::position)
       .def_readonly("mu", &Surface::mu)
@@ -142,7 +144,8 @@ void bindContactPlanning(py::module_& m) {
           py::arg("path") = py::none(), "Writes the plan as JSON to path, or returns it as a string.")
       .def("__len__", [](const ContactPlan& p) { return p.steps.size(); })
       .def("__repr__", [](const ContactPlan& p) {
-        return "ContactPlan(" + std::to_string(p.steps.size()) + " steps, complete=" + (p.complete ? "True" : "False") + ")";
+        return "ContactPlan(" + std::to_string(p.steps.size()) + " steps, complete=" + (p.complete ? "True" : "False") +
+               ")";
       });
 
   m.def(
@@ -203,11 +206,12 @@ void bindContactPlanning(py::module_& m) {
 }  // namespace
 
 void bindPlanning(py::module_& m) {
-  py::class_<ContactTarget>(m, "ContactTarget",
-                            "A contact the posture generator must make: a contact site of the model (or any frame),\n"
-                            "the contact in that frame (e.g. Contact.from_site(site, cone), or a partial() of it), and\n"
-                            "where the frame goes (rotation: its axes in world coordinates; position: its origin).\n"
-                            "Surface and line contacts fix the whole placement; a point contact only where its point is.")
+  py::class_<ContactTarget>(
+      m, "ContactTarget",
+      "A contact the posture generator must make: a contact site of the model (or any frame),\n"
+      "the contact in that frame (e.g. Contact.from_site(site, cone), or a partial() of it), and\n"
+      "where the frame goes (rotation: its axes in world coordinates; position: its origin).\n"
+      "Surface and line contacts fix the whole placement; a point contact only where its point is.")
       .def(py::init([](const std::string& site, const dbm::Contact& contact, std::optional<Eigen::Matrix3d> rotation,
                        std::optional<Eigen::Vector3d> position) {
              return ContactTarget(site, contact, rotation ? *rotation : Eigen::Matrix3d::Identity(),
@@ -283,7 +287,8 @@ void bindPlanning(py::module_& m) {
       });
 
   py::class_<PostureGenerator>(m, "PostureGenerator",
-                               "Static postures for a stance, by Ipopt: contact frames on their targets, joint limits,\n"
+                               "Static postures for a stance, by Ipopt: contact frames on their targets, joint "
+                               "limits,\n"
                                "Zbar F >= min_margin, Ebar F = 0, Newton-Euler balance and |g - Jbar'F| <= effort.")
       .def(py::init([](const dbm::Model& model, std::optional<PostureOptions> options) {
              return PostureGenerator(model, options ? *options : PostureOptions{});

@@ -91,8 +91,9 @@ dbm::QPChange changeFrom(const py::object& changed) {
 template <class Matrix>
 void bindPart(py::class_<dbm::QPProblem>& cls, const char* name, Matrix dbm::QPProblem::*member, const char* doc) {
   cls.def_property(
-      name, py::cpp_function([member](dbm::QPProblem& p) -> Matrix& { return p.*member; },
-                             py::return_value_policy::reference_internal),
+      name,
+      py::cpp_function([member](dbm::QPProblem& p) -> Matrix& { return p.*member; },
+                       py::return_value_policy::reference_internal),
       [member, name](dbm::QPProblem& p, const Matrix& value) {
         Matrix& target = p.*member;
         if (value.rows() != target.rows() || value.cols() != target.cols())

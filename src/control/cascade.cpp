@@ -23,7 +23,7 @@ constexpr double kWorkingMargin = 1.0;
 // Rounds of appending violated rows before a QP gets all of them.
 constexpr int kMaxRounds = 8;
 constexpr double kProximalTolerance = 1e-10;
-}
+}  // namespace
 
 void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings) {
   settings_ = settings;
@@ -101,8 +101,8 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
     working_.select(p.C(), lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin);
   }
   for (int round = 0;; ++round) {
-    const QpProblem problem{H, g, Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(),
-                            empty_, empty_};
+    const QpProblem problem{
+        H, g, Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(), empty_, empty_};
     // The solver can misjudge a degenerate problem (many rows tight at once) infeasible from one
     // start and solve it from another: an infeasible verdict is retried warm, then cold.
     QPStatus status = QPStatus::Infeasible;

@@ -29,8 +29,8 @@
 #include <vector>
 
 #include "qp_adapter.hpp"
-#include "working_rows.hpp"
 #include "reduced_problem.hpp"
+#include "working_rows.hpp"
 
 namespace dbm::control::detail {
 

@@ -62,8 +62,8 @@ void ContactSet::remove(const std::string& name) {
   if (!has(name)) {
     std::string known;
     for (const ContactLayout& c : layout_) known += (known.empty() ? "" : ", ") + c.name;
-    dbm::detail::fail("cannot remove contact '" + name + "': there is none (contacts: " +
-                      (known.empty() ? "none" : known) + ")");
+    dbm::detail::fail("cannot remove contact '" + name +
+                      "': there is none (contacts: " + (known.empty() ? "none" : known) + ")");
   }
   const int index = stance_.indexOf(name);
   Stance next = stance_.without(name);

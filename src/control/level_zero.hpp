@@ -10,8 +10,8 @@
 // are an orthonormal basis N of M's null space, and y0 = Q [s; 0] with s the least-squares
 // solution of R(1:r, :)' s = P' m solves M y = m (in least squares when redundant contacts make
 // it inconsistent to rounding). Then Phi = T N and x0 = T y0 + t for the affine map x = T y + t.
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <Eigen/QR>
 
 #include "task_rows.hpp"
@@ -27,8 +27,8 @@ class LevelZero {
                const Eigen::VectorXd& jbarDotV, double rankTolerance);
 
   int dimension() const { return static_cast<int>(phi_.cols()); }  ///< entries of u
-  const Eigen::MatrixXd& phi() const { return phi_; }                ///< nx x dimension()
-  const Eigen::VectorXd& x0() const { return x0_; }                  ///< nx
+  const Eigen::MatrixXd& phi() const { return phi_; }              ///< nx x dimension()
+  const Eigen::VectorXd& x0() const { return x0_; }                ///< nx
 
  private:
   Sizes sizes_;

@@ -21,7 +21,8 @@ QPProblem& QpAdapter::problemFor(const QpProblem& p) {
   const Eigen::Index n = solver_.variables(), nEq = p.A.rows();
   for (const auto& kept : problems_)
     if (kept->A.rows() == nEq) return *kept;
-  problems_.push_back(std::make_unique<QPProblem>(static_cast<int>(n), static_cast<int>(nEq), solver_.maxInequalities()));
+  problems_.push_back(
+      std::make_unique<QPProblem>(static_cast<int>(n), static_cast<int>(nEq), solver_.maxInequalities()));
   return *problems_.back();
 }
 

@@ -66,7 +66,7 @@ class QpAdapter {
   QPChange solverChanges(unsigned changes, bool sameShape) const;
   QPSolver solver_;
   std::vector<std::unique_ptr<QPProblem>> problems_;
-  const QPProblem* last_ = nullptr;  // the problem of the previous solve
+  const QPProblem* last_ = nullptr;     // the problem of the previous solve
   Eigen::Index lastInequalities_ = -1;  // and its count of (unpadded) inequality rows
 };
 

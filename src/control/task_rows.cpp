@@ -146,9 +146,9 @@ RowBlock block(Segment segment, int column, int rows, int cols, bool equality, b
 
 // a_des = acceleration + kp * error + kd * (velocity - current velocity), with empty vectors as 0.
 template <class Out>
-void pd(Out&& out, const Eigen::Ref<const Eigen::VectorXd>& acceleration, const Eigen::Ref<const Eigen::VectorXd>& error,
-        const Eigen::Ref<const Eigen::VectorXd>& velocity, const Eigen::Ref<const Eigen::VectorXd>& current, double kp,
-        double kd) {
+void pd(Out&& out, const Eigen::Ref<const Eigen::VectorXd>& acceleration,
+        const Eigen::Ref<const Eigen::VectorXd>& error, const Eigen::Ref<const Eigen::VectorXd>& velocity,
+        const Eigen::Ref<const Eigen::VectorXd>& current, double kp, double kd) {
   out = kp * error - kd * current;
   if (acceleration.size()) out += acceleration;
   if (velocity.size()) out += kd * velocity;
@@ -169,7 +169,8 @@ void TaskRows::normalize(std::vector<Level>& levels, const Model& model) {
   std::set<std::string> names;
   for (const Level& level : levels)
     for (const Task& t : level.tasks)
-      if (!names.insert(taskName(t)).second) fail("two tasks are named '" + taskName(t) + "'; give them distinct names");
+      if (!names.insert(taskName(t)).second)
+        fail("two tasks are named '" + taskName(t) + "'; give them distinct names");
   const int nj = jointCount(model);
   for (Level& level : levels) {
     for (Task& task : level.tasks) {
@@ -214,37 +215,36 @@ void TaskRows::allocate(const std::vector<Level>& levels, const Model& model, co
     LevelRows rows;
     rows.name = level.name;
     for (const Task& task : level.tasks) {
-      std::visit(Overloaded{
-                     [&](const TorqueLimits&) { rows.blocks.push_back(block(Segment::Torque, 0, nj, nj, false, true)); },
-                     [&](const ContactStability&) {
-                       for (int i = 0; i < contacts.count(); ++i) {
-                         const StanceRows r = contacts.stance().rowRange(i);
-                         rows.blocks.push_back(block(Segment::Wrench, r.wrench_offset, r.inequality_count,
-                                                     r.wrench_size, false, false));
-                         rows.blocks.back().lower.setZero();
-                         if (r.equality_count > 0)
-                           rows.blocks.push_back(
-                               block(Segment::Wrench, r.wrench_offset, r.equality_count, r.wrench_size, true, false));
-                       }
-                     },
-                     [&](const ComTask&) {
-                       rows.blocks.push_back(block(Segment::Acceleration, 0, 3, model.nv, true, false));
-                     },
-                     [&](const FrameTask& t) {
-                       rows.blocks.push_back(block(Segment::Acceleration, 0, maskRows(t.mask), model.nv, true, false));
-                     },
-                     [&](const OrientationTask&) {
-                       rows.blocks.push_back(block(Segment::Acceleration, 0, 3, model.nv, true, false));
-                     },
-                     [&](const PostureTask&) {
-                       rows.blocks.push_back(block(Segment::Acceleration, model.nv - nj, nj, nj, true, true));
-                     },
-                     [&](const JointLimits&) {
-                       rows.blocks.push_back(block(Segment::Acceleration, model.nv - nj, nj, nj, false, true));
-                       rows.blocks.push_back(block(Segment::Acceleration, model.nv - nj, nj, nj, false, true));
-                     },
-                 },
-                 task);
+      std::visit(
+          Overloaded{
+              [&](const TorqueLimits&) { rows.blocks.push_back(block(Segment::Torque, 0, nj, nj, false, true)); },
+              [&](const ContactStability&) {
+                for (int i = 0; i < contacts.count(); ++i) {
+                  const StanceRows r = contacts.stance().rowRange(i);
+                  rows.blocks.push_back(
+                      block(Segment::Wrench, r.wrench_offset, r.inequality_count, r.wrench_size, false, false));
+                  rows.blocks.back().lower.setZero();
+                  if (r.equality_count > 0)
+                    rows.blocks.push_back(
+                        block(Segment::Wrench, r.wrench_offset, r.equality_count, r.wrench_size, true, false));
+                }
+              },
+              [&](const ComTask&) { rows.blocks.push_back(block(Segment::Acceleration, 0, 3, model.nv, true, false)); },
+              [&](const FrameTask& t) {
+                rows.blocks.push_back(block(Segment::Acceleration, 0, maskRows(t.mask), model.nv, true, false));
+              },
+              [&](const OrientationTask&) {
+                rows.blocks.push_back(block(Segment::Acceleration, 0, 3, model.nv, true, false));
+              },
+              [&](const PostureTask&) {
+                rows.blocks.push_back(block(Segment::Acceleration, model.nv - nj, nj, nj, true, true));
+              },
+              [&](const JointLimits&) {
+                rows.blocks.push_back(block(Segment::Acceleration, model.nv - nj, nj, nj, false, true));
+                rows.blocks.push_back(block(Segment::Acceleration, model.nv - nj, nj, nj, false, true));
+              },
+          },
+          task);
     }
     for (const RowBlock& b : rows.blocks) (b.equality ? rows.equality_rows : rows.inequality_rows) += b.rows;
     inequalityRows_ += rows.inequality_rows > 0 ? rows.inequality_rows + rows.equality_rows : 0;
@@ -281,83 +281,83 @@ void TaskRows::fill(const std::vector<Level>& levels, const TickState& s) {
   for (std::size_t k = 0; k < levels.size(); ++k) {
     std::size_t b = 0;
     for (const Task& task : levels[k].tasks) {
-      std::visit(
-          Overloaded{
-              [&](const TorqueLimits& t) {
-                RowBlock& r = levels_[k].blocks[b++];
-                if (t.limit.size() == 1) {
-                  r.upper.setConstant(t.limit[0]);
-                } else if (t.limit.size() == 0) {
-                  r.upper = s.model.effort_limit.tail(nj);
-                } else {
-                  r.upper = t.limit;
-                }
-                r.lower = -r.upper;
-              },
-              [&](const ContactStability&) {
-                for (int i = 0; i < s.contacts.count(); ++i) {
-                  RowBlock& z = levels_[k].blocks[b++];
-                  const bool withE = s.contacts.stance().rowRange(i).equality_count > 0;
-                  if (withE) {
-                    RowBlock& e = levels_[k].blocks[b++];
-                    s.contacts.stabilityRows(i, z.matrix, e.matrix);
-                  } else {
-                    s.contacts.stabilityRows(i, z.matrix, z.matrix.topRows(0));
-                  }
-                }
-              },
-              [&](const ComTask& t) {
-                RowBlock& r = levels_[k].blocks[b++];
-                r.matrix = terms.comJacobian();
-                const Eigen::Vector3d error = t.target - terms.com();
-                pd(r.b, t.acceleration, error, t.velocity, terms.comVelocity(), t.kp, t.kd);
-                r.b -= terms.comBias();
-              },
-              [&](const FrameTask& t) {
-                RowBlock& r = levels_[k].blocks[b++];
-                const int frame = s.model.frameId(t.frame);
-                const PointMotion m = terms.point(frame, Eigen::Vector3d::Zero(), J6_);
-                const Transform X = terms.placement(frame);
-                Vector6d error;
-                error.head<3>() = t.target.translation - X.translation;
-                error.tail<3>() = rotationVector(t.target.rotation * X.rotation.transpose());
-                const int first = t.mask == FrameMask::Angular ? 3 : 0, rows = r.rows;
-                r.matrix = J6_.middleRows(first, rows);
-                pd(r.b, t.acceleration, error.segment(first, rows), t.velocity, m.velocity.segment(first, rows), t.kp,
-                   t.kd);
-                r.b -= m.bias.segment(first, rows);
-              },
-              [&](const OrientationTask& t) {
-                RowBlock& r = levels_[k].blocks[b++];
-                const int frame = s.model.frameId(t.frame);
-                const PointMotion m = terms.point(frame, Eigen::Vector3d::Zero(), J6_);
-                const Eigen::Vector3d error = rotationVector(t.target * terms.placement(frame).rotation.transpose());
-                r.matrix = J6_.bottomRows<3>();
-                pd(r.b, t.acceleration, error, t.velocity, m.velocity.tail<3>(), t.kp, t.kd);
-                r.b -= m.bias.tail<3>();
-              },
-              [&](const PostureTask& t) {
-                RowBlock& r = levels_[k].blocks[b++];
-                terms.configurationError(s.q, t.target, error_);
-                pd(r.b, t.acceleration, error_.tail(nj), t.velocity, s.v.tail(nj), t.kp, t.kd);
-              },
-              [&](const JointLimits& t) {
-                RowBlock& position = levels_[k].blocks[b++];
-                RowBlock& velocity = levels_[k].blocks[b++];
-                const double h = t.horizon;
-                for (int j = 0; j < nj; ++j) {
-                  const int iv = nv - nj + j;
-                  // Joints after the floating base have one coordinate each (nq = nv there).
-                  const int iq = s.model.nq - nj + j;
-                  const double q = s.q[iq], v = s.v[iv];
-                  position.lower[j] = 2.0 * (s.model.lower_position_limit[iq] - q - h * v) / (h * h);
-                  position.upper[j] = 2.0 * (s.model.upper_position_limit[iq] - q - h * v) / (h * h);
-                  velocity.lower[j] = (-s.model.velocity_limit[iv] - v) / h;
-                  velocity.upper[j] = (s.model.velocity_limit[iv] - v) / h;
-                }
-              },
-          },
-          task);
+      std::visit(Overloaded{
+                     [&](const TorqueLimits& t) {
+                       RowBlock& r = levels_[k].blocks[b++];
+                       if (t.limit.size() == 1) {
+                         r.upper.setConstant(t.limit[0]);
+                       } else if (t.limit.size() == 0) {
+                         r.upper = s.model.effort_limit.tail(nj);
+                       } else {
+                         r.upper = t.limit;
+                       }
+                       r.lower = -r.upper;
+                     },
+                     [&](const ContactStability&) {
+                       for (int i = 0; i < s.contacts.count(); ++i) {
+                         RowBlock& z = levels_[k].blocks[b++];
+                         const bool withE = s.contacts.stance().rowRange(i).equality_count > 0;
+                         if (withE) {
+                           RowBlock& e = levels_[k].blocks[b++];
+                           s.contacts.stabilityRows(i, z.matrix, e.matrix);
+                         } else {
+                           s.contacts.stabilityRows(i, z.matrix, z.matrix.topRows(0));
+                         }
+                       }
+                     },
+                     [&](const ComTask& t) {
+                       RowBlock& r = levels_[k].blocks[b++];
+                       r.matrix = terms.comJacobian();
+                       const Eigen::Vector3d error = t.target - terms.com();
+                       pd(r.b, t.acceleration, error, t.velocity, terms.comVelocity(), t.kp, t.kd);
+                       r.b -= terms.comBias();
+                     },
+                     [&](const FrameTask& t) {
+                       RowBlock& r = levels_[k].blocks[b++];
+                       const int frame = s.model.frameId(t.frame);
+                       const PointMotion m = terms.point(frame, Eigen::Vector3d::Zero(), J6_);
+                       const Transform X = terms.placement(frame);
+                       Vector6d error;
+                       error.head<3>() = t.target.translation - X.translation;
+                       error.tail<3>() = rotationVector(t.target.rotation * X.rotation.transpose());
+                       const int first = t.mask == FrameMask::Angular ? 3 : 0, rows = r.rows;
+                       r.matrix = J6_.middleRows(first, rows);
+                       pd(r.b, t.acceleration, error.segment(first, rows), t.velocity, m.velocity.segment(first, rows),
+                          t.kp, t.kd);
+                       r.b -= m.bias.segment(first, rows);
+                     },
+                     [&](const OrientationTask& t) {
+                       RowBlock& r = levels_[k].blocks[b++];
+                       const int frame = s.model.frameId(t.frame);
+                       const PointMotion m = terms.point(frame, Eigen::Vector3d::Zero(), J6_);
+                       const Eigen::Vector3d error =
+                           rotationVector(t.target * terms.placement(frame).rotation.transpose());
+                       r.matrix = J6_.bottomRows<3>();
+                       pd(r.b, t.acceleration, error, t.velocity, m.velocity.tail<3>(), t.kp, t.kd);
+                       r.b -= m.bias.tail<3>();
+                     },
+                     [&](const PostureTask& t) {
+                       RowBlock& r = levels_[k].blocks[b++];
+                       terms.configurationError(s.q, t.target, error_);
+                       pd(r.b, t.acceleration, error_.tail(nj), t.velocity, s.v.tail(nj), t.kp, t.kd);
+                     },
+                     [&](const JointLimits& t) {
+                       RowBlock& position = levels_[k].blocks[b++];
+                       RowBlock& velocity = levels_[k].blocks[b++];
+                       const double h = t.horizon;
+                       for (int j = 0; j < nj; ++j) {
+                         const int iv = nv - nj + j;
+                         // Joints after the floating base have one coordinate each (nq = nv there).
+                         const int iq = s.model.nq - nj + j;
+                         const double q = s.q[iq], v = s.v[iv];
+                         position.lower[j] = 2.0 * (s.model.lower_position_limit[iq] - q - h * v) / (h * h);
+                         position.upper[j] = 2.0 * (s.model.upper_position_limit[iq] - q - h * v) / (h * h);
+                         velocity.lower[j] = (-s.model.velocity_limit[iv] - v) / h;
+                         velocity.upper[j] = (s.model.velocity_limit[iv] - v) / h;
+                       }
+                     },
+                 },
+                 task);
     }
   }
 }

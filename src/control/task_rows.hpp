@@ -86,7 +86,7 @@ class TaskRows {
   Sizes sizes_;
   std::vector<LevelRows> levels_;
   int inequalityRows_ = 0;
-  Eigen::MatrixXd J6_;  // 6 x nv scratch
+  Eigen::MatrixXd J6_;     // 6 x nv scratch
   Eigen::VectorXd error_;  // nv scratch
 };
 

@@ -54,8 +54,8 @@ class WholeBodyController::Impl {
   Eigen::MatrixXd Jbar;
   Eigen::VectorXd jbarDotV;
   ControlOutput output;
-  bool shaped = false;          // rows, level 0 and output match the contacts and tasks
-  int cascadeDimension = -1;    // the dimension of u the cascade's workspaces are for
+  bool shaped = false;        // rows, level 0 and output match the contacts and tasks
+  int cascadeDimension = -1;  // the dimension of u the cascade's workspaces are for
 
   void checkState(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v) const {
     checkConfiguration(model, q, "q");

@@ -51,8 +51,8 @@ double WorkingRows::distance(const Eigen::MatrixXd& C, const Eigen::VectorXd& u)
   return moved;
 }
 
-void WorkingRows::append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                         int row, int side) {
+void WorkingRows::append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row,
+                         int side) {
   const std::size_t r = static_cast<std::size_t>(row);
   member_[r] = 1;
   index_[static_cast<std::size_t>(count_)] = row;

@@ -42,8 +42,7 @@ class WorkingRows {
   void toAll(const Eigen::VectorXi& selected, Eigen::VectorXi& all) const;
 
  private:
-  void append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row,
-              int side);
+  void append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row, int side);
   // How far u is from the reference point (after refreshing the values when it is too far).
   double distance(const Eigen::MatrixXd& C, const Eigen::VectorXd& u);
   std::vector<int> index_;    // selected rows, in selection order

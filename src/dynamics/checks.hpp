@@ -1,8 +1,8 @@
 #pragma once
 // Input checks of the dynamics entry points (internal). They throw std::invalid_argument with
 // the offending name and value and never allocate unless they throw.
-#include <dbm/dynamics/data.hpp>
 #include <dbm/dynamics/configuration.hpp>
+#include <dbm/dynamics/data.hpp>
 #include <dbm/dynamics/model.hpp>
 
 #include "../common/validate.hpp"

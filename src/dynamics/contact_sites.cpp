@@ -12,7 +12,8 @@ namespace {
 std::string attribute(const std::string& element, const std::string& key, const std::string& source) {
   const std::string needle = " " + key + "=\"";
   const auto start = element.find(needle);
-  if (start == std::string::npos) fail("invalid URDF " + source + ": <dbm_contact> element without a '" + key + "' attribute: " + element);
+  if (start == std::string::npos)
+    fail("invalid URDF " + source + ": <dbm_contact> element without a '" + key + "' attribute: " + element);
   const auto value_start = start + needle.size();
   const auto end = element.find('"', value_start);
   if (end == std::string::npos) fail("invalid URDF " + source + ": unterminated '" + key + "' attribute in " + element);
@@ -32,12 +33,15 @@ MatrixX2d parseVertices(const std::string& text, const std::string& site, const 
       values.push_back(x);
       ++count;
     }
-    if (!numbers.eof()) fail("invalid URDF " + source + ": contact site '" + site + "' has a vertex that is not a number: '" + row + "'");
+    if (!numbers.eof())
+      fail("invalid URDF " + source + ": contact site '" + site + "' has a vertex that is not a number: '" + row + "'");
     if (count != 0) counts.push_back(count);
   }
   if (counts.empty()) fail("invalid URDF " + source + ": contact site '" + site + "' has no vertices");
   for (auto c : counts)
-    if (c != 2) fail("invalid URDF " + source + ": contact site '" + site + "' needs 'x y' pairs separated by ';', got '" + text + "'");
+    if (c != 2)
+      fail("invalid URDF " + source + ": contact site '" + site + "' needs 'x y' pairs separated by ';', got '" + text +
+           "'");
   MatrixX2d vertices(static_cast<Eigen::Index>(counts.size()), 2);
   for (Eigen::Index i = 0; i < vertices.rows(); ++i) {
     vertices(i, 0) = values[2 * i];

@@ -7,7 +7,8 @@ namespace dbm {
 
 namespace {
 const Model& requireFinalized(const Model& model) {
-  if (!model.finalized) detail::fail("model has joints or inertias added after finalize(); call model.finalize() first");
+  if (!model.finalized)
+    detail::fail("model has joints or inertias added after finalize(); call model.finalize() first");
   return model;
 }
 }  // namespace

@@ -58,7 +58,8 @@ void placeJoints(const Model& model, Data& data, const Eigen::Ref<const Eigen::V
         else
           placed.rotation = parent_rot * axisRotation(model.joint_axes[i], q[iq]);
         // The axis is fixed in both bodies, so its world direction needs no joint rotation.
-        const Eigen::Vector3d w = axis >= 0 ? Eigen::Vector3d(parent_rot.col(axis)) : Eigen::Vector3d(parent_rot * model.joint_axes[i]);
+        const Eigen::Vector3d w = axis >= 0 ? Eigen::Vector3d(parent_rot.col(axis))
+                                            : Eigen::Vector3d(parent_rot * model.joint_axes[i]);
         data.J.col(iv) << placed.translation.cross(w), w;
         break;
       }
@@ -128,7 +129,7 @@ Vector6d getFrameVelocity(const Model& model, const Data& data, int frame, Refer
 }
 
 void getFrameJacobian(const Model& model, const Data& data, int frame, Reference reference,
-                   Eigen::Ref<Eigen::MatrixXd> J) {
+                      Eigen::Ref<Eigen::MatrixXd> J) {
   const Transform placement = getFramePlacement(model, data, frame);
   detail::requireShape(J, 6, model.nv, "J");
   J.setZero();

@@ -16,8 +16,8 @@ void placeBodyInertias(const Model& model, Data& data) {
     const Eigen::Vector3d c = placement.act(body.com);
     out.mass = body.mass;
     out.first_moment = body.mass * c;
-    out.inertia_at_origin =
-        placement.rotation * body.inertia * placement.rotation.transpose() - body.mass * spatial::skewSquared(c);
+    out.inertia_at_origin = placement.rotation * body.inertia * placement.rotation.transpose() -
+                            body.mass * spatial::skewSquared(c);
   }
 }
 
@@ -53,8 +53,7 @@ void fillCompositeProducts(const Model& model, Data& data, CompositeOutputs outp
   }
 }
 
-void backwardForces(const Model& model, Data& data, const std::vector<Vector6d>& accelerations,
-                    Eigen::VectorXd& tau) {
+void backwardForces(const Model& model, Data& data, const std::vector<Vector6d>& accelerations, Eigen::VectorXd& tau) {
   Vector6d gravity_offset = Vector6d::Zero();  // gravity as an upward acceleration of the world
   gravity_offset.head<3>() = -model.gravity;
   for (int i = 1; i < model.njoints; ++i) {

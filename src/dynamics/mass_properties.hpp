@@ -31,7 +31,6 @@ void comVelocityTermsFromBodies(const Model& model, Data& data, bool with_accele
 
 /// Joint forces from per-joint accelerations (no gravity) and data.ov, gravity added here;
 /// result in `tau`. Needs placeBodyInertias.
-void backwardForces(const Model& model, Data& data, const std::vector<Vector6d>& accelerations,
-                    Eigen::VectorXd& tau);
+void backwardForces(const Model& model, Data& data, const std::vector<Vector6d>& accelerations, Eigen::VectorXd& tau);
 
 }  // namespace dbm::detail

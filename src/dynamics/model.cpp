@@ -54,8 +54,7 @@ int Model::addJoint(int parent, JointType type, const std::string& joint_name, c
   Eigen::Vector3d unit_axis = Eigen::Vector3d::Zero();
   if (type != JointType::Free) {
     const double norm = axis.norm();
-    if (!std::isfinite(norm) || norm < 1e-12)
-      fail("joint '" + joint_name + "' has a zero or non-finite axis");
+    if (!std::isfinite(norm) || norm < 1e-12) fail("joint '" + joint_name + "' has a zero or non-finite axis");
     unit_axis = axis / norm;
   }
   if (std::isnan(limits.lower) || std::isnan(limits.upper) || limits.lower > limits.upper)
@@ -80,7 +79,8 @@ int Model::addJoint(int parent, JointType type, const std::string& joint_name, c
 
 void Model::appendBodyInertia(int joint, const BodyInertia& inertia) {
   if (joint < 0 || joint >= njoints) fail("joint index " + show(joint) + " is out of range");
-  if (!(inertia.mass >= 0.0) || !std::isfinite(inertia.mass)) fail("body mass must be finite and >= 0, got " + show(inertia.mass));
+  if (!(inertia.mass >= 0.0) || !std::isfinite(inertia.mass))
+    fail("body mass must be finite and >= 0, got " + show(inertia.mass));
   detail::requireFinite(inertia.com, "body centre of mass");
   detail::requireFinite(inertia.inertia, "body inertia");
   inertias[joint] = inertias[joint].merged(inertia);

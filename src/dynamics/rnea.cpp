@@ -12,7 +12,7 @@ namespace dbm {
 const Eigen::VectorXd& rnea(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& a) {
   detail::checkVelocity(model, a, "a");  // before the pass, so that bad input leaves data as it was
-  forwardKinematics(model, data, q, v);    // checks data, q and v
+  forwardKinematics(model, data, q, v);  // checks data, q and v
   // The q̈ = 0 accelerations in data.oa plus what a adds: S a carried down the tree.
   data.oa_rnea[0].setZero();
   for (int i = 1; i < model.njoints; ++i) {

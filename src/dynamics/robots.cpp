@@ -1,7 +1,7 @@
 // Locating and loading the robot descriptions shipped with dbm.
 #include <dbm/config.hpp>
-#include <dbm/dynamics/robots.hpp>
 #include <dbm/dynamics/model.hpp>
+#include <dbm/dynamics/robots.hpp>
 
 #include <cstdlib>
 #include <fstream>

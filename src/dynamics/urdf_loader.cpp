@@ -6,9 +6,9 @@
 #include <mutex>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
 
 #include <dbm/dynamics/model.hpp>
 
@@ -109,7 +109,9 @@ class TreeBuilder {
       urdf::LinkConstSharedPtr child_link;
       for (const auto& candidate : link.child_links)
         if (candidate->name == uj.child_link_name) child_link = candidate;
-      if (!child_link) fail("invalid URDF " + source_ + ": joint '" + uj.name + "' has a missing child link '" + uj.child_link_name + "'");
+      if (!child_link)
+        fail("invalid URDF " + source_ + ": joint '" + uj.name + "' has a missing child link '" + uj.child_link_name +
+             "'");
       const Transform at = in_joint * toTransform(uj.parent_to_joint_origin_transform);
       const BodyInertia body = linkInertia(*child_link, source_);
       if (uj.type == urdf::Joint::FIXED) {
@@ -125,8 +127,10 @@ class TreeBuilder {
         case urdf::Joint::REVOLUTE:
         case urdf::Joint::CONTINUOUS: type = JointType::Revolute; break;
         case urdf::Joint::PRISMATIC: type = JointType::Prismatic; break;
-        case urdf::Joint::FLOATING: fail("invalid URDF " + source_ + ": joint '" + uj.name + "' is floating; use floating_base instead");
-        case urdf::Joint::PLANAR: fail("invalid URDF " + source_ + ": joint '" + uj.name + "' is planar, which dbm does not support");
+        case urdf::Joint::FLOATING:
+          fail("invalid URDF " + source_ + ": joint '" + uj.name + "' is floating; use floating_base instead");
+        case urdf::Joint::PLANAR:
+          fail("invalid URDF " + source_ + ": joint '" + uj.name + "' is planar, which dbm does not support");
         default: fail("invalid URDF " + source_ + ": joint '" + uj.name + "' has an unknown type");
       }
       if (uj.limits) {
@@ -166,7 +170,8 @@ Model Model::fromUrdfString(const std::string& xml, const UrdfOptions& options, 
   // Every link must be reachable from the root: anything else means a loop or a second tree.
   for (const auto& entry : parsed->links_)
     if (entry.second != root && !entry.second->getParent())
-      fail("invalid URDF " + source + ": link '" + entry.first + "' is not connected to root link '" + root->name + "'");
+      fail("invalid URDF " + source + ": link '" + entry.first + "' is not connected to root link '" + root->name +
+           "'");
 
   Model model;
   model.name = parsed->getName();
@@ -181,7 +186,8 @@ Model Model::fromUrdfString(const std::string& xml, const UrdfOptions& options, 
   model.contact_sites = detail::parseContactSites(xml, source);
   for (const auto& site : model.contact_sites)
     if (!model.hasFrame(site.frame))
-      fail("invalid URDF " + source + ": contact site '" + site.name + "' refers to unknown frame '" + site.frame + "'");
+      fail("invalid URDF " + source + ": contact site '" + site.name + "' refers to unknown frame '" + site.frame +
+           "'");
   model.finalize();
   return model;
 }

@@ -71,7 +71,8 @@ void prescanUrdf(const std::string& raw, const std::string& source) {
     for (const std::size_t inertial : tags(xml, "inertial", link, end)) {
       const std::size_t inertial_end = elementEnd(xml, inertial, "inertial");
       if (tags(xml, "mass", inertial, inertial_end).empty())
-        fail("invalid URDF " + source + ": link '" + attributeOf(xml, link, "name") + "' has an <inertial> without <mass>");
+        fail("invalid URDF " + source + ": link '" + attributeOf(xml, link, "name") +
+             "' has an <inertial> without <mass>");
     }
   }
   // child link -> (parent link, joint): a second entry for one child means a loop or two parents.

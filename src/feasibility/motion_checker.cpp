@@ -100,8 +100,7 @@ MarginVariant& MotionPrograms::marginVariant(int broken) {
     if (r > 0) {
       const Eigen::MatrixXd pick =
           (qr.colsPermutation().transpose() * Eigen::MatrixXd::Identity(ne, ne)).topLeftCorner(r, 6);
-      Ps = Q.leftCols(r) *
-           qr.matrixR().topLeftCorner(r, r).transpose().triangularView<Eigen::Lower>().solve(pick);
+      Ps = Q.leftCols(r) * qr.matrixR().topLeftCorner(r, r).transpose().triangularView<Eigen::Lower>().solve(pick);
     }
   }
   const int k = ws - r;
@@ -244,7 +243,8 @@ const MotionCheck& MotionPrograms::check(const MotionDemand& demand, int broken)
       // (as between control ticks) a warm solve from that set is the faster; after a jump a
       // cold one is (fewer proximal restarts: 5.3 against 7.4 us for 2 feet and 15 against
       // 24 us for 2 feet + 2 hands on random demands, bench_feasibility's Jumps cases).
-      const bool small = (v.b - v.lastB).lpNorm<Eigen::Infinity>() <= 0.05 * std::max(1.0, v.b.lpNorm<Eigen::Infinity>());
+      const bool small = (v.b - v.lastB).lpNorm<Eigen::Infinity>() <=
+                         0.05 * std::max(1.0, v.b.lpNorm<Eigen::Infinity>());
       const QPResult& r = v.solver.solve(v.lp, QPChange::Bounds, v.warm && small ? QPStart::Warm : QPStart::Cold);
       v.lastB = v.b;
       v.warm = true;

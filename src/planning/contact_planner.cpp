@@ -47,7 +47,8 @@ Eigen::Vector3d rightOf(const std::vector<ContactTarget>& targets) {
     if (t.contact.kind() != ContactKind::Point) heading += t.rotation.col(0);
   heading.z() = 0.0;
   if (heading.norm() < 1e-9)
-    dbm::detail::fail("direction is zero and the start has no line or surface contact whose heading gives the robot's right");
+    dbm::detail::fail(
+        "direction is zero and the start has no line or surface contact whose heading gives the robot's right");
   return heading.normalized().cross(Eigen::Vector3d::UnitZ());
 }
 
@@ -204,11 +205,13 @@ class Planner {
     std::vector<int> order;
     for (std::size_t s = 1; s <= n; ++s) order.push_back(indexOfSite(targets_, cycle[(pointer + s) % n]));
     for (std::size_t k = 0; k < targets_.size(); ++k)
-      if (std::find(order.begin(), order.end(), static_cast<int>(k)) == order.end()) order.push_back(static_cast<int>(k));
+      if (std::find(order.begin(), order.end(), static_cast<int>(k)) == order.end())
+        order.push_back(static_cast<int>(k));
     // The most slippery first (a hand on a low-friction patch before a foot on the slope).
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
       if (a < 0 || b < 0) return b < 0 && a >= 0;
-      return targets_[static_cast<std::size_t>(a)].contact.cone().mu() < targets_[static_cast<std::size_t>(b)].contact.cone().mu();
+      return targets_[static_cast<std::size_t>(a)].contact.cone().mu() <
+             targets_[static_cast<std::size_t>(b)].contact.cone().mu();
     });
     for (int k : order) {
       if (k == limb || k < 0) continue;
@@ -218,10 +221,11 @@ class Planner {
       better[static_cast<std::size_t>(k)].contact = withMu(t.contact, best);
       if (!canBreak(better, limb)) continue;
       const std::optional<std::size_t> on = world_.surfaceAt(t.referencePoint(), options_.landing_tolerance);
-      why = targets_[static_cast<std::size_t>(limb)].site + " cannot be lifted: the other contacts cannot hold the robot (margin " +
-            number(marginWithout(targets_, limb)) + " N), because " + t.site + (on ? " on '" + world_.surfaces()[*on].name + "'" : "") +
-            " (mu = " + number(t.contact.cone().mu()) + ") would slide; with mu = " + number(best) +
-            " they could, so " + t.site + " moves first";
+      why = targets_[static_cast<std::size_t>(limb)].site +
+            " cannot be lifted: the other contacts cannot hold the robot (margin " +
+            number(marginWithout(targets_, limb)) + " N), because " + t.site +
+            (on ? " on '" + world_.surfaces()[*on].name + "'" : "") + " (mu = " + number(t.contact.cone().mu()) +
+            ") would slide; with mu = " + number(best) + " they could, so " + t.site + " moves first";
       return k;
     }
     return -1;
@@ -302,7 +306,8 @@ ContactPlan planContacts(const Model& model, const World& world, const std::vect
       for (const ContactTarget& t : start) known += (known.empty() ? "" : ", ") + t.site;
       fail("cycle names limb '" + limb + "', which is not a contact of the start (" + known + ")");
     }
-  if (!std::isfinite(stride) || !(stride > 0.0)) fail("stride must be finite and > 0, got " + dbm::detail::show(stride));
+  if (!std::isfinite(stride) || !(stride > 0.0))
+    fail("stride must be finite and > 0, got " + dbm::detail::show(stride));
   if (steps < 0) fail("steps must be >= 0, got " + dbm::detail::show(steps));
   const Eigen::Vector3d direction = options.direction.norm() > 0.0 ? options.direction.normalized() : rightOf(start);
 
@@ -334,7 +339,8 @@ ContactPlan planContacts(const Model& model, const World& world, const std::vect
       }
       // The current posture was made ready for the blocked limb: shift the weight for this one.
       if (!planner.prepare(limb) || !planner.canBreak(planner.targets(), limb)) {
-        plan.reason = reason + ", but " + planner.targets()[static_cast<std::size_t>(limb)].site + " cannot be lifted either";
+        plan.reason = reason + ", but " + planner.targets()[static_cast<std::size_t>(limb)].site +
+                      " cannot be lifted either";
         break;
       }
     }
@@ -374,7 +380,8 @@ ContactPlan planPhases(const Model& model, const World& world, const std::vector
   validateTargets(model, start, "start");
   if (phases.empty()) fail("phases must not be empty");
   for (std::size_t i = 0; i < phases.size(); ++i) {
-    if (phases[i].contacts.empty()) fail("phase " + std::to_string(i) + " ('" + phases[i].description + "') has no contacts");
+    if (phases[i].contacts.empty())
+      fail("phase " + std::to_string(i) + " ('" + phases[i].description + "') has no contacts");
     validateTargets(model, phases[i].contacts, ("phase " + std::to_string(i)).c_str());
   }
   ContactPlan plan;
@@ -421,11 +428,14 @@ ContactPlan planPhases(const Model& model, const World& world, const std::vector
     // Before the step: the margin of the previous stance without the limb when it was in it (a
     // lift), else of the whole previous stance; at the previous posture.
     const int k = indexOfSite(previous, changed->site);
-    const double marginBefore = k >= 0 && previous.size() > 1 ? planner.marginWithout(previous, k) : planner.margin(previous);
+    const double marginBefore = k >= 0 && previous.size() > 1 ? planner.marginWithout(previous, k)
+                                                              : planner.margin(previous);
     const std::optional<std::size_t> on = world.surfaceAt(changed->referencePoint(), options.landing_tolerance);
     const bool present = indexOfSite(phase.contacts, changed->site) >= 0;
-    PlanStep step{changed->site, on && present ? world.surfaces()[*on].name : std::string(), *changed, posture.q,
-                  marginBefore, false, phase.description, posture};
+    PlanStep step{changed->site,     on && present ? world.surfaces()[*on].name : std::string(),
+                  *changed,          posture.q,
+                  marginBefore,      false,
+                  phase.description, posture};
     plan.steps.push_back(std::move(step));
     planner.setState(phase.contacts, posture.q);
     previous = phase.contacts;

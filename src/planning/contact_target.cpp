@@ -19,8 +19,8 @@ int targetFrame(const Model& model, const std::string& site) {
   if (model.hasFrame(site)) return model.frameId(site);
   std::string known;
   for (const ContactSite& s : model.contact_sites) known += (known.empty() ? "" : ", ") + s.name;
-  dbm::detail::fail("unknown contact site or frame '" + site + "' (the model's contact sites: " +
-                    (known.empty() ? "none" : known) + ")");
+  dbm::detail::fail("unknown contact site or frame '" + site +
+                    "' (the model's contact sites: " + (known.empty() ? "none" : known) + ")");
 }
 
 void validateTargets(const Model& model, const std::vector<ContactTarget>& targets, const char* what) {

@@ -29,8 +29,8 @@ class IpoptPostureNlp : public Ipopt::TNLP {
               const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess, Ipopt::Index* iRow,
               Ipopt::Index* jCol, Ipopt::Number* values) override;
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* z_L,
-                         const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number* g,
-                         const Ipopt::Number* lambda, Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
+                         const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda,
+                         Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
                          Ipopt::IpoptCalculatedQuantities* ip_cq) override;
 
   /// The final iterate (the starting point until Ipopt reports one) and its multipliers.

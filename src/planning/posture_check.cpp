@@ -38,8 +38,7 @@ std::string number(double value) {
 }  // namespace
 
 void checkPosture(const Model& model, Data& data, const PostureRequest& request, const Stance& stance,
-                  const Eigen::VectorXd& q_in, const Eigen::VectorXd& wrenches,
-                  PostureResult& result) {
+                  const Eigen::VectorXd& q_in, const Eigen::VectorXd& wrenches, PostureResult& result) {
   Verdict verdict;
   // Joint limits (Ipopt keeps its iterates within bounds; a rounding-sized excess is clamped).
   Eigen::VectorXd q = q_in;
@@ -88,7 +87,7 @@ void checkPosture(const Model& model, Data& data, const PostureRequest& request,
   for (int c = 6; c < model.nv; ++c) {
     const double limit = model.effort_limit(c);
     if (std::abs(torques(c)) > (1.0 + kTorqueTolerance) * limit)
-       verdict.fail("torque of joint '" + jointOfCoordinate(model, c + 1) + "' is " + number(torques(c)) +
+      verdict.fail("torque of joint '" + jointOfCoordinate(model, c + 1) + "' is " + number(torques(c)) +
                    " N m, beyond its limit " + number(limit));
   }
 

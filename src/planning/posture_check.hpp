@@ -13,7 +13,6 @@ namespace dbm::planning::detail {
 /// Fills result's q (joints clamped into their limits when outside by <= 1e-9), wrenches, torques,
 /// contact_errors, com, margin, success and reason. `stance` holds the contacts at their targets.
 void checkPosture(const Model& model, Data& data, const PostureRequest& request, const Stance& stance,
-                  const Eigen::VectorXd& q, const Eigen::VectorXd& wrenches,
-                  PostureResult& result);
+                  const Eigen::VectorXd& q, const Eigen::VectorXd& wrenches, PostureResult& result);
 
 }  // namespace dbm::planning::detail

@@ -47,7 +47,8 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> makeApplication(const PostureOptions& o
   Ipopt::OptionsList& opt = *app->Options();
   opt.SetStringValue("sb", "yes");  // no banner
   opt.SetIntegerValue("print_level", o.print_level);
-  opt.SetStringValue("hessian_approximation", o.hessian == HessianApproximation::LimitedMemory ? "limited-memory" : "exact");
+  opt.SetStringValue("hessian_approximation",
+                     o.hessian == HessianApproximation::LimitedMemory ? "limited-memory" : "exact");
   opt.SetIntegerValue("limited_memory_max_history", o.lbfgs_history);
   opt.SetNumericValue("tol", o.tolerance);
   opt.SetNumericValue("constr_viol_tol", o.constraint_tolerance);

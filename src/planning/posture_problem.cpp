@@ -32,7 +32,7 @@ Eigen::Matrix3d orientationRate(const Eigen::Vector3d& phi, const Eigen::Matrix3
   const double t = phi.norm();
   // Series near 0; at a half turn (sin t = 0) the second term's limit is 0.
   const double s = std::sin(t);
-  const double c = t < 1e-4               ? 1.0 / 12.0 + t * t / 720.0
+  const double c = t < 1e-4              ? 1.0 / 12.0 + t * t / 720.0
                    : std::abs(s) < 1e-12 ? 1.0 / (t * t)
                                          : 1.0 / (t * t) - (1.0 + std::cos(t)) / (2.0 * t * s);
   const Eigen::Matrix3d k = spatial::skew(phi);
@@ -78,8 +78,10 @@ PostureProblem::PostureProblem(const Model& model, const PostureOptions& options
     : model_(model), options_(options), data_(model), torques_(model), stance_() {
   if (!model.floating_base || model.njoints < 2 || model.joint_types[1] != JointType::Free || model.idx_q[1] != 0 ||
       model.nq != model.nv + 1)
-    dbm::detail::fail("the posture generator needs a floating-base model whose only multi-DoF joint is the free joint "
-                      "first in q (model '" + model.name + "')");
+    dbm::detail::fail(
+        "the posture generator needs a floating-base model whose only multi-DoF joint is the free joint "
+        "first in q (model '" +
+        model.name + "')");
   nv_ = model.nv;
   const double g = model.gravity.norm();
   if (!(g > 0.0) || !(model.total_mass > 0.0))
@@ -475,14 +477,15 @@ void PostureProblem::lagrangianGradient(const Eigen::Ref<const Eigen::VectorXd>&
   if (comBox_) yq.noalias() += jcom_.transpose() * lambda.segment<3>(comRow_);
   torqueWeights_.setZero(nv_);
   for (std::size_t t = 0; t < torqueColumns_.size(); ++t)
-    torqueWeights_(torqueColumns_[t]) = lambda(torqueRow_ + static_cast<int>(t)) / model_.effort_limit(torqueColumns_[t]);
+    torqueWeights_(torqueColumns_[t]) = lambda(torqueRow_ + static_cast<int>(t)) /
+                                        model_.effort_limit(torqueColumns_[t]);
   yq_.resize(nv_);
   torques_.weightedDerivative(model_, data_, torqueWeights_, yq_);
   yq += yq_;
   for (int k = 0; k < targets; ++k) {
     const StanceRows s = stance_.rowRange(k);
-    yf.segment(s.wrench_offset, s.wrench_size).noalias() -=
-        weight_ * (frameJ_.middleRows(6 * k, s.wrench_size) * torqueWeights_);
+    yf.segment(s.wrench_offset, s.wrench_size).noalias() -= weight_ *
+                                                            (frameJ_.middleRows(6 * k, s.wrench_size) * torqueWeights_);
   }
   yq.noalias() += jcom_.transpose() * (spatial::skew(gUnit_) * lambda.segment<3>(balanceRow_ + 3));
   yf.noalias() += g0_.transpose() * lambda.segment<6>(balanceRow_);
@@ -517,7 +520,8 @@ const Eigen::MatrixXd& PostureProblem::lagrangianHessian(const Eigen::Ref<const 
 
 void PostureProblem::jacobianValues(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> values) {
   evaluate(x);
-  for (std::size_t e = 0; e < structure_.size(); ++e) values(static_cast<Eigen::Index>(e)) = jac_(structure_[e].first, structure_[e].second);
+  for (std::size_t e = 0; e < structure_.size(); ++e)
+    values(static_cast<Eigen::Index>(e)) = jac_(structure_[e].first, structure_[e].second);
 }
 
 }  // namespace dbm::planning::detail

@@ -87,8 +87,8 @@ class PostureProblem {
   void evaluateKinematics(const Eigen::Ref<const Eigen::VectorXd>& x);
   void evaluate(const Eigen::Ref<const Eigen::VectorXd>& x);
   void objectiveGradientInVelocity(Eigen::Ref<Eigen::VectorXd> grad) const;  // base entries in v coordinates
-  void toVariables(Eigen::Ref<Eigen::VectorXd> grad) const;  // base entries: v coordinates -> x
-  Eigen::VectorXd referenceOnTargets();  // the default starting point
+  void toVariables(Eigen::Ref<Eigen::VectorXd> grad) const;                  // base entries: v coordinates -> x
+  Eigen::VectorXd referenceOnTargets();                                      // the default starting point
   void placeOnTargets(Eigen::VectorXd& x);    // the start's contacts moved onto their targets
   void balancedWrenches(Eigen::VectorXd& x);  // the start's wrenches from check_motion
   void configurationInto(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd& q) const;
@@ -99,8 +99,8 @@ class PostureProblem {
   StaticTorques torques_;
   PostureRequest request_;
   Stance stance_;
-  double weight_ = 0.0;      // W = m |g|
-  Eigen::Vector3d gUnit_;    // g / |g|
+  double weight_ = 0.0;    // W = m |g|
+  Eigen::Vector3d gUnit_;  // g / |g|
   int nv_ = 0, w_ = 0, n_ = 0, m_ = 0;
   bool comTarget_ = false, comBox_ = false;
   // Row blocks.

@@ -13,7 +13,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Eigen::Matrix3d rotationY(double angle) { return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+Eigen::Matrix3d rotationY(double angle) {
+  return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
+}
 
 Eigen::MatrixXd rectangle(double x0, double x1, double y0, double y1) {
   Eigen::MatrixXd v(4, 2);
@@ -67,13 +69,13 @@ Scene slopeScene(const Model& model, double patch_mu) {
                          Eigen::Vector3d(0.0, 0.0, 0.65), mu);
   scene.world.addSurface("patch", rectangle(0.45, 0.80, -0.35, -0.25), Eigen::Matrix3d::Identity(),
                          Eigen::Vector3d(0.0, 0.0, 0.65), patch_mu);
-  scene.start = {
-      ContactTarget("left_sole", siteContact(model, "left_sole", mu), slope, Eigen::Vector3d(0.0, fy, 0.0)),
-      ContactTarget("right_sole", siteContact(model, "right_sole", mu), slope, Eigen::Vector3d(0.0, -fy, 0.0)),
-      ContactTarget("left_hand_contact", siteContact(model, "left_hand_contact", mu), Eigen::Matrix3d::Identity(),
-                    Eigen::Vector3d(0.63, hy, 0.65)),
-      ContactTarget("right_hand_contact", siteContact(model, "right_hand_contact", mu), Eigen::Matrix3d::Identity(),
-                    Eigen::Vector3d(0.63, -hy, 0.65))};
+  scene.start = {ContactTarget("left_sole", siteContact(model, "left_sole", mu), slope, Eigen::Vector3d(0.0, fy, 0.0)),
+                 ContactTarget("right_sole", siteContact(model, "right_sole", mu), slope,
+                               Eigen::Vector3d(0.0, -fy, 0.0)),
+                 ContactTarget("left_hand_contact", siteContact(model, "left_hand_contact", mu),
+                               Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.63, hy, 0.65)),
+                 ContactTarget("right_hand_contact", siteContact(model, "right_hand_contact", mu),
+                               Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.63, -hy, 0.65))};
   scene.cycle = {"right_hand_contact", "left_hand_contact", "right_sole", "left_sole"};
   scene.stride = 0.15;
   scene.steps = 14;
@@ -115,14 +117,16 @@ Scene rampScene(const Model& model) {
   const ContactTarget leftTop("left_sole", leftSole, flat, Eigen::Vector3d(0.75, 0.1, height));
 
   scene.start = {leftGround, rightGround};
-  scene.phases = {
-      {"the left foot lifted: single support on the right foot", {rightGround}},
-      {"left foot on the ramp", {leftRamp, rightGround}},
-      {"hands on the handlebars (point contacts)", {leftRamp, rightGround, leftHand, rightHand}},
-      {"the right foot lifted: the left foot and the hands hold the robot", {leftRamp, leftHand, rightHand}},
-      {"right foot on top, the left foot reduced to its front-edge line contact", {leftEdge, rightTop, leftHand, rightHand}},
-      {"the left foot lifted: the right foot and the hands hold the robot", {rightTop, leftHand, rightHand}},
-      {"left foot on top", {leftTop, rightTop, leftHand, rightHand}}};
+  scene.phases = {{"the left foot lifted: single support on the right foot", {rightGround}},
+                  {"left foot on the ramp", {leftRamp, rightGround}},
+                  {"hands on the handlebars (point contacts)", {leftRamp, rightGround, leftHand, rightHand}},
+                  {"the right foot lifted: the left foot and the hands hold the robot",
+                   {leftRamp, leftHand, rightHand}},
+                  {"right foot on top, the left foot reduced to its front-edge line contact",
+                   {leftEdge, rightTop, leftHand, rightHand}},
+                  {"the left foot lifted: the right foot and the hands hold the robot",
+                   {rightTop, leftHand, rightHand}},
+                  {"left foot on top", {leftTop, rightTop, leftHand, rightHand}}};
   scene.options.reference = crouch(model, 0.3, -0.15, 0.0, 0.0, -0.3, 0.0);
   return scene;
 }

@@ -15,7 +15,9 @@ double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x()
 
 }  // namespace
 
-Eigen::Vector3d Surface::toLocal(const Eigen::Vector3d& world) const { return rotation.transpose() * (world - position); }
+Eigen::Vector3d Surface::toLocal(const Eigen::Vector3d& world) const {
+  return rotation.transpose() * (world - position);
+}
 
 bool Surface::containsLocal(const Eigen::Vector2d& point, double tolerance) const {
   const Eigen::Index n = vertices.rows();
@@ -43,8 +45,8 @@ void World::addSurface(const std::string& name, const Eigen::MatrixXd& vertices,
   if (vertices.cols() == 3) {
     const double off = vertices.col(2).cwiseAbs().maxCoeff();
     if (off > 1e-9)
-      fail("vertices of " + what + " are not planar: the polygon lies in its frame's z = 0 plane, but a vertex has z = " +
-           show(off));
+      fail("vertices of " + what +
+           " are not planar: the polygon lies in its frame's z = 0 plane, but a vertex has z = " + show(off));
   }
   dbm::detail::requireRotation(rotation, "rotation of " + what);
   dbm::detail::requireFinite(position, ("position of " + what).c_str());
@@ -90,7 +92,8 @@ const Surface& World::surface(const std::string& name) const {
     if (s.name == name) return s;
   std::string known;
   for (const Surface& s : surfaces_) known += (known.empty() ? "" : ", ") + s.name;
-  dbm::detail::fail("no surface named '" + name + "' in the world (surfaces: " + (known.empty() ? "none" : known) + ")");
+  dbm::detail::fail("no surface named '" + name + "' in the world (surfaces: " + (known.empty() ? "none" : known) +
+                    ")");
 }
 
 std::optional<std::size_t> World::surfaceAt(const Eigen::Vector3d& point, double distance) const {

@@ -5,8 +5,8 @@
 
 namespace dbm::qp_detail {
 
-// out = lhs * rhs (out -= lhs * rhs when Subtract) in blocks of at most 64 in every dimension, so that the product's packing
-// buffers stay within Eigen's stack allocation limit (no heap).
+// out = lhs * rhs (out -= lhs * rhs when Subtract) in blocks of at most 64 in every dimension, so that the product's
+// packing buffers stay within Eigen's stack allocation limit (no heap).
 template <bool Subtract = false, typename Lhs, typename Rhs, typename Out>
 void productInBlocks(const Lhs& lhs, const Rhs& rhs, Out&& out) {
   constexpr int kBlock = 64;

@@ -42,8 +42,7 @@ struct CacheState {
     if (hasAny(changed, QPChange::A)) nullSpace = false;
     if (hasAny(changed, QPChange::H | QPChange::A)) factor = false;
     if (hasAny(changed, QPChange::A | QPChange::C)) nullSpaceRows = false;
-    if (hasAny(changed, QPChange::H | QPChange::A | QPChange::C))
-      repeatedMatrices = activeSet = shortcutFactor = false;
+    if (hasAny(changed, QPChange::H | QPChange::A | QPChange::C)) repeatedMatrices = activeSet = shortcutFactor = false;
   }
 
   /// New tolerances: every copy and everything derived is re-made with them (the warm start

@@ -256,7 +256,6 @@ struct DenseProblem {
     norm = (norm > 0).select(norm, 1.0);
     return finite;
   }
-
 };
 
 }  // namespace dbm::qp_detail

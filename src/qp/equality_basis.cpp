@@ -380,13 +380,11 @@ double EqualityBasis::zRowDot(int j, const Eigen::VectorXd& w) const {
 }
 
 void EqualityBasis::applyQ(Eigen::VectorXd& v) {
-  for (int k = rank_ - 1; k >= 0; --k)
-    reflectColumns(v.tail(n_ - k), qr_.col(k).tail(n_ - k - 1), tau_(k));
+  for (int k = rank_ - 1; k >= 0; --k) reflectColumns(v.tail(n_ - k), qr_.col(k).tail(n_ - k - 1), tau_(k));
 }
 
 void EqualityBasis::applyQt(Eigen::VectorXd& v) {
-  for (int k = 0; k < rank_; ++k)
-    reflectColumns(v.tail(n_ - k), qr_.col(k).tail(n_ - k - 1), tau_(k));
+  for (int k = 0; k < rank_; ++k) reflectColumns(v.tail(n_ - k), qr_.col(k).tail(n_ - k - 1), tau_(k));
 }
 
 void EqualityBasis::particular(const Eigen::VectorXd& b, Eigen::VectorXd& xp) {

@@ -70,13 +70,13 @@ class EqualityBasis {
   // Variable reduction: lu_ (n x neCap) holds, in column k (row k of A, in the order taken),
   // U(k, j) in rows j >= k and the multipliers L(k, j) in rows j < k; variables are permuted
   // (position i holds variable varPerm_(i)).
-  Eigen::MatrixXd lu_, reduced_;  // reduced_: (U1^-1 U2)' in its top-left (n - rank) x rank
-  Eigen::VectorXd inversePivot_;  // 1 / U(k, k), for the triangular solves
+  Eigen::MatrixXd lu_, reduced_;        // reduced_: (U1^-1 U2)' in its top-left (n - rank) x rank
+  Eigen::VectorXd inversePivot_;        // 1 / U(k, k), for the triangular solves
   Eigen::VectorXi varPerm_, position_;  // position_(varPerm_(i)) = i
   // QR: R on and above the diagonal of qr_, Householder vectors below.
   Eigen::MatrixXd qr_;
   Eigen::VectorXd tau_, norm0_, norm2_, exact2_, v_, t_, gathered_;
-  Eigen::VectorXi perm_;  // column k of lu_ / qr_ is row perm_(k) of A
+  Eigen::VectorXi perm_;     // column k of lu_ / qr_ is row perm_(k) of A
   Eigen::MatrixXd Z_, ZtZ_;  // Z_: the QR's orthonormal Z (variable reduction never forms Z)
 };
 

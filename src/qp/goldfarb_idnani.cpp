@@ -383,8 +383,8 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   return mainLoop(p, limits, iterations);
 }
 
-CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen::VectorXd& g,
-                                             const CoreLimits& limits, int& iterations) {
+CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen::VectorXd& g, const CoreLimits& limits,
+                                             int& iterations) {
   feasibilityTolerance_ = limits.feasibilityTolerance;
   dependencyTolerance_ = limits.dependencyTolerance;
   g_ = &g;

@@ -22,8 +22,8 @@
 #include "equality_basis.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Householder>
 #include <Eigen/Core>
+#include <Eigen/Householder>
 #include <chrono>
 
 namespace dbm::qp_detail {
@@ -96,7 +96,7 @@ class GoldfarbIdnani {
   double normalDot(const DenseProblem& p, int id, int sign, const Eigen::VectorXd& v) const;
   double rhs(const DenseProblem& p, int id, int sign) const;
   void computeD(const DenseProblem& p, int id, int sign);  // d_ = J' n (n in working space)
-  void formInverseFactor(const Eigen::MatrixXd& L);       // J0_ = L^-T on the top-left dim_ block
+  void formInverseFactor(const Eigen::MatrixXd& L);        // J0_ = L^-T on the top-left dim_ block
 
   // Factorisation updates (on the working space of dimension dim_).
   AddResult addToFactorization(int id, int sign, double multiplier);
@@ -140,11 +140,11 @@ class GoldfarbIdnani {
   int shortCount_ = 0;
 
   int n_ = 0, neCap_ = 0, mCap_ = 0;
-  int dim_ = 0;               // working dimension: n, or n - rank(A) when eliminating
-  bool eliminated_ = false;   // the mode of the current factorisation
+  int dim_ = 0;              // working dimension: n, or n - rank(A) when eliminating
+  bool eliminated_ = false;  // the mode of the current factorisation
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::MatrixXd factorInput_;   // H + reg I, or Z'(H + reg I)Z in its top-left corner
-  CacheState* cache_ = nullptr;   // what of the below is current (see allocate)
+  Eigen::MatrixXd factorInput_;  // H + reg I, or Z'(H + reg I)Z in its top-left corner
+  CacheState* cache_ = nullptr;  // what of the below is current (see allocate)
   // The factorisation's regularisation, pivot ratio and verdict (positive definite or not).
   double cachedReg_ = -1;
   double cachedRatio_ = 0;
@@ -156,8 +156,8 @@ class GoldfarbIdnani {
   Eigen::VectorXd x_, d_, z_, r_, u_, work_, work2_, cx_, rowCopy_, hv_, hw_;
   Eigen::VectorXi activeId_, activeSign_, status_;
   Eigen::VectorXi warmCopy_;  // status_ copied as a warm start for solve()
-  Eigen::VectorXd mask_;   // 0 for an inactive row/bound, -inf for an active one (status_ layout)
-  Eigen::VectorXd score_;  // violation scores of the last scan (status_ layout)
+  Eigen::VectorXd mask_;      // 0 for an inactive row/bound, -inf for an active one (status_ layout)
+  Eigen::VectorXd score_;     // violation scores of the last scan (status_ layout)
   Eigen::MatrixXd Linv_;
 
   // Elimination state.
@@ -169,7 +169,7 @@ class GoldfarbIdnani {
   bool c0Dirty_ = true;
 
   bool scanAtX_ = false;  // cx_ holds C x at x_ (the last full scan found nothing violated)
-  int q_ = 0;  // active constraints (inequalities and bounds; equalities are eliminated)
+  int q_ = 0;             // active constraints (inequalities and bounds; equalities are eliminated)
 };
 
 }  // namespace dbm::qp_detail

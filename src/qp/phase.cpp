@@ -60,15 +60,15 @@ bool Phase::isUnboundedRay(const Eigen::VectorXd& d, double hScale) const {
   return true;
 }
 
-QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool useWarm,
-                    const Eigen::VectorXd* centre0, int& iterations, bool hot) {
+QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool useWarm, const Eigen::VectorXd* centre0,
+                    int& iterations, bool hot) {
   double pivotRatio = 0;
   // The same H as last time keeps its factor, and the verdict definite / semi-definite with it.
   double cachedReg = 0;
   const bool cached = core.holdsFactorOf(problem, cachedReg);
-  const bool definite =
-      cached ? cachedReg == 0.0
-             : (core.factorize(problem, 0.0, limits.dependencyTolerance, pivotRatio) && pivotRatio >= settings.definiteness_tolerance);
+  const bool definite = cached ? cachedReg == 0.0
+                               : (core.factorize(problem, 0.0, limits.dependencyTolerance, pivotRatio) &&
+                                  pivotRatio >= settings.definiteness_tolerance);
   if (definite) {
     if (hot && cached) return fromCore(core.resolveLinearTerm(problem, problem.g, limits, iterations));
     return fromCore(core.solve(problem, problem.g, useWarm ? &warm : nullptr, limits, iterations));

@@ -56,8 +56,8 @@ void assertUnchanged(const qp_detail::DenseProblem& p, const QPProblem& q, QPCha
          "QPChange says A is unchanged, but it changed");
   assert((!hasAny(kept, QPChange::B) || p.b.head(ne) == q.b) && "QPChange says b is unchanged, but it changed");
   assert((!hasAny(kept, QPChange::C) || p.C.topRows(m) == q.C) && "QPChange says C is unchanged, but it changed");
-  assert((!hasAny(kept, QPChange::Bounds) || (p.lower.head(m) == q.lower && p.upper.head(m) == q.upper &&
-                                              p.lb == q.lb && p.ub == q.ub)) &&
+  assert((!hasAny(kept, QPChange::Bounds) ||
+          (p.lower.head(m) == q.lower && p.upper.head(m) == q.upper && p.lb == q.lb && p.ub == q.ub)) &&
          "QPChange says the bounds are unchanged, but they changed");
 #endif
 }
@@ -112,8 +112,8 @@ void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) 
   qp_detail::CacheState& cache = work_->main.cache;
   cache.warmSet = true;
   cache.initialPoint = false;
-  cache.lastX = false;       // an explicit active set comes without a matching point
-  cache.activeSet = false;   // and replaces the core's own
+  cache.lastX = false;      // an explicit active set comes without a matching point
+  cache.activeSet = false;  // and replaces the core's own
 }
 
 void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const QPProblem& problem) {
@@ -193,8 +193,8 @@ void QPSolver::readProblem(const QPProblem& problem, QPChange read) {
       for (int j = 0; j < n_; ++j)
         for (int i = j + 1; i < n_; ++i)
           if (std::abs(q.H(i, j) - q.H(j, i)) > settings_.symmetry_tolerance * p.hScale)
-            fail("H must be symmetric: H(" + show(i) + ", " + show(j) + ") = " + show(q.H(i, j)) + " but H(" +
-                 show(j) + ", " + show(i) + ") = " + show(q.H(j, i)));
+            fail("H must be symmetric: H(" + show(i) + ", " + show(j) + ") = " + show(q.H(i, j)) + " but H(" + show(j) +
+                 ", " + show(i) + ") = " + show(q.H(j, i)));
     }
     // Symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle.
   }

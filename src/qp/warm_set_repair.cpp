@@ -230,7 +230,8 @@ bool WarmSetShortcut::fullScan(const DenseProblem& p) {
   }
   {
     const auto x = x_.array();
-    score_.segment(mCap_, n_) = (p.lb.array() - x - p.lbThreshold.array()).max(x - p.ub.array() - p.ubThreshold.array());
+    score_.segment(mCap_, n_) =
+        (p.lb.array() - x - p.lbThreshold.array()).max(x - p.ub.array() - p.ubThreshold.array());
     for (int j = 0; j < n_; ++j) consider(mCap_ + j, score_(mCap_ + j));
   }
   loadCandidateRows(p);
@@ -416,7 +417,8 @@ bool WarmSetShortcut::repair(const DenseProblem& p, int maxSteps) {
         updateIterate();
         break;
       }
-      if (!(leavingRow >= 0 ? appendChange(p, Change::Remove, leavingRow, 0) : deleteChange(leavingChange))) return false;
+      if (!(leavingRow >= 0 ? appendChange(p, Change::Remove, leavingRow, 0) : deleteChange(leavingChange)))
+        return false;
     }
   }
   steps_ = steps;

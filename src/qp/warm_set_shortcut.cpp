@@ -27,8 +27,8 @@ void WarmSetShortcut::allocate(int n, int mCap, CacheState& cache) {
   Hr_.setZero(n, n);
   scratch_.setZero(n, n);
   cx_.setZero(mCap);
-  for (Eigen::VectorXd* v : {&x_, &s_, &u_, &rw_, &w_, &x0_, &u0_, &xq_, &uq_, &xe_, &ue_, &zero_, &unit_, &np_, &z_,
-                             &ru_, &res_, &hx_})
+  for (Eigen::VectorXd* v :
+       {&x_, &s_, &u_, &rw_, &w_, &x0_, &u0_, &xq_, &uq_, &xe_, &ue_, &zero_, &unit_, &np_, &z_, &ru_, &res_, &hx_})
     v->setZero(n);
   for (Eigen::VectorXd* v : {&base_, &inversePivot_, &pi_, &piq_}) v->setZero(kMaxChanges);
   N_.setZero(n, kMaxChanges);
@@ -93,7 +93,7 @@ bool WarmSetShortcut::gatherRows(const DenseProblem& p, const Eigen::VectorXi& w
   for (int i = 0; i < mCap_ + n_; ++i) {
     const int side = warm(i);
     if (side == kInactive) continue;
-    if (held_ == n_) return false;  // more rows than variables: a degenerate vertex
+    if (held_ == n_) return false;            // more rows than variables: a degenerate vertex
     if (i < mCap_ && i >= p.m) return false;  // a row the problem no longer has
     const double value = i < mCap_ ? (side == kAtLower ? p.lower(i) : p.upper(i))
                                    : (side == kAtLower ? p.lb(i - mCap_) : p.ub(i - mCap_));
@@ -214,8 +214,7 @@ void WarmSetShortcut::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen:
   };
   for (int k = 0; k < held_ - ne_; ++k) assign(index_(k), -u_(ne_ + k));
   for (int j = 0; j < changes_; ++j)
-    if (type_(j) == static_cast<int>(Change::Add))
-      assign(cIndex_(j), -(cSide_(j) == kAtLower ? 1.0 : -1.0) * pi_(j));
+    if (type_(j) == static_cast<int>(Change::Add)) assign(cIndex_(j), -(cSide_(j) == kAtLower ? 1.0 : -1.0) * pi_(j));
 }
 
 }  // namespace dbm::qp_detail

@@ -83,10 +83,10 @@ class WarmSetShortcut {
                Eigen::VectorXd& u);
   bool repair(const DenseProblem& p, int maxSteps);
   bool appendChange(const DenseProblem& p, Change type, int index, int side);  // false: border singular
-  bool deleteChange(int j);                                                     // false: border singular
-  bool factorBorder();                       // LU of the Schur complement; false: singular
-  void solveBorder(Eigen::VectorXd& rhs);    // rhs <- S^-1 rhs (first changes_ entries)
-  void updateIterate();                      // x, u, pi of the current set
+  bool deleteChange(int j);                                                    // false: border singular
+  bool factorBorder();                     // LU of the Schur complement; false: singular
+  void solveBorder(Eigen::VectorXd& rhs);  // rhs <- S^-1 rhs (first changes_ entries)
+  void updateIterate();                    // x, u, pi of the current set
   void loadNormal(const DenseProblem& p, int index, int side, Eigen::VectorXd& out) const;
   double rhsOf(const DenseProblem& p, int index, int side) const;
   // The most violated constraint not in the set (index, side, slack < 0); false when none.
@@ -118,9 +118,9 @@ class WarmSetShortcut {
   Eigen::VectorXd inversePivot_;  // 1 / U(k, k) of the border's LU
   Eigen::MatrixXd N_, Gx_, Gu_, S_, lu_;
   Eigen::VectorXi piv_, type_, cIndex_, cSide_;
-  Eigen::VectorXi active_;  // status index -> side in the current set (kInactive when not)
-  Eigen::VectorXi rowOfW_;  // status index -> row of W, or -1
-  Eigen::VectorXi removed_; // row of W -> 1 when removed
+  Eigen::VectorXi active_;   // status index -> side in the current set (kInactive when not)
+  Eigen::VectorXi rowOfW_;   // status index -> row of W, or -1
+  Eigen::VectorXi removed_;  // row of W -> 1 when removed
   Eigen::VectorXd score_;
   Eigen::VectorXi candidates_;
   Eigen::MatrixXd candidateRows_;    // n x kMaxCandidates: column k is candidate k's normal (unsigned)

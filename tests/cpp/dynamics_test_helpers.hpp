@@ -1,7 +1,7 @@
 #pragma once
 // Shared helpers of the dynamics tests: the models they use and finite-difference tools.
-#include <dbm/dynamics/data.hpp>
 #include <dbm/dynamics/configuration.hpp>
+#include <dbm/dynamics/data.hpp>
 #include <dbm/dynamics/kinematics.hpp>
 #include <dbm/dynamics/model.hpp>
 

@@ -63,11 +63,14 @@ TEST_CASE("bad contacts are refused and change nothing", "[control][api]") {
   const FrictionCone cone = FrictionCone::typeA(0.5, 4);
   CHECK_THROWS_WITH(ctrl.addContact("left_glove", Contact::point(cone)), Contains("unknown frame 'left_glove'"));
   CHECK_THROWS_WITH(ctrl.addContact("left_sole", Contact::point(cone)), Contains("'left_sole' is already there"));
-  CHECK_THROWS_WITH(ctrl.addContact("left_hand_contact", Contact::point(cone), Eigen::Matrix3d(2.0 * Eigen::Matrix3d::Identity())),
+  CHECK_THROWS_WITH(ctrl.addContact("left_hand_contact", Contact::point(cone),
+                                    Eigen::Matrix3d(2.0 * Eigen::Matrix3d::Identity())),
                     Contains("surface_rotation of contact 'left_hand_contact'") && Contains("not a rotation"));
   const Contact sole = Contact::fromSite(ctrl.model().contactSite("left_sole"), cone);
-  CHECK_THROWS_WITH(ctrl.addContact("left_hand_contact", sole, test::wallRotation()), Contains("only for point contacts"));
-  CHECK_THROWS_WITH(ctrl.removeContact("right_hand_contact"), Contains("'right_hand_contact'") && Contains("there is none"));
+  CHECK_THROWS_WITH(ctrl.addContact("left_hand_contact", sole, test::wallRotation()),
+                    Contains("only for point contacts"));
+  CHECK_THROWS_WITH(ctrl.removeContact("right_hand_contact"),
+                    Contains("'right_hand_contact'") && Contains("there is none"));
   REQUIRE(ctrl.layout().size() == 2);
   CHECK(ctrl.layout()[1].name == "right_sole");
   CHECK(ctrl.wrenchSize() == 12);
@@ -177,11 +180,13 @@ TEST_CASE("a replaced contact takes effect at the next tick", "[control][api]") 
       ctrl.removeContact("left_sole");
       ctrl.addContact("left_sole", edge);
     }
-    if (k == 40) ctrl.addContact("right_hand_contact", Contact::point(FrictionCone::typeA(0.8, 8)), test::wallRotation());
+    if (k == 40)
+      ctrl.addContact("right_hand_contact", Contact::point(FrictionCone::typeA(0.8, 8)), test::wallRotation());
     const control::ControlOutput& out = ctrl.compute(q, v);
     const Stance& stance = ctrl.stance();
     REQUIRE(stance.contactCount() == (k < 40 ? 2 : 3));
-    CHECK(stance.contact(stance.indexOf("left_sole")).contact.kind() == (k < 20 ? ContactKind::Surface : ContactKind::Line));
+    CHECK(stance.contact(stance.indexOf("left_sole")).contact.kind() ==
+          (k < 20 ? ContactKind::Surface : ContactKind::Line));
     const auto levels = ctrl.hierarchy(q, v);
     CHECK((levels[0].A * out.x - levels[0].b).norm() <= 1e-8 * std::max(1.0, levels[0].b.norm()));
     const CompositeMatrix zbar = stance.compositeMatrix();

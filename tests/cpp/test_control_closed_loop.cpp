@@ -21,11 +21,11 @@ using dbm::control::WholeBodyController;
 namespace {
 
 struct LoopReport {
-  double worstDbm = 0.0;          // most negative Zbar F (composite DBM), 0 if none
-  double worstComError = 0.0;     // largest |c - c_ref| (m)
-  double worstContactDrift = 0.0; // how far a contact point moved (m)
-  std::vector<double> tickTimes;  // seconds (wall clock, ControlOutput::solve_time)
-  std::vector<double> tickCpu;    // seconds of this thread's CPU time (immune to preemption)
+  double worstDbm = 0.0;           // most negative Zbar F (composite DBM), 0 if none
+  double worstComError = 0.0;      // largest |c - c_ref| (m)
+  double worstContactDrift = 0.0;  // how far a contact point moved (m)
+  std::vector<double> tickTimes;   // seconds (wall clock, ControlOutput::solve_time)
+  std::vector<double> tickCpu;     // seconds of this thread's CPU time (immune to preemption)
 };
 
 double threadCpuSeconds() {
@@ -45,7 +45,8 @@ LoopReport runLoop(WholeBodyController& ctrl, int ticks) {
   const Eigen::Vector3d c0 = computeCenterOfMass(model, data, q);
   forwardKinematics(model, data, q);
   std::vector<Eigen::Vector3d> contactStart;
-  for (const auto& c : ctrl.layout()) contactStart.push_back(getFramePlacement(model, data, model.frameId(c.name)).translation);
+  for (const auto& c : ctrl.layout())
+    contactStart.push_back(getFramePlacement(model, data, model.frameId(c.name)).translation);
   auto& com = ctrl.task<control::ComTask>("com");
   // The hand holds where it starts (the benchmark's constant hand acceleration would stretch the
   // free arm into its singularity within the 2 s).
@@ -96,7 +97,8 @@ double percentile(std::vector<double> values, double p) {
 
 }  // namespace
 
-TEST_CASE("closed loop on flat ground tracks a CoM sinusoid with every force in its DBM", "[control][closed_loop][slow]") {
+TEST_CASE("closed loop on flat ground tracks a CoM sinusoid with every force in its DBM",
+          "[control][closed_loop][slow]") {
   WholeBodyController ctrl = standingController(2);
   const LoopReport r = runLoop(ctrl, 2000);
   CHECK(r.worstDbm >= -1e-8);
@@ -131,10 +133,11 @@ TEST_CASE("benchmark: full tick along the closed loop", "[.bench]") {
     const LoopReport r = runLoop(ctrl, 3000);
     const std::vector<double> wall(r.tickTimes.begin() + 10, r.tickTimes.end()),
         cpu(r.tickCpu.begin() + 10, r.tickCpu.end());
-    std::printf("m = %2d, %d contacts: wall median %.1f us, p99 %.1f us, max %.1f us; CPU median %.1f us, p99 %.1f us, "
-                "max %.1f us (%zu warm ticks); worst DBM %.2e, CoM error %.2e m\n",
-                c.faces, c.contacts, 1e6 * percentile(wall, 0.5), 1e6 * percentile(wall, 0.99), 1e6 * percentile(wall, 1.0),
-                1e6 * percentile(cpu, 0.5), 1e6 * percentile(cpu, 0.99), 1e6 * percentile(cpu, 1.0), wall.size(),
-                r.worstDbm, r.worstComError);
+    std::printf(
+        "m = %2d, %d contacts: wall median %.1f us, p99 %.1f us, max %.1f us; CPU median %.1f us, p99 %.1f us, "
+        "max %.1f us (%zu warm ticks); worst DBM %.2e, CoM error %.2e m\n",
+        c.faces, c.contacts, 1e6 * percentile(wall, 0.5), 1e6 * percentile(wall, 0.99), 1e6 * percentile(wall, 1.0),
+        1e6 * percentile(cpu, 0.5), 1e6 * percentile(cpu, 0.99), 1e6 * percentile(cpu, 1.0), wall.size(), r.worstDbm,
+        r.worstComError);
   }
 }

@@ -114,7 +114,8 @@ Eigen::VectorXd proximalLevel(const Eigen::MatrixXd& Az, const Eigen::VectorXd& 
         continue;
       }
     }
-    if (r->status != QPStatus::Optimal) FAIL("naive cascade, level " << name << ", proximal step " << step << ": " << toString(r->status));
+    if (r->status != QPStatus::Optimal)
+      FAIL("naive cascade, level " << name << ", proximal step " << step << ": " << toString(r->status));
     answer = r->x;
     const Eigen::VectorXd moved = answer.head(nz) - centre;
     const double slackMoved = (answer.tail(m) - slack).norm();
@@ -141,7 +142,8 @@ std::vector<double> naiveCascade(const std::vector<HierarchyLevel>& levels) {
     const Eigen::MatrixXd Az = L.A * N, Cz = L.C * N;
     const Eigen::VectorXd bz = L.b - L.A * basis.x0, cx0 = L.C * basis.x0;
     const Eigen::VectorXd lz = L.lower - cx0, uz = L.upper - cx0;
-    const Eigen::VectorXd answer = proximalLevel(Az, bz, Cz, lz, uz, heldA, heldB, heldC, heldLower, heldUpper, z, L.name);
+    const Eigen::VectorXd answer =
+        proximalLevel(Az, bz, Cz, lz, uz, heldA, heldB, heldC, heldLower, heldUpper, z, L.name);
     z = answer.head(nz);
     residuals.push_back(levelResidual(L, basis.x0 + N * z));
     // Hold this level at its optimum from now on: Az z = Az z*, the held rows kept as an

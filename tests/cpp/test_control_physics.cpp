@@ -91,7 +91,6 @@ TEST_CASE("controller answers satisfy eq. 22, the contact constraint and the com
     REQUIRE(out.levels[0].name == "torque_limits");
     REQUIRE(out.levels[1].name == "contact_stability");
     CHECK(out.levels[1].satisfied);
-    if (out.levels[0].satisfied)
-      CHECK((out.tau.cwiseAbs() - model.effort_limit.tail(na)).maxCoeff() <= 1e-8);
+    if (out.levels[0].satisfied) CHECK((out.tau.cwiseAbs() - model.effort_limit.tail(na)).maxCoeff() <= 1e-8);
   }
 }

@@ -49,8 +49,7 @@ TEST_CASE("frame Jacobians match finite differences of frame placements", "[dyna
         const Transform plus = placementAt(model, data, integrate(model, q, step), frame);
         const Transform minus = placementAt(model, data, integrate(model, q, -step), frame);
         numeric.col(k).head<3>() = (plus.translation - minus.translation) / (2 * kStep);
-        numeric.col(k).tail<3>() =
-            dbm::test::rotationVector(plus.rotation * minus.rotation.transpose()) / (2 * kStep);
+        numeric.col(k).tail<3>() = dbm::test::rotationVector(plus.rotation * minus.rotation.transpose()) / (2 * kStep);
       }
       CHECK(relativeError(J, numeric) < 1e-7);
       Eigen::MatrixXd rotated(6, model.nv);
@@ -82,7 +81,8 @@ TEST_CASE("frame velocity is J v and the acceleration bias is d/dt (J v)", "[dyn
     CHECK(relativeError(velocity, jacobianTimesV(q, frame)) < 1e-12);
     // Along q(t) = q ⊕ t v the generalized velocity stays v, so d/dt (J v) = J̇ v.
     const Eigen::VectorXd numeric = (jacobianTimesV(integrate(model, q, kStep * v), frame) -
-                                     jacobianTimesV(integrate(model, q, -kStep * v), frame)) / (2 * kStep);
+                                     jacobianTimesV(integrate(model, q, -kStep * v), frame)) /
+                                    (2 * kStep);
     CHECK(relativeError(bias, numeric) < 1e-6);
     Vector6d rotated;
     rotated << at.rotation.transpose() * bias.head<3>(), at.rotation.transpose() * bias.tail<3>();
@@ -211,7 +211,8 @@ TEST_CASE("a pendulum built by hand matches its textbook equations", "[dynamics]
   bob.com << 0.0, 0.0, -l;
   bob.inertia = Eigen::Matrix3d::Identity() * inertia;
   model.appendBodyInertia(1, bob);
-  model.frames.push_back(Frame{"bob", 1, Transform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -l)), FrameKind::User});
+  model.frames.push_back(
+      Frame{"bob", 1, Transform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -l)), FrameKind::User});
   model.finalize();
   Data data(model);
   const double theta = 0.4, omega = 1.3, alpha = -0.6;

@@ -1,8 +1,8 @@
 // Loading URDF: the built-in humanoid's contents, and clear errors for malformed files.
 #include <catch2/catch.hpp>
 
-#include <dbm/dynamics/robots.hpp>
 #include <dbm/dynamics/model.hpp>
+#include <dbm/dynamics/robots.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -15,19 +15,23 @@ using dbm::Model;
 namespace {
 
 // A two-link arm; pieces can be replaced to break it in one specific way.
-std::string twoLinkUrdf(const std::string& link2_inertial =
-                            R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
-                        const std::string& joint_type = "revolute", const std::string& child = "link2",
-                        const std::string& extra = "") {
+std::string twoLinkUrdf(
+    const std::string& link2_inertial =
+        R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
+    const std::string& joint_type = "revolute", const std::string& child = "link2", const std::string& extra = "") {
   return R"(<?xml version="1.0"?>
 <robot name="arm">
   <link name="link1"><inertial><mass value="2.0"/><inertia ixx="0.2" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.2"/></inertial></link>
-  <link name="link2">)" + link2_inertial + R"(</link>
-  <joint name="joint1" type=")" + joint_type + R"(">
-    <parent link="link1"/><child link=")" + child + R"("/>
+  <link name="link2">)" +
+         link2_inertial + R"(</link>
+  <joint name="joint1" type=")" +
+         joint_type + R"(">
+    <parent link="link1"/><child link=")" +
+         child + R"("/>
     <origin xyz="0 0 0.5" rpy="0 0 0"/><axis xyz="0 1 0"/>
     <limit lower="-1" upper="1" effort="10" velocity="2"/>
-  </joint>)" + extra + R"(
+  </joint>)" +
+         extra + R"(
 </robot>)";
 }
 
@@ -100,59 +104,74 @@ TEST_CASE("malformed URDFs give errors that name the culprit", "[dynamics][urdf]
   SECTION("bad XML") { requireErrorMentions("<robot name='x'><link name='a'>", "invalid URDF"); }
   SECTION("not a robot") { requireErrorMentions("<hello/>", "invalid URDF"); }
   SECTION("missing mass") {
-    requireErrorMentions(twoLinkUrdf(R"(<inertial><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"),
-                         "link2");
+    requireErrorMentions(
+        twoLinkUrdf(R"(<inertial><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"),
+        "link2");
   }
   SECTION("negative mass") {
     requireErrorMentions(
-        twoLinkUrdf(R"(<inertial><mass value="-1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"),
+        twoLinkUrdf(
+            R"(<inertial><mass value="-1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"),
         "link 'link2' has non-positive mass -1");
   }
   SECTION("zero mass with an inertia") {
     requireErrorMentions(
-        twoLinkUrdf(R"(<inertial><mass value="0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"),
+        twoLinkUrdf(
+            R"(<inertial><mass value="0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"),
         "link 'link2' has non-positive mass 0");
   }
   SECTION("inertia not positive definite") {
     requireErrorMentions(
-        twoLinkUrdf(R"(<inertial><mass value="1"/><inertia ixx="0.1" ixy="0.5" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"),
+        twoLinkUrdf(
+            R"(<inertial><mass value="1"/><inertia ixx="0.1" ixy="0.5" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"),
         "link 'link2' has an inertia that is not positive definite");
   }
   SECTION("inertia violating the triangle inequality") {
     requireErrorMentions(
-        twoLinkUrdf(R"(<inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.5"/></inertial>)"),
+        twoLinkUrdf(
+            R"(<inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.5"/></inertial>)"),
         "triangle inequality");
   }
   SECTION("unknown joint type") {
-    requireErrorMentions(twoLinkUrdf(
-        R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
-        "wobbly"), "joint1");
+    requireErrorMentions(
+        twoLinkUrdf(
+            R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
+            "wobbly"),
+        "joint1");
   }
   SECTION("unsupported joint type") {
-    requireErrorMentions(twoLinkUrdf(
-        R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
-        "planar"), "joint 'joint1' is planar");
+    requireErrorMentions(
+        twoLinkUrdf(
+            R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
+            "planar"),
+        "joint 'joint1' is planar");
   }
   SECTION("missing link") {
-    requireErrorMentions(twoLinkUrdf(
-        R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
-        "revolute", "ghost"), "ghost");
+    requireErrorMentions(
+        twoLinkUrdf(
+            R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
+            "revolute", "ghost"),
+        "ghost");
   }
   SECTION("a loop") {
     const std::string loop = R"(
   <joint name="closing" type="revolute"><parent link="link2"/><child link="link1"/><axis xyz="1 0 0"/>
     <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>)";
-    requireErrorMentions(twoLinkUrdf(
-        R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
-        "revolute", "link2", loop), "closes a kinematic loop");
+    requireErrorMentions(
+        twoLinkUrdf(
+            R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
+            "revolute", "link2", loop),
+        "closes a kinematic loop");
   }
   SECTION("a link with two parents") {
     const std::string second = R"(
   <link name="link3"/>
   <joint name="second_parent" type="fixed"><parent link="link3"/><child link="link2"/></joint>)";
-    requireErrorMentions(twoLinkUrdf(
-        R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
-        "revolute", "link2", second), "link 'link2' is the child of two joints");
+    requireErrorMentions(
+        twoLinkUrdf(
+            R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
+            "revolute", "link2", second),
+        "link 'link2' is the child of two joints");
   }
   SECTION("lower limit above upper") {
     std::string xml = twoLinkUrdf();
@@ -160,14 +179,18 @@ TEST_CASE("malformed URDFs give errors that name the culprit", "[dynamics][urdf]
     requireErrorMentions(xml, "joint1");
   }
   SECTION("contact site on an unknown frame") {
-    requireErrorMentions(twoLinkUrdf(
-        R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
-        "revolute", "link2", R"(<dbm_contact name="pad" frame="nowhere" vertices="0 0"/>)"), "nowhere");
+    requireErrorMentions(
+        twoLinkUrdf(
+            R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
+            "revolute", "link2", R"(<dbm_contact name="pad" frame="nowhere" vertices="0 0"/>)"),
+        "nowhere");
   }
   SECTION("contact site with odd vertices") {
-    requireErrorMentions(twoLinkUrdf(
-        R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
-        "revolute", "link2", R"(<dbm_contact name="pad" frame="link2" vertices="0 0 1; 2 3"/>)"), "pad");
+    requireErrorMentions(
+        twoLinkUrdf(
+            R"(<inertial><mass value="1.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)",
+            "revolute", "link2", R"(<dbm_contact name="pad" frame="link2" vertices="0 0 1; 2 3"/>)"),
+        "pad");
   }
 }
 

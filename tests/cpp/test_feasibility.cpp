@@ -28,7 +28,9 @@ dbm::Contact sole(double mu) {
   return dbm::Contact::surface(corners, dbm::FrictionCone::typeA(mu, 4));
 }
 
-Eigen::Matrix3d rotationY(double angle) { return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+Eigen::Matrix3d rotationY(double angle) {
+  return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
+}
 
 // Flat double support: feet 0.2 m apart, mu = 0.5.
 dbm::Stance flatFeet() {
@@ -286,8 +288,7 @@ void requireSameCheck(const dbm::MotionCheck& got, const dbm::MotionCheck& ref, 
 
 }  // namespace
 
-TEST_CASE("reduced margin LP: same margin as the full LP on random stances and demand sequences",
-          "[feasibility]") {
+TEST_CASE("reduced margin LP: same margin as the full LP on random stances and demand sequences", "[feasibility]") {
   // One checker per stance through a sequence of demands: repeats and small drifts (the
   // previous active set stays optimal), jumps and CoM moves (it does not), broken contacts and
   // cold restarts; every answer against the LP over (F, t) solved from scratch.

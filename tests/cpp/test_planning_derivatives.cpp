@@ -118,15 +118,15 @@ TEST_CASE("posture problem: constraint Jacobian and gradient match finite differ
   const auto cone = dbm::FrictionCone::typeA(0.7, 4);
   dbm::planning::PostureRequest request;
   const Eigen::Matrix3d tilt = dbm::test::rotationAbout(Eigen::Vector3d(1, 2, 3), 0.4);
-  request.contacts = {
-      ContactTarget("left_sole", dbm::Contact::surface(square, cone, Eigen::Vector3d(0.02, 0.01, 0.0)), tilt,
-                    Eigen::Vector3d(0.1, 0.2, 0.0)),
-      ContactTarget("right_sole", dbm::Contact::line(Eigen::Vector2d(0.15, -0.04), Eigen::Vector2d(0.13, 0.04), cone),
-                    Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, -0.2, 0.05)),
-      ContactTarget("left_hand_contact", dbm::Contact::point(cone, Eigen::Vector2d(0.02, -0.01)), tilt.transpose(),
-                    Eigen::Vector3d(0.4, 0.3, 1.0)),
-      ContactTarget("right_hand_contact", dbm::Contact::point(cone), Eigen::Matrix3d::Identity(),
-                    Eigen::Vector3d(0.4, -0.3, 1.0))};
+  request.contacts = {ContactTarget("left_sole", dbm::Contact::surface(square, cone, Eigen::Vector3d(0.02, 0.01, 0.0)),
+                                    tilt, Eigen::Vector3d(0.1, 0.2, 0.0)),
+                      ContactTarget("right_sole",
+                                    dbm::Contact::line(Eigen::Vector2d(0.15, -0.04), Eigen::Vector2d(0.13, 0.04), cone),
+                                    Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, -0.2, 0.05)),
+                      ContactTarget("left_hand_contact", dbm::Contact::point(cone, Eigen::Vector2d(0.02, -0.01)),
+                                    tilt.transpose(), Eigen::Vector3d(0.4, 0.3, 1.0)),
+                      ContactTarget("right_hand_contact", dbm::Contact::point(cone), Eigen::Matrix3d::Identity(),
+                                    Eigen::Vector3d(0.4, -0.3, 1.0))};
   request.q_init = q;
   request.com_target = Eigen::Vector3d(0.05, 0.0, 0.8);
   request.com_lower = Eigen::Vector3d(-1, -dbm::kInf, 0.5);
@@ -171,7 +171,8 @@ TEST_CASE("posture problem: constraint Jacobian and gradient match finite differ
   const Eigen::VectorXd lambda = Eigen::VectorXd::Random(m);
   Eigen::VectorXd lg(x.size());
   problem.lagrangianGradient(x, 0.7, lambda, lg);
-  CHECK((lg - (0.7 * grad + J.transpose() * lambda)).cwiseAbs().maxCoeff() < 1e-9 * std::max(1.0, lg.cwiseAbs().maxCoeff()));
+  CHECK((lg - (0.7 * grad + J.transpose() * lambda)).cwiseAbs().maxCoeff() <
+        1e-9 * std::max(1.0, lg.cwiseAbs().maxCoeff()));
   const Eigen::MatrixXd H = problem.lagrangianHessian(x, 0.7, lambda);
   CHECK((H - H.transpose()).cwiseAbs().maxCoeff() == 0.0);
   Eigen::MatrixXd fdH(x.size(), x.size());

@@ -3,8 +3,8 @@
 // standing posture's own contact placements (so that a solution is known to exist).
 #include <dbm/dynamics/center_of_mass.hpp>
 #include <dbm/dynamics/configuration.hpp>
-#include <dbm/feasibility/motion_checker.hpp>
 #include <dbm/dynamics/kinematics.hpp>
+#include <dbm/feasibility/motion_checker.hpp>
 #include <dbm/planning.hpp>
 
 #include <Eigen/Geometry>
@@ -26,7 +26,8 @@ inline Contact siteContact(const Model& model, const std::string& site, double m
 }
 
 /// A target on the site placed where the site's frame is at configuration q.
-inline planning::ContactTarget targetAt(const Model& model, const Eigen::VectorXd& q, const std::string& site, double mu) {
+inline planning::ContactTarget targetAt(const Model& model, const Eigen::VectorXd& q, const std::string& site,
+                                        double mu) {
   Data data(model);
   forwardKinematics(model, data, q);
   const Transform placement = getFramePlacement(model, data, model.frameId(model.contactSite(site).frame));

@@ -73,8 +73,9 @@ TEST_CASE("world: surfaces, the surface under a point, bad polygons", "[planning
   CHECK_FALSE(world.surfaceAt(Eigen::Vector3d(1.5, 0.0, 0.0)).has_value());  // beside it
   CHECK(world.largestMu() == 0.8);
 
-  throwsNaming([&] { world.addSurface("floor", square(1.0), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.8); },
-               "already");
+  throwsNaming(
+      [&] { world.addSurface("floor", square(1.0), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.8); },
+      "already");
   Eigen::MatrixXd dent(5, 2);
   dent << 0, 0, 1, 0, 0.5, 0.2, 1, 1, 0, 1;
   throwsNaming([&] { world.addSurface("dent", dent, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.8); },
@@ -87,14 +88,21 @@ TEST_CASE("world: surfaces, the surface under a point, bad polygons", "[planning
   bent << 0, 0, 0, 1, 0, 0, 1, 1, 0.01, 0, 1, 0;
   throwsNaming([&] { world.addSurface("bent", bent, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.8); },
                "not planar");
-  throwsNaming([&] { world.addSurface("line", square(1.0).topRows(2), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.8); },
-               "at least 3");
-  throwsNaming([&] { world.addSurface("slip", square(1.0), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.0); },
-               "mu of surface 'slip'");
-  throwsNaming([&] { world.addSurface("skew", square(1.0), 2.0 * Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.5); },
-               "not a rotation");
   throwsNaming(
-      [&] { world.addSurface("nan", square(1.0), Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, std::nan(""), 0), 0.5); },
+      [&] {
+        world.addSurface("line", square(1.0).topRows(2), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.8);
+      },
+      "at least 3");
+  throwsNaming(
+      [&] { world.addSurface("slip", square(1.0), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.0); },
+      "mu of surface 'slip'");
+  throwsNaming(
+      [&] { world.addSurface("skew", square(1.0), 2.0 * Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.5); },
+      "not a rotation");
+  throwsNaming(
+      [&] {
+        world.addSurface("nan", square(1.0), Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, std::nan(""), 0), 0.5);
+      },
       "position of surface 'nan'");
   Eigen::MatrixXd nanVertex = square(1.0);
   nanVertex(2, 1) = std::nan("");
@@ -205,8 +213,9 @@ TEST_CASE("planner: the plan as JSON", "[planning]") {
   scene.steps = 2;
   const ContactPlan plan = scene.plan(model);
   const std::string json = plan.toJson();
-  for (const char* key : {"\"complete\": true", "\"steps\": [", "\"limb\": \"right_hand_contact\"", "\"surface\": \"patch\"",
-                          "\"reordered\": true", "\"margin_before\": ", "\"q\": [", "\"start_q\": ["})
+  for (const char* key :
+       {"\"complete\": true", "\"steps\": [", "\"limb\": \"right_hand_contact\"", "\"surface\": \"patch\"",
+        "\"reordered\": true", "\"margin_before\": ", "\"q\": [", "\"start_q\": ["})
     CHECK(json.find(key) != std::string::npos);
   // Balanced brackets, and no bare inf or nan outside strings (JSON has neither).
   int depth = 0, lowest = 0;

@@ -25,7 +25,8 @@ void checkClaims(const dbm::Model& model, const PostureRequest& request, const P
   dbm::forwardKinematics(model, data, r.q);
   for (std::size_t k = 0; k < request.contacts.size(); ++k) {
     const ContactTarget& t = request.contacts[k];
-    const dbm::Transform placement = dbm::getFramePlacement(model, data, model.frameId(model.contactSite(t.site).frame));
+    const dbm::Transform placement =
+        dbm::getFramePlacement(model, data, model.frameId(model.contactSite(t.site).frame));
     CHECK((placement.translation - t.position).norm() < 1e-6);
     if (t.contact.kind() != dbm::ContactKind::Point)
       CHECK(Eigen::AngleAxisd(t.rotation.transpose() * placement.rotation).angle() < 1e-6);
@@ -57,7 +58,8 @@ TEST_CASE("posture generator: standing on a crouched posture's own footprints", 
   PostureGenerator generator(model);
   const Eigen::VectorXd q = dbm::test::crouchedPosture(model);
   PostureRequest request;
-  request.contacts = {dbm::test::targetAt(model, q, "left_sole", 0.8), dbm::test::targetAt(model, q, "right_sole", 0.8)};
+  request.contacts = {dbm::test::targetAt(model, q, "left_sole", 0.8),
+                      dbm::test::targetAt(model, q, "right_sole", 0.8)};
   const PostureResult r = generator.solve(request);
   CHECK(r.success);
   checkClaims(model, request, r);
@@ -74,7 +76,8 @@ TEST_CASE("posture generator: random reachable stances are solved (>= 99 %)", "[
   for (int i = 0; i < cases; ++i) {
     const Eigen::VectorXd q = dbm::test::randomStandingPosture(model, rng);
     PostureRequest request;
-    request.contacts = {dbm::test::targetAt(model, q, "left_sole", 0.8), dbm::test::targetAt(model, q, "right_sole", 0.8)};
+    request.contacts = {dbm::test::targetAt(model, q, "left_sole", 0.8),
+                        dbm::test::targetAt(model, q, "right_sole", 0.8)};
     const PostureResult r = generator.solve(request);
     INFO("case " << i << ": " << r.status << " " << r.reason);
     if (r.success) {
@@ -128,14 +131,16 @@ TEST_CASE("posture generator: a warm start from the previous posture takes fewer
   PostureGenerator generator(model);
   const Eigen::VectorXd q = dbm::test::crouchedPosture(model);
   PostureRequest request;
-  request.contacts = {dbm::test::targetAt(model, q, "left_sole", 0.8), dbm::test::targetAt(model, q, "right_sole", 0.8)};
+  request.contacts = {dbm::test::targetAt(model, q, "left_sole", 0.8),
+                      dbm::test::targetAt(model, q, "right_sole", 0.8)};
   const PostureResult first = generator.solve(request);
   REQUIRE(first.success);
   // The right foot a step to the side: cold from the reference, then warm from the first posture.
   request.contacts[1].position.y() -= 0.1;
   const PostureResult cold = generator.solve(request);
   REQUIRE(cold.success);
-  generator.solve(PostureRequest{{dbm::test::targetAt(model, q, "left_sole", 0.8), dbm::test::targetAt(model, q, "right_sole", 0.8)}});
+  generator.solve(PostureRequest{
+      {dbm::test::targetAt(model, q, "left_sole", 0.8), dbm::test::targetAt(model, q, "right_sole", 0.8)}});
   request.q_init = first.q;
   const PostureResult warm = generator.solve(request);
   REQUIRE(warm.success);
@@ -149,7 +154,8 @@ TEST_CASE("posture generator: a CoM target and a CoM box are met", "[planning]")
   PostureGenerator generator(model);
   const Eigen::VectorXd q = dbm::test::crouchedPosture(model);
   PostureRequest request;
-  request.contacts = {dbm::test::targetAt(model, q, "left_sole", 0.8), dbm::test::targetAt(model, q, "right_sole", 0.8)};
+  request.contacts = {dbm::test::targetAt(model, q, "left_sole", 0.8),
+                      dbm::test::targetAt(model, q, "right_sole", 0.8)};
   request.com_lower = Eigen::Vector3d(0.03, -dbm::kInf, -dbm::kInf);
   const PostureResult boxed = generator.solve(request);
   REQUIRE(boxed.success);

@@ -12,10 +12,10 @@
 #include <random>
 #include <stdexcept>
 
+using dbm::kInf;
 using dbm::QPChange;
 using dbm::QPStart;
 using dbm::QPStatus;
-using dbm::kInf;
 using dbm::test::QPData;
 using dbm::test::randomProblem;
 using dbm::test::run;

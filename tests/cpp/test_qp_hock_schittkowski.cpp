@@ -161,11 +161,8 @@ TEST_CASE("HS118: 15 variables, ramping constraints", "[qp][hs]") {
 
 TEST_CASE("HS268: |D x - d|^2 with five inequalities", "[qp][hs]") {
   QPData p(5);
-  const Eigen::MatrixXd D = rows({{-74, 80, 18, -11, -4},
-                                  {14, -69, 21, 28, 0},
-                                  {66, -72, -5, 7, 1},
-                                  {-12, 66, -30, -23, 3},
-                                  {3, 8, -7, -4, 1}});
+  const Eigen::MatrixXd D = rows(
+      {{-74, 80, 18, -11, -4}, {14, -69, 21, 28, 0}, {66, -72, -5, 7, 1}, {-12, 66, -30, -23, 3}, {3, 8, -7, -4, 1}});
   dbm::test::setLeastSquares(p, D, vec({51, -61, -56, 69, 10}));
   p.C = rows({{-1, -1, -1, -1, -1}, {10, 10, -3, 5, 4}, {-8, 1, -2, -5, 3}, {8, -1, 2, 5, -3}, {-4, -2, 3, -5, 1}});
   p.lower = vec({-5, 20, -40, 11, -30});

@@ -74,9 +74,9 @@ TEST_CASE("the elimination of the equalities meets its definition", "[qp][kernel
     int n, ne;
     std::vector<int> dependent;
   };
-  const std::vector<Case> cases = {{1, 1, {}},       {5, 3, {}},          {9, 9, {}},        {13, 7, {}},
-                                   {40, 23, {}},     {60, 60, {}},        {8, 5, {2}},       {12, 9, {4, 8}},
-                                   {20, 14, {1, 13}}, {6, 9, {}},         {10, 10, {3, 4, 5}}, {7, 4, {1, 2, 3}}};
+  const std::vector<Case> cases = {{1, 1, {}},        {5, 3, {}},   {9, 9, {}},          {13, 7, {}},
+                                   {40, 23, {}},      {60, 60, {}}, {8, 5, {2}},         {12, 9, {4, 8}},
+                                   {20, 14, {1, 13}}, {6, 9, {}},   {10, 10, {3, 4, 5}}, {7, 4, {1, 2, 3}}};
   for (const Case& c : cases) {
     CAPTURE(c.n, c.ne, c.dependent.size());
     Eigen::MatrixXd A = randomNormal(rng, c.ne, c.n);
@@ -121,9 +121,7 @@ TEST_CASE("every entry of H, A and C is checked", "[qp][kernels]") {
     const int ne = n > 1 ? n - 1 : 1, m = n + 2;
     dbm::test::QPData p = dbm::test::randomProblem(rng, n, ne, m, n);
     dbm::QPSolver s(n, ne, m);
-    auto solve = [&](const dbm::test::QPData& q) {
-      s.solve(q, dbm::QPChange::All);
-    };
+    auto solve = [&](const dbm::test::QPData& q) { s.solve(q, dbm::QPChange::All); };
     REQUIRE_NOTHROW(solve(p));
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {

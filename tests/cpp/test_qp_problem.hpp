@@ -35,10 +35,10 @@ inline Eigen::MatrixXd randomNormal(std::mt19937& rng, int r, int c) {
 
 /// How randomQP draws its problem.
 struct RandomQPShape {
-  int rankH = -1;           ///< columns of H's factor F (n when negative); at full rank H gains 0.1 I
+  int rankH = -1;            ///< columns of H's factor F (n when negative); at full rank H gains 0.1 I
   bool perVariable = false;  ///< H = F F' / n (eigenvalues of order 1 whatever n) instead of F F'
-  double gScale = 1.0;      ///< g = gScale N(0, I)
-  double minWidth = 0.1;    ///< each side of a row of C lies U(minWidth, maxWidth) from its value at x0
+  double gScale = 1.0;       ///< g = gScale N(0, I)
+  double minWidth = 0.1;     ///< each side of a row of C lies U(minWidth, maxWidth) from its value at x0
   double maxWidth = 2.0;
   double box = 3.0;  ///< lb = x0 - box, ub = x0 + box
 };

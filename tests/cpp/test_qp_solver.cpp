@@ -11,9 +11,9 @@
 #include <stdexcept>
 
 using dbm::ActiveBound;
+using dbm::kInf;
 using dbm::QPChange;
 using dbm::QPStatus;
-using dbm::kInf;
 using dbm::test::QPData;
 using dbm::test::randomProblem;
 using dbm::test::run;

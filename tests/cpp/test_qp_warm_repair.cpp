@@ -127,7 +127,7 @@ TEST_CASE("the repair reaches the cold optimum from the previous tick's active s
         previous = reference.active_set;
       }
       INFO("answered " << answered << ", after steps " << withSteps << ", ticks with a new set " << changedTicks
-                        << ", infeasible " << infeasibleTicks << ", bound changes " << boundTicks);
+                       << ", infeasible " << infeasibleTicks << ", bound changes " << boundTicks);
       CHECK(changedTicks >= 10);
       CHECK(answered >= 40 - infeasibleTicks - 4);
       CHECK(withSteps >= changedTicks - 4);
@@ -146,7 +146,7 @@ TEST_CASE("the repair says so when it cannot answer", "[qp]") {
     REQUIRE(reference.active_set.cwiseAbs().sum() > WarmSetShortcut::kMaxChanges);
     Repairer repairer(40, 4, 120);
     CHECK_FALSE(repairer.tryFrom(p, Eigen::VectorXi::Zero(120 + 40)));  // every active row to add
-    CHECK(repairer.tryFrom(p, reference.active_set));                 // while the optimum itself passes
+    CHECK(repairer.tryFrom(p, reference.active_set));                   // while the optimum itself passes
     CHECK(repairer.shortcut.steps() == 0);
   }
 

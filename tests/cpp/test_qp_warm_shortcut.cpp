@@ -45,8 +45,10 @@ TEST_CASE("warm starts on changed matrices: the shortcut fires where the active 
         const dbm::QPResult w = run(warm, p, QPStart::Warm);
         const dbm::QPResult& c = run(cold, p);
         requireSameAnswer(w, c, p);
-        if (w.iterations == 0) ++shortcuts;
-        else ++changed;
+        if (w.iterations == 0)
+          ++shortcuts;
+        else
+          ++changed;
       }
       INFO("shortcuts " << shortcuts << ", ticks with iterations " << changed);
       if (size.drift < 1e-2) {
@@ -71,9 +73,12 @@ TEST_CASE("the shortcut steps aside when its certificate fails", "[qp]") {
     Eigen::VectorXi guess = optimum.active_set;
     int flipped = -1, dropped = -1, added = -1;
     for (int i = 0; i < 25; ++i) {
-      if (guess(i) != toInt(ActiveBound::Inactive) && flipped < 0) flipped = i;
-      else if (guess(i) != toInt(ActiveBound::Inactive) && dropped < 0) dropped = i;
-      else if (guess(i) == toInt(ActiveBound::Inactive) && added < 0) added = i;
+      if (guess(i) != toInt(ActiveBound::Inactive) && flipped < 0)
+        flipped = i;
+      else if (guess(i) != toInt(ActiveBound::Inactive) && dropped < 0)
+        dropped = i;
+      else if (guess(i) == toInt(ActiveBound::Inactive) && added < 0)
+        added = i;
     }
     REQUIRE(dropped >= 0);
     for (int variant = 0; variant < 3; ++variant) {
@@ -216,7 +221,7 @@ TEST_CASE("a warm start answered by the shortcut allocates no heap memory", "[qp
   const dbm::QPResult first = run(t, q);
   REQUIRE(first.status == QPStatus::Optimal);
   REQUIRE(first.active_set.cwiseAbs().sum() == 3);  // x_0..x_2 at their upper sides; 8 free directions
-  q.H(4, 4) = 1.5;  // new matrices
+  q.H(4, 4) = 1.5;                                  // new matrices
   int a = -1, b = -1;
   {
     dbm::test::AllocationScope scope;

@@ -22,7 +22,8 @@ double distanceToCone(const Eigen::MatrixXd& G, const Vector6d& w) {
 Contact randomContact(std::mt19937& rng, int kind) {
   if (kind == 0) return test::randomSurface(rng);
   const MatrixX2d p = test::randomPolygon(rng, 2);
-  if (kind == 1) return Contact::line(p.row(0).transpose(), p.row(1).transpose(), test::randomCone(rng), test::randomReference(rng));
+  if (kind == 1)
+    return Contact::line(p.row(0).transpose(), p.row(1).transpose(), test::randomCone(rng), test::randomReference(rng));
   return Contact::point(test::randomCone(rng), p.row(0).transpose(), test::randomReference(rng));
 }
 
@@ -75,8 +76,10 @@ TEST_CASE("Theorem 1: wrenches built from vertex forces pass, and only those", "
       const double margin = d.margin(w);
       if (std::abs(margin) < 1e-6) continue;
       const double distance = distanceToCone(G, w);
-      if (margin > 0) CHECK(distance < 1e-8 * w.norm());
-      else CHECK(distance > 1e-9);
+      if (margin > 0)
+        CHECK(distance < 1e-8 * w.norm());
+      else
+        CHECK(distance > 1e-9);
     }
   }
 }

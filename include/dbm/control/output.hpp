@@ -17,10 +17,10 @@ struct LevelReport {
 
 /// The answer of one tick. x = [qdd; tau; F_ext].
 struct ControlOutput {
-  Eigen::VectorXd tau;       ///< actuated joint torques (nv - 6, or nv for a fixed base)
-  Eigen::VectorXd qdd;       ///< nv
-  Eigen::VectorXd wrenches;  ///< F_ext in contact order (WholeBodyController::layout())
-  Eigen::VectorXd x;         ///< [qdd; tau; F_ext]
+  Eigen::VectorXd tau;              ///< actuated joint torques (nv - 6, or nv for a fixed base)
+  Eigen::VectorXd qdd;              ///< nv
+  Eigen::VectorXd wrenches;         ///< F_ext in contact order (WholeBodyController::layout())
+  Eigen::VectorXd x;                ///< [qdd; tau; F_ext]
   std::vector<LevelReport> levels;  ///< one per task level (level 0, the dynamics, not listed)
   double solve_time = 0.0;          ///< seconds for the whole tick
 };

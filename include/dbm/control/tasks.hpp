@@ -104,7 +104,8 @@ struct JointLimits {
   double horizon = 0.05;  ///< seconds, > 0
 };
 
-using Task = std::variant<TorqueLimits, ContactStability, ComTask, FrameTask, OrientationTask, PostureTask, JointLimits>;
+using Task =
+    std::variant<TorqueLimits, ContactStability, ComTask, FrameTask, OrientationTask, PostureTask, JointLimits>;
 
 /// A task's name (its frame for frame and orientation tasks without a name).
 const std::string& taskName(const Task& task);
@@ -116,7 +117,8 @@ struct Level {
 
   Level() = default;
   /// Any single task is a level (implicit, so that a task list reads {TorqueLimits{}, ComTask{}, ...}).
-  template <class T, class = std::enable_if_t<std::is_constructible_v<Task, T&&> && !std::is_same_v<std::decay_t<T>, Level>>>
+  template <class T,
+            class = std::enable_if_t<std::is_constructible_v<Task, T&&> && !std::is_same_v<std::decay_t<T>, Level>>>
   Level(T&& task) : tasks{Task(std::forward<T>(task))} {}  // NOLINT(google-explicit-constructor)
   Level(std::initializer_list<Task> list) : tasks(list) {}
   Level(std::string level_name, std::vector<Task> list) : tasks(std::move(list)), name(std::move(level_name)) {}

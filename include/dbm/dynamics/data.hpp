@@ -4,8 +4,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include <dbm/spatial/transform.hpp>
 #include <dbm/dynamics/model.hpp>
+#include <dbm/spatial/transform.hpp>
 #include <dbm/spatial/types.hpp>
 
 namespace dbm {
@@ -14,7 +14,7 @@ namespace dbm {
 /// origin so that sets of bodies add up by plain sums.
 struct WorldInertia {
   double mass = 0.0;
-  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();     ///< mass * centre of mass
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();       ///< mass * centre of mass
   Eigen::Matrix3d inertia_at_origin = Eigen::Matrix3d::Zero();  ///< rotational inertia about the world origin
 
   void setZero() {
@@ -45,19 +45,20 @@ class Data {
   explicit Data(const Model& model);
 
   // ---- per joint (index 0 = the world) ----
-  std::vector<Transform> oMi;    ///< joint placements in the world
-  std::vector<Vector6d> ov;      ///< spatial velocities, world coordinates
-  std::vector<Vector6d> oa;      ///< spatial accelerations (q̈ = 0 after forwardKinematics), world coordinates, without gravity
-  std::vector<Vector6d> oa_rnea; ///< accelerations of the last rnea call (with its q̈, without gravity)
-  std::vector<Vector6d> of;      ///< spatial forces transmitted by each joint (RNEA), world coordinates
-  std::vector<WorldInertia> oinertia;   ///< each body in the world
-  std::vector<WorldInertia> ocomposite; ///< each body plus its whole subtree
+  std::vector<Transform> oMi;  ///< joint placements in the world
+  std::vector<Vector6d> ov;    ///< spatial velocities, world coordinates
+  std::vector<Vector6d>
+      oa;  ///< spatial accelerations (q̈ = 0 after forwardKinematics), world coordinates, without gravity
+  std::vector<Vector6d> oa_rnea;         ///< accelerations of the last rnea call (with its q̈, without gravity)
+  std::vector<Vector6d> of;              ///< spatial forces transmitted by each joint (RNEA), world coordinates
+  std::vector<WorldInertia> oinertia;    ///< each body in the world
+  std::vector<WorldInertia> ocomposite;  ///< each body plus its whole subtree
 
   // ---- whole-model results ----
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J;   ///< motion subspace of every velocity column, world coordinates
-  Eigen::MatrixXd H;                            ///< joint-space inertia (crba)
-  Eigen::VectorXd tau;                          ///< rnea result
-  Eigen::VectorXd nle;                          ///< nonlinear effects h0 = C(q, v) v + g(q)
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;     ///< motion subspace of every velocity column, world coordinates
+  Eigen::MatrixXd H;                              ///< joint-space inertia (crba)
+  Eigen::VectorXd tau;                            ///< rnea result
+  Eigen::VectorXd nle;                            ///< nonlinear effects h0 = C(q, v) v + g(q)
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jcom;  ///< CoM Jacobian
   Eigen::Matrix<double, 6, Eigen::Dynamic> Ag;    ///< centroidal momentum matrix
   Eigen::Vector3d com = Eigen::Vector3d::Zero();

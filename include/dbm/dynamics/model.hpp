@@ -35,8 +35,8 @@ enum class FrameKind { Link, FixedJoint, User };
 /// A named frame rigidly attached to a joint (its body).
 struct Frame {
   std::string name;
-  int joint = 0;            ///< index of the supporting joint (0 = the world)
-  Transform placement;      ///< placement in the joint frame
+  int joint = 0;        ///< index of the supporting joint (0 = the world)
+  Transform placement;  ///< placement in the joint frame
   FrameKind kind = FrameKind::Link;
 };
 
@@ -60,7 +60,7 @@ class Model {
   static Model fromUrdf(const std::string& path, const UrdfOptions& options = {});
   /// Parses URDF text (`source` is only used in error messages).
   static Model fromUrdfString(const std::string& xml, const UrdfOptions& options = {},
-                             const std::string& source = "<string>");
+                              const std::string& source = "<string>");
   /// The built-in 33-DoF humanoid (floating base), see humanoidUrdfPath().
   static Model humanoid();
 
@@ -69,9 +69,9 @@ class Model {
   int addFrame(const std::string& name, const std::string& parent_frame, const Transform& placement);
 
   // ---- sizes and lookup ----------------------------------------------------------------
-  int nq = 0;        ///< configuration size (position + quaternion xyzw + joint angles)
-  int nv = 0;        ///< velocity size
-  int njoints = 1;   ///< joints including the world (index 0)
+  int nq = 0;       ///< configuration size (position + quaternion xyzw + joint angles)
+  int nv = 0;       ///< velocity size
+  int njoints = 1;  ///< joints including the world (index 0)
   bool floating_base = false;
   bool finalized = true;  ///< false between addJoint/appendBodyInertia and finalize()
   std::string name;
@@ -93,7 +93,7 @@ class Model {
   std::vector<Transform> joint_placements;  ///< joint frame in the parent joint frame at q = 0
   std::vector<Eigen::Vector3d> joint_axes;  ///< unit axis in the joint frame (Revolute/Prismatic)
   std::vector<int> idx_q, idx_v, nq_joint, nv_joint;
-  std::vector<BodyInertia> inertias;        ///< body carried by each joint (fixed children merged)
+  std::vector<BodyInertia> inertias;  ///< body carried by each joint (fixed children merged)
   std::vector<std::vector<int>> children;
   std::vector<JointLimits> joint_limits;
   /// Set by finalize() for speed: which coordinate axis a joint turns/slides about (0, 1, 2, or

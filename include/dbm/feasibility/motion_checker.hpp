@@ -46,8 +46,8 @@ class MotionChecker {
   const MotionCheck& checkWithout(int index, const MotionDemand& demand);
   /// (d): the smallest CoM shift that makes the motion feasible; box: |Delta_i| <= box_i
   /// (infinite entries = free; all must be >= 0).
-  const ComOffset& comOffset(const MotionDemand& demand,
-                             const Eigen::Vector3d& box = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()));
+  const ComOffset& comOffset(const MotionDemand& demand, const Eigen::Vector3d& box = Eigen::Vector3d::Constant(
+                                                             std::numeric_limits<double>::infinity()));
 
   const Stance& stance() const;
   /// Makes the next calls start cold (the solver from no active constraint) instead of from the

@@ -29,19 +29,19 @@ struct MotionDemand {
 /// robust F_ext from the nearest sliding or tipping facet. t_cap = max(1, |m (a_C - g)|): beyond
 /// the weight-sized scale, squeezing between contacts could raise t without bound.
 struct MotionCheck {
-  bool feasible = false;     ///< margin >= -tolerance (a valid F_ext exists; eq. 19)
+  bool feasible = false;                                     ///< margin >= -tolerance (a valid F_ext exists; eq. 19)
   double margin = -std::numeric_limits<double>::infinity();  ///< t*, -inf when even the equalities fail
-  Eigen::VectorXd wrenches;  ///< the F_ext achieving t* (Stance layout), when the equalities hold
+  Eigen::VectorXd wrenches;            ///< the F_ext achieving t* (Stance layout), when the equalities hold
   QPStatus status = QPStatus::NotRun;  ///< of the underlying LP (NotRun before any check)
 };
 
 /// Outcome of eq. 21 with the smallest shift: min |Delta|^2 s.t. Zbar F >= 0, Ebar F = 0,
 /// G_C F = [W; dL/dt] - [0; W x Delta] (W = m (a_C - g)), and optionally |Delta_i| <= bound_i.
 struct ComOffset {
-  bool feasible = false;                          ///< some shift (within the box) makes the motion feasible
-  Eigen::Vector3d delta = Eigen::Vector3d::Zero(); ///< the smallest such shift r_D - r_C (0 when infeasible)
-  Eigen::VectorXd wrenches;                        ///< F_ext for the shifted CoM (Stance layout)
-  QPStatus status = QPStatus::NotRun;  ///< of the underlying QP (NotRun before any call)
+  bool feasible = false;                            ///< some shift (within the box) makes the motion feasible
+  Eigen::Vector3d delta = Eigen::Vector3d::Zero();  ///< the smallest such shift r_D - r_C (0 when infeasible)
+  Eigen::VectorXd wrenches;                         ///< F_ext for the shifted CoM (Stance layout)
+  QPStatus status = QPStatus::NotRun;               ///< of the underlying QP (NotRun before any call)
 };
 
 }  // namespace dbm

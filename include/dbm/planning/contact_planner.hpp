@@ -43,10 +43,10 @@ struct PlannerOptions {
 
 /// One limb move.
 struct PlanStep {
-  std::string limb;     ///< contact site that moved
-  std::string surface;  ///< the surface it landed on
+  std::string limb;      ///< contact site that moved
+  std::string surface;   ///< the surface it landed on
   ContactTarget target;  ///< where it landed (its contact takes the surface's mu)
-  Eigen::VectorXd q;    ///< posture after the step (all contacts made)
+  Eigen::VectorXd q;     ///< posture after the step (all contacts made)
   /// checkMotion margin of the other contacts at the posture before the lift (N; the limb could be
   /// lifted because it was >= 0; -inf when they could not produce the needed wrench at all).
   double margin_before = -kInf;
@@ -60,8 +60,8 @@ struct ContactPlan {
   Eigen::VectorXd start_q;
   std::vector<std::string> cycle;
   std::vector<PlanStep> steps;
-  bool complete = false;  ///< all the steps asked for were planned
-  std::string reason;     ///< why the plan stopped early (empty when complete)
+  bool complete = false;   ///< all the steps asked for were planned
+  std::string reason;      ///< why the plan stopped early (empty when complete)
   double plan_time = 0.0;  ///< seconds
 
   /// The plan as JSON (start, steps with their targets, postures and margins; numbers that are

@@ -38,12 +38,12 @@ struct PostureOptions {
   /// Zbar F >= min_margin (N, the rows have unit norm): wrenches kept this far inside the DBM, so
   /// the posture stays feasible for check_motion with a little to spare.
   double min_margin = 1.0;
-  int max_iterations = 300;   ///< Ipopt max_iter
-  double max_seconds = 10.0;  ///< Ipopt max_cpu_time
-  double tolerance = 1e-7;    ///< Ipopt tol (scaled optimality)
+  int max_iterations = 300;            ///< Ipopt max_iter
+  double max_seconds = 10.0;           ///< Ipopt max_cpu_time
+  double tolerance = 1e-7;             ///< Ipopt tol (scaled optimality)
   double constraint_tolerance = 1e-9;  ///< Ipopt constr_viol_tol: m, rad, x W, x effort
-  int lbfgs_history = 10;     ///< Ipopt limited_memory_max_history
-  int print_level = 0;        ///< Ipopt print_level (0: silent)
+  int lbfgs_history = 10;              ///< Ipopt limited_memory_max_history
+  int print_level = 0;                 ///< Ipopt print_level (0: silent)
   /// Ipopt mu_init of a warm start (a solve from q_init on the last successful solve's layout,
   /// which also starts from its multipliers); cold solves use Ipopt's default 0.1.
   double warm_mu = 1e-4;
@@ -60,21 +60,21 @@ struct PostureRequest {
   /// layout (sites, contact kinds, rows) as the last successful solve, the solve is warm: it also
   /// starts from that solve's multipliers, with a small barrier parameter (warm_mu).
   Eigen::VectorXd q_init;
-  Eigen::VectorXd com_target;           ///< (3) CoM to stay close to (cost com_weight)
+  Eigen::VectorXd com_target;                                    ///< (3) CoM to stay close to (cost com_weight)
   Eigen::Vector3d com_lower = Eigen::Vector3d::Constant(-kInf);  ///< CoM box, a constraint
   Eigen::Vector3d com_upper = Eigen::Vector3d::Constant(kInf);
 };
 
 struct PostureResult {
-  bool success = false;  ///< every constraint verified within the tolerances above
-  std::string status;    ///< Ipopt's return status in words (e.g. "Solve_Succeeded")
-  std::string reason;    ///< empty on success; else the first constraint that failed and by how much
-  Eigen::VectorXd q;     ///< the posture (the best point found, also on failure)
+  bool success = false;      ///< every constraint verified within the tolerances above
+  std::string status;        ///< Ipopt's return status in words (e.g. "Solve_Succeeded")
+  std::string reason;        ///< empty on success; else the first constraint that failed and by how much
+  Eigen::VectorXd q;         ///< the posture (the best point found, also on failure)
   Eigen::VectorXd wrenches;  ///< balancing F_ext in makeStance(contacts) layout (world frame)
   /// checkMotion's margin of the stance (contacts at their targets) at this posture's CoM: the
   /// best achievable, which the reported wrenches need not reach (they also respect torques).
   double margin = -kInf;
-  Eigen::VectorXd torques;   ///< g(q) - Jbar(q)' F, size nv (the base's six entries ~ 0)
+  Eigen::VectorXd torques;          ///< g(q) - Jbar(q)' F, size nv (the base's six entries ~ 0)
   Eigen::MatrixX2d contact_errors;  ///< per contact: position error (m), angle error (rad; 0 for points)
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   int iterations = 0;

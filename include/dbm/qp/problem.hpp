@@ -34,9 +34,9 @@ struct QPProblem {
 enum class QPChange : unsigned {
   None = 0,
   H = 1u << 0,
-  G = 1u << 1,       ///< g
+  G = 1u << 1,  ///< g
   A = 1u << 2,
-  B = 1u << 3,       ///< b
+  B = 1u << 3,  ///< b
   C = 1u << 4,
   Bounds = 1u << 5,  ///< lower, upper, lb and ub
   All = (1u << 6) - 1

@@ -28,9 +28,9 @@ constexpr int toInt(ActiveBound bound) { return static_cast<int>(bound); }
 
 struct QPResult {
   QPStatus status = QPStatus::NotRun;
-  Eigen::VectorXd x;      ///< size n
-  double objective = 0;   ///< 1/2 x'Hx + g'x at x
-  int iterations = 0;     ///< active-set iterations (additions and removals), all phases
+  Eigen::VectorXd x;     ///< size n
+  double objective = 0;  ///< 1/2 x'Hx + g'x at x
+  int iterations = 0;    ///< active-set iterations (additions and removals), all phases
   /// Size n_ineq + n: entry i < n_ineq for row i of C, entry n_ineq + j for the bound of x_j;
   /// toInt(ActiveBound::AtLower) (-1), toInt(ActiveBound::AtUpper) (+1) or
   /// toInt(ActiveBound::Inactive) (0). Rows beyond the problem's stay 0. Equalities are always
