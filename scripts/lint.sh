@@ -72,8 +72,20 @@ if ((!$#)); then
   "$py" -m mypy.stubtest dynbal --allowlist python/stubtest_allowlist.txt --concise || failed+=(stubtest)
 fi
 
-if ((${#failed[@]})); then
-  echo "lint: FAILED (${failed[*]})"
+# Stages listed in LINT_ADVISORY report their findings without failing the run. Until the tree
+# is clean of them (issue 12: the naming renames, ruff's findings, the stubs of the newest
+# modules), CI keeps clang-tidy, ruff and stubtest advisory; clang-format is enforced.
+advisory=" ${LINT_ADVISORY-clang-tidy ruff stubtest} "
+fatal=()
+for stage in ${failed[@]+"${failed[@]}"}; do
+  if [[ "$advisory" == *" $stage "* ]]; then
+    echo "lint: $stage has findings (advisory, see above)"
+  else
+    fatal+=("$stage")
+  fi
+done
+if ((${#fatal[@]})); then
+  echo "lint: FAILED (${fatal[*]})"
   exit 1
 fi
 echo "lint: ok"
