@@ -370,5 +370,7 @@ def test_physics_against_pinocchio(model):
                 assert np.abs(E @ out.wrenches).max(initial=0.0) <= 1e-7 * force_scale
             if out.levels[0].satisfied:
                 checked_limits += 1
-                assert np.all(np.abs(out.tau) <= np.broadcast_to(limit, out.tau.shape) + 1e-7)
+                excess = (np.abs(out.tau) - np.broadcast_to(limit, out.tau.shape)).max()
+                # rounding relative to the limits themselves (the QPs work on rows scaled to unit norm)
+                assert excess <= 1e-8 * float(np.max(limit)), f"torque limit exceeded by {excess:.3g} N m (level residual {out.levels[0].residual:.3g})"
     assert checked_limits >= 10
