@@ -1,6 +1,6 @@
 """Type stubs of the C++ extension module (one section per library module)."""
 from collections.abc import Iterable, Iterator, Sequence
-from typing import List, Optional, Tuple, Union, overload
+from typing import Optional, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -114,16 +114,18 @@ def yaw_torque_range(dbm: BalanceMatrix, cop: ArrayLike, tangential_force: Array
 Reference = str  # "world_aligned" (world axes at the frame origin) or "local" (the frame's axes)
 Frame = Union[str, int]  # a frame name or index
 
-class ContactSite:
+class ContactSite(metaclass=_Pybind11Type):
     """A contact site declared with the model: a convex polygon (counter-clockwise) in the x-y
     plane of `frame`; z = 0 is the contact surface and +z points into the robot. One vertex means
     a point contact."""
-    name: str
-    frame: str
+    @property
+    def name(self) -> str: ...
+    @property
+    def frame(self) -> str: ...
     @property
     def vertices(self) -> NDArray: ...  # (n, 2), metres
 
-class Data:
+class Data(metaclass=_Pybind11Type):
     """Preallocated workspace of the algorithms for one model (one per thread). The array properties
     are read-only views of what the last pass wrote: the next pass overwrites them (.copy() keeps one)."""
     @property
@@ -145,35 +147,50 @@ class Data:
     @property
     def centroidal_momentum_matrix(self) -> NDArray: ...
 
-class Model:
+class Model(metaclass=_Pybind11Type):
     """Robot model (Pinocchio conventions): q = [base position, quaternion x y z w, joints],
     v = [base linear, base angular velocity in the base frame, joints]."""
-    nq: int
-    nv: int
-    njoints: int
-    name: str
-    floating_base: bool
-    total_mass: float
-    gravity: NDArray
-    joint_names: list[str]
-    frame_names: list[str]
-    contact_sites: list[ContactSite]
-    lower_position_limit: NDArray
-    upper_position_limit: NDArray
-    velocity_limit: NDArray
-    effort_limit: NDArray
+    @property
+    def nq(self) -> int: ...
+    @property
+    def nv(self) -> int: ...
+    @property
+    def njoints(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def floating_base(self) -> bool: ...
+    @property
+    def total_mass(self) -> float: ...
+    @property
+    def gravity(self) -> NDArray: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def frame_names(self) -> list[str]: ...
+    @property
+    def contact_sites(self) -> list[ContactSite]: ...
+    @property
+    def lower_position_limit(self) -> NDArray: ...
+    @property
+    def upper_position_limit(self) -> NDArray: ...
+    @property
+    def velocity_limit(self) -> NDArray: ...
+    @property
+    def effort_limit(self) -> NDArray: ...
     @staticmethod
-    def from_urdf(path: str, floating_base: bool = True) -> "Model": ...
+    def from_urdf(path: str, floating_base: bool = True) -> Model: ...
     @staticmethod
-    def from_urdf_string(xml: str, floating_base: bool = True) -> "Model": ...
+    def from_urdf_string(xml: str, floating_base: bool = True) -> Model: ...
     @staticmethod
-    def humanoid() -> "Model": ...
+    def humanoid() -> Model: ...
     def joint_q_index(self, name: str) -> int: ...
     def joint_v_index(self, name: str) -> int: ...
     def frame_id(self, name: str) -> int: ...
     def has_frame(self, name: str) -> bool: ...
     def contact_site(self, name: str) -> ContactSite: ...
-    def add_frame(self, name: str, parent_frame: str, translation: ArrayLike = ..., rotation: ArrayLike = ...) -> int: ...
+    def add_frame(self, name: str, parent_frame: str, translation: ArrayLike = ...,
+                  rotation: ArrayLike = ...) -> int: ...
     def neutral(self) -> NDArray: ...
     def random_configuration(self, seed: int = 0) -> NDArray: ...
     def data(self) -> Data: ...
@@ -252,7 +269,7 @@ def _humanoid_urdf_path_from_library() -> str: ...
 
 # --- qp ---
 
-class QPSettings:
+class QPSettings(metaclass=_Pybind11Type):
     """Tolerances and limits of QPSolver (see include/dbm/qp/settings.hpp)."""
     feasibility_tolerance: float
     dependency_tolerance: float
@@ -266,7 +283,7 @@ class QPSettings:
     least_violation: bool
     def __init__(self) -> None: ...
 
-class QPResult:
+class QPResult(metaclass=_Pybind11Type):
     """Outcome of QPSolver.solve (a copy)."""
     @property
     # "optimal" | "infeasible" | "least_violation" | "unbounded" | "max_iterations" | "time_limit" | "not_run"
@@ -290,7 +307,7 @@ class QPResult:
     @property
     def solve_time(self) -> float: ...
 
-class QPProblem:
+class QPProblem(metaclass=_Pybind11Type):
     """min 1/2 x'Hx + g'x s.t. A x = b, lower <= C x <= upper, lb <= x <= ub, sized once (H, g, A, b, C
     zero, bounds infinite). The parts are writable views; assigning one needs its shape."""
     def __init__(self, n: int, n_eq: int = 0, n_ineq: int = 0) -> None: ...
@@ -310,7 +327,7 @@ class QPProblem:
     lb: NDArray
     ub: NDArray
 
-class QPSolver:
+class QPSolver(metaclass=_Pybind11Type):
     """min 1/2 x'Hx + g'x s.t. A x = b, lower <= C x <= upper, lb <= x <= ub (dense active set)."""
     def __init__(self, n: int, n_eq: int = 0, n_ineq: int = 0, settings: Optional[QPSettings] = None) -> None: ...
     @property
@@ -341,7 +358,7 @@ class QPSolver:
 
 # --- feasibility ---
 
-class MotionCheck:
+class MotionCheck(metaclass=_Pybind11Type):
     """Outcome of the margin LP (eq. 19 with a margin)."""
     @property
     def feasible(self) -> bool: ...
@@ -352,7 +369,7 @@ class MotionCheck:
     @property
     def status(self) -> str: ...
 
-class ComOffset:
+class ComOffset(metaclass=_Pybind11Type):
     """Outcome of eq. 21 with the smallest CoM shift."""
     @property
     def feasible(self) -> bool: ...
@@ -363,7 +380,7 @@ class ComOffset:
     @property
     def status(self) -> str: ...
 
-class MotionChecker:
+class MotionChecker(metaclass=_Pybind11Type):
     """Feasibility programs on one stance with preallocated workspaces (warm-started per call)."""
     def __init__(self, stance: Stance, tolerance: float = 1e-9) -> None: ...
     def check(self, *, mass: float, com: ArrayLike, com_acc: ArrayLike = ..., angmom_rate: ArrayLike = ...,
@@ -384,7 +401,7 @@ def com_offset(stance: Stance, *, mass: float, com: ArrayLike, com_acc: ArrayLik
 
 # --- control ---
 
-class ControllerSettings:
+class ControllerSettings(metaclass=_Pybind11Type):
     """Tolerances and weights of WholeBodyController (see include/dbm/control/settings.hpp)."""
     satisfied_tolerance: float
     force_weight: float
@@ -394,20 +411,20 @@ class ControllerSettings:
     qp: QPSettings
     def __init__(self) -> None: ...
 
-class TorqueLimits:
+class TorqueLimits(metaclass=_Pybind11Type):
     """|tau| <= limit for every actuated joint (None: the model's effort limits)."""
     def __init__(self, *, limit: Union[None, float, ArrayLike] = None, name: Optional[str] = None) -> None: ...
     @property
     def name(self) -> str: ...
     limit: NDArray  # set from None, a number or one entry per actuated joint
 
-class ContactStability:
+class ContactStability(metaclass=_Pybind11Type):
     """Zbar F_ext >= 0 and Ebar F_ext = 0 with the composite DBM of the current contacts."""
     def __init__(self, *, name: Optional[str] = None) -> None: ...
     @property
     def name(self) -> str: ...
 
-class ComTask:
+class ComTask(metaclass=_Pybind11Type):
     """CoM acceleration: a_des = acceleration + kp (target - c) + kd (velocity - c_dot)."""
     def __init__(self, *, acceleration: Optional[ArrayLike] = None, target: Optional[ArrayLike] = None,
                  velocity: Optional[ArrayLike] = None, kp: float = 0.0, kd: float = 0.0,
@@ -420,10 +437,10 @@ class ComTask:
     kp: float
     kd: float
 
-class FrameTask:
+class FrameTask(metaclass=_Pybind11Type):
     """Acceleration of a model frame, world-aligned at its origin; mask "full" | "linear" | "angular"."""
     def __init__(self, frame: str, *, acceleration: Optional[ArrayLike] = None, mask: str = "full",
-                 target: Union[None, ArrayLike, Tuple[ArrayLike, ArrayLike]] = None,
+                 target: Union[None, ArrayLike, tuple[ArrayLike, ArrayLike]] = None,
                  velocity: Optional[ArrayLike] = None, kp: float = 0.0, kd: float = 0.0,
                  name: Optional[str] = None) -> None: ...
     @property
@@ -438,7 +455,7 @@ class FrameTask:
     kp: float
     kd: float
 
-class OrientationTask:
+class OrientationTask(metaclass=_Pybind11Type):
     """Angular acceleration of a frame (the trunk), orientation error log(target R') in world axes."""
     def __init__(self, frame: str, *, target: Optional[ArrayLike] = None, velocity: Optional[ArrayLike] = None,
                  acceleration: Optional[ArrayLike] = None, kp: float = 0.0, kd: float = 0.0,
@@ -453,7 +470,7 @@ class OrientationTask:
     kp: float
     kd: float
 
-class PostureTask:
+class PostureTask(metaclass=_Pybind11Type):
     """Joint accelerations toward a configuration (the floating base is not controlled)."""
     def __init__(self, *, target: Optional[ArrayLike] = None, velocity: Optional[ArrayLike] = None,
                  acceleration: Optional[ArrayLike] = None, kp: float = 0.0, kd: float = 0.0,
@@ -466,7 +483,7 @@ class PostureTask:
     kp: float
     kd: float
 
-class JointLimits:
+class JointLimits(metaclass=_Pybind11Type):
     """Joint position and velocity limits as acceleration bounds over a horizon (seconds)."""
     def __init__(self, horizon: float = 0.05, *, name: Optional[str] = None) -> None: ...
     @property
@@ -475,7 +492,7 @@ class JointLimits:
 
 Task = Union[TorqueLimits, ContactStability, ComTask, FrameTask, OrientationTask, PostureTask, JointLimits]
 
-class LevelReport:
+class LevelReport(metaclass=_Pybind11Type):
     """One task level of a tick's answer."""
     @property
     def name(self) -> str: ...
@@ -484,7 +501,7 @@ class LevelReport:
     @property
     def satisfied(self) -> bool: ...
 
-class ControlOutput:
+class ControlOutput(metaclass=_Pybind11Type):
     """The answer of one tick (a copy); x = [qdd; tau; F_ext]."""
     @property
     def tau(self) -> NDArray: ...
@@ -495,11 +512,11 @@ class ControlOutput:
     @property
     def x(self) -> NDArray: ...
     @property
-    def levels(self) -> List[LevelReport]: ...
+    def levels(self) -> list[LevelReport]: ...
     @property
     def solve_time(self) -> float: ...
 
-class HierarchyLevel:
+class HierarchyLevel(metaclass=_Pybind11Type):
     """One level of a tick's problem: A x = b, lower <= C x <= upper on x = [qdd; tau; F_ext]."""
     @property
     def name(self) -> str: ...
@@ -514,7 +531,7 @@ class HierarchyLevel:
     @property
     def upper(self) -> NDArray: ...
 
-class WholeBodyController:
+class WholeBodyController(metaclass=_Pybind11Type):
     """Strict task priorities with contact stability inside (paper section 4, Algorithm 1)."""
     def __init__(self, model: Model, settings: Optional[ControllerSettings] = None) -> None: ...
     @property
@@ -525,7 +542,7 @@ class WholeBodyController:
     def remove_contact(self, name: str) -> None: ...
     def has_contact(self, name: str) -> bool: ...
     @property
-    def layout(self) -> List[Tuple[str, int, int]]: ...
+    def layout(self) -> list[tuple[str, int, int]]: ...
     @property
     def stance(self) -> Stance: ...
     def set_tasks(self, levels: Sequence[Union[Task, Sequence[Task]]]) -> None: ...
@@ -533,7 +550,7 @@ class WholeBodyController:
     def compute(self, q: ArrayLike, v: ArrayLike) -> ControlOutput: ...
     @property
     def output(self) -> ControlOutput: ...
-    def hierarchy(self, q: ArrayLike, v: ArrayLike) -> List[HierarchyLevel]: ...
+    def hierarchy(self, q: ArrayLike, v: ArrayLike) -> list[HierarchyLevel]: ...
     @property
     def acceleration_size(self) -> int: ...
     @property
@@ -542,7 +559,7 @@ class WholeBodyController:
     def wrench_size(self) -> int: ...
 # --- planning ---
 
-class ContactTarget:
+class ContactTarget(metaclass=_Pybind11Type):
     """A contact to make: a site (or frame), its contact in that frame, where the frame goes."""
     site: str
     contact: Contact
@@ -554,7 +571,7 @@ class ContactTarget:
 
 def make_stance(targets: Sequence[ContactTarget], backend: str = "qhull") -> Stance: ...
 
-class PostureOptions:
+class PostureOptions(metaclass=_Pybind11Type):
     """Weights, tolerances and Ipopt settings of PostureGenerator (keyword arguments set fields)."""
     hessian: str  # 'finite-differences' or 'limited-memory'
     joint_weight: float
@@ -571,7 +588,7 @@ class PostureOptions:
     warm_mu: float
     def __init__(self, **fields: object) -> None: ...
 
-class PostureResult:
+class PostureResult(metaclass=_Pybind11Type):
     """Outcome of PostureGenerator.solve."""
     @property
     def success(self) -> bool: ...
@@ -596,7 +613,7 @@ class PostureResult:
     @property
     def solve_time(self) -> float: ...
 
-class PostureGenerator:
+class PostureGenerator(metaclass=_Pybind11Type):
     """Static postures for a stance, by Ipopt (see include/dbm/planning/posture_generator.hpp)."""
     options: PostureOptions
     def __init__(self, model: Model, options: Optional[PostureOptions] = None) -> None: ...
@@ -605,7 +622,7 @@ class PostureGenerator:
     @property
     def model(self) -> Model: ...
 
-class Surface:
+class Surface(metaclass=_Pybind11Type):
     """A convex polygon in the x-y plane of its frame (z: its normal), with a friction coefficient."""
     @property
     def name(self) -> str: ...
@@ -620,18 +637,18 @@ class Surface:
     @property
     def normal(self) -> NDArray: ...
 
-class World:
+class World(metaclass=_Pybind11Type):
     """The surfaces a contact plan moves over."""
     def __init__(self) -> None: ...
     def add_surface(self, name: str, vertices: ArrayLike, rotation: ArrayLike = ..., position: ArrayLike = ...,
                     mu: float = 1.0) -> None: ...
     @property
-    def surfaces(self) -> List[Surface]: ...
+    def surfaces(self) -> list[Surface]: ...
     def surface(self, name: str) -> Surface: ...
     def surface_at(self, point: ArrayLike, distance: float = 1e-3) -> Optional[str]: ...
     def __len__(self) -> int: ...
 
-class PlannerOptions:
+class PlannerOptions(metaclass=_Pybind11Type):
     """Settings of plan_contacts and plan_phases (keyword arguments set fields)."""
     direction: NDArray
     reference: NDArray
@@ -642,7 +659,7 @@ class PlannerOptions:
     posture: PostureOptions
     def __init__(self, **fields: object) -> None: ...
 
-class PlanStep:
+class PlanStep(metaclass=_Pybind11Type):
     """One limb move of a ContactPlan."""
     @property
     def limb(self) -> str: ...
@@ -661,16 +678,16 @@ class PlanStep:
     @property
     def posture(self) -> PostureResult: ...
 
-class ContactPlan:
+class ContactPlan(metaclass=_Pybind11Type):
     """A sequence of limb moves with their postures."""
     @property
-    def start(self) -> List[ContactTarget]: ...
+    def start(self) -> list[ContactTarget]: ...
     @property
     def start_q(self) -> NDArray: ...
     @property
-    def cycle(self) -> List[str]: ...
+    def cycle(self) -> list[str]: ...
     @property
-    def steps(self) -> List[PlanStep]: ...
+    def steps(self) -> list[PlanStep]: ...
     @property
     def complete(self) -> bool: ...
     @property
@@ -683,18 +700,18 @@ class ContactPlan:
 def plan_contacts(model: Model, world: World, start: Sequence[ContactTarget], cycle: Sequence[str], stride: float,
                   steps: int, options: Optional[PlannerOptions] = None) -> ContactPlan: ...
 
-class Phase:
+class Phase(metaclass=_Pybind11Type):
     """One stance of a scripted plan."""
     def __init__(self, description: str, contacts: Sequence[ContactTarget]) -> None: ...
     @property
     def description(self) -> str: ...
     @property
-    def contacts(self) -> List[ContactTarget]: ...
+    def contacts(self) -> list[ContactTarget]: ...
 
 def plan_phases(model: Model, world: World, start: Sequence[ContactTarget], phases: Sequence[Phase],
                 options: Optional[PlannerOptions] = None) -> ContactPlan: ...
 
-class Scene:
+class Scene(metaclass=_Pybind11Type):
     """A scene of the paper's section 5: world, start stance and motion (a cycle or phases)."""
     steps: int
     options: PlannerOptions
@@ -705,13 +722,13 @@ class Scene:
     @property
     def world(self) -> World: ...
     @property
-    def start(self) -> List[ContactTarget]: ...
+    def start(self) -> list[ContactTarget]: ...
     @property
-    def cycle(self) -> List[str]: ...
+    def cycle(self) -> list[str]: ...
     @property
     def stride(self) -> float: ...
     @property
-    def phases(self) -> List[Phase]: ...
+    def phases(self) -> list[Phase]: ...
     def plan(self, model: Model) -> ContactPlan: ...
 
 def slope_scene(model: Model, patch_mu: float = 0.2) -> Scene: ...
