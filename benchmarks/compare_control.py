@@ -100,7 +100,8 @@ def main():
     print("| | median ms | p99 ms | max ms | median headroom vs 5 ms |")
     print("|---|---:|---:|---:|---:|")
     rows = [("dynbal compute() from Python (full tick)", call), ("dynbal tick, C++ (solve_time)", tick),
-            ("daqp.solve from Python (levels only)", daqp_call), ("daqp solve_time (levels only, no setup)", daqp_solve)]
+            ("daqp.solve from Python (levels only)", daqp_call),
+            ("daqp solve_time (levels only, no setup)", daqp_solve)]
     for label, seconds in rows:
         median, p99, worst = stats(seconds)
         print(f"| {label} | {median:.3f} | {p99:.3f} | {worst:.3f} | {BUDGET_MS / median:.0f}x |")

@@ -141,7 +141,7 @@ class PinocchioPostureProblem:
         q, _ = self.kinematics(x)
         tau = pin.computeGeneralizedGravity(self.pmodel, self.pdata, q)[self.v_perm]
         F = self.W * x[self.nv:]
-        for (name, offset, size), (M, point), frame in zip(self.layout, self.wrench_points(q), self.frames):
+        for (_name, offset, size), (M, point), frame in zip(self.layout, self.wrench_points(q), self.frames):
             J = pin.getFrameJacobian(self.pmodel, self.pdata, frame, pin.LOCAL_WORLD_ALIGNED)[:, self.v_perm]
             J[:3] -= skew(point - M.translation) @ J[3:]
             tau -= J[:size].T @ F[offset:offset + size]
@@ -175,7 +175,6 @@ class PinocchioPostureProblem:
                 lin = J[:3] - skew(point - M.translation) @ J[3:]
                 blocks.append(np.hstack([self.to_x(lin, R, x[3:6]), np.zeros((3, self.w))]))
             else:
-                phi = pin.log3(t.rotation.T @ M.rotation)
                 ang = pin.Jlog3(t.rotation.T @ M.rotation) @ M.rotation.T @ J[3:]
                 blocks.append(np.hstack([self.to_x(J[:3], R, x[3:6]), np.zeros((3, self.w))]))
                 blocks.append(np.hstack([self.to_x(ang, R, x[3:6]), np.zeros((3, self.w))]))
@@ -204,7 +203,7 @@ class PinocchioPostureProblem:
             dtau[:, i] = (self.torques(xi) - base) / h
         q, _ = self.kinematics(x)
         pin.computeJointJacobians(self.pmodel, self.pdata, q)
-        for (name, offset, size), (M, point), frame in zip(self.layout, self.wrench_points(q), self.frames):
+        for (_name, offset, size), (M, point), frame in zip(self.layout, self.wrench_points(q), self.frames):
             J = pin.getFrameJacobian(self.pmodel, self.pdata, frame, pin.LOCAL_WORLD_ALIGNED)[:, self.v_perm]
             J[:3] -= skew(point - M.translation) @ J[3:]
             dtau[:, self.nv + offset:self.nv + offset + size] = -self.W * J[:size].T
@@ -284,7 +283,8 @@ def cases(model):
     slope = dynbal.scenes.slope(model=model)
     step = list(slope.start)
     rh = step[3]
-    step[3] = dynbal.ContactTarget(rh.site, rh.contact, rotation=rh.rotation, position=rh.position - [0, slope.stride, 0])
+    step[3] = dynbal.ContactTarget(rh.site, rh.contact, rotation=rh.rotation,
+                                   position=rh.position - [0, slope.stride, 0])
     out.append(("slope_start", slope.start, slope.start, slope.options.reference))
     out.append(("slope_step", slope.start, step, slope.options.reference))
     return out

@@ -218,7 +218,8 @@ def main():
         for name, (wall, core, obj) in rows.items():
             objs = "" if obj is None else f"{obj:.9g}"
             print(f"{str((n, ne, m)):24} {name:22} {wall * 1e6:9.1f} {core * 1e6:9.1f} {core / ref:10.2f}  {objs}")
-        print(f"(objectives: tick 8's; proxsuite, eps_abs 1e-9, differs from dbm's by at most {proxsuite_gap:.1e} relative)")
+        print(f"(objectives: tick 8's; proxsuite, eps_abs 1e-9, differs from dbm's by at most "
+              f"{proxsuite_gap:.1e} relative)")
         print()
 
 

@@ -69,13 +69,16 @@ fi
 
 if ((!$#)); then
   echo "==> stubtest dynbal"
-  "$py" -m mypy.stubtest dynbal --allowlist python/stubtest_allowlist.txt --concise || failed+=(stubtest)
+  # pyproject.toml's [tool.mypy] (stubtest reads no configuration file unless told): the same
+  # settings as `mypy` from the root, e.g. for the untyped mpl_toolkits that plan_figure imports.
+  "$py" -m mypy.stubtest dynbal --allowlist python/stubtest_allowlist.txt --mypy-config-file pyproject.toml \
+    --concise || failed+=(stubtest)
 fi
 
 # Stages listed in LINT_ADVISORY report their findings without failing the run. Until the tree
-# is clean of them (issue 12: the naming renames, ruff's findings, the stubs of the newest
-# modules), CI keeps clang-tidy, ruff and stubtest advisory; clang-format is enforced.
-advisory=" ${LINT_ADVISORY-clang-tidy ruff stubtest} "
+# is clean of it (issue 12: the naming renames), CI keeps clang-tidy advisory; clang-format, ruff
+# and stubtest are enforced.
+advisory=" ${LINT_ADVISORY-clang-tidy} "
 fatal=()
 for stage in ${failed[@]+"${failed[@]}"}; do
   if [[ "$advisory" == *" $stage "* ]]; then

@@ -314,7 +314,8 @@ def cmd_plan(args):
     print(f"{len(plan.steps)} steps in {planned:.2f} s" + ("" if plan.complete else f", stopped: {plan.reason}"))
     for i, step in enumerate(plan.steps, 1):
         flag = "  reordered: " + step.reason if step.reordered else ""
-        print(f"{i:3d} {step.limb:<20} -> {step.surface or '(lifted)':<12} margin before {step.margin_before:8.2f} N{flag}")
+        surface = step.surface or "(lifted)"
+        print(f"{i:3d} {step.limb:<20} -> {surface:<12} margin before {step.margin_before:8.2f} N{flag}")
     print(f"wrote {json_path}" + (f" and {pictures} pictures in {args.output}" if pictures else ""))
     return 0 if plan.complete else 1
 

@@ -6,9 +6,10 @@ import numpy as np
 from . import _dynbal as core
 
 # Stick-figure chains of the built-in humanoid, by frame name (missing frames are skipped).
-_CHAINS = [[f"{side}_{part}" for part in ("thigh", "shank", "foot", "sole")] for side in ("left", "right")] + \
-          [[f"{side}_{part}" for part in ("upper_arm", "forearm", "hand", "hand_contact")] for side in ("left", "right")] + \
-          [[f"{side}_foot", f"{side}_toes"] for side in ("left", "right")]
+_SIDES = ("left", "right")
+_CHAINS = [[f"{side}_{part}" for part in ("thigh", "shank", "foot", "sole")] for side in _SIDES] + \
+          [[f"{side}_{part}" for part in ("upper_arm", "forearm", "hand", "hand_contact")] for side in _SIDES] + \
+          [[f"{side}_foot", f"{side}_toes"] for side in _SIDES]
 
 
 def _hull_2d(points):
@@ -38,14 +39,14 @@ def _clip_square(polygon, centre, half):
     for axis in (0, 1):
         for sign in (-1.0, 1.0):
             limit = centre[axis] + sign * half
-            inside = (lambda p: sign * (p[axis] - limit) <= 0.0)
+            inside = [sign * (p[axis] - limit) <= 0.0 for p in out]
             clipped = []
             for i, p in enumerate(out):
                 prev = out[i - 1]
-                if inside(p) != inside(prev):
+                if inside[i] != inside[i - 1]:
                     t = (limit - prev[axis]) / (p[axis] - prev[axis])
                     clipped.append(prev + t * (p - prev))
-                if inside(p):
+                if inside[i]:
                     clipped.append(p)
             out = clipped
             if not out:

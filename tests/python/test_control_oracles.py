@@ -71,7 +71,8 @@ def random_tasks(model, rng, contacts):
                                         target=(Rotation.random(random_state=rng).as_matrix(), np.zeros(3)),
                                         kp=rng.uniform(0, 20), kd=3.0))
     levels.append(frame_level)
-    levels.append(dynbal.OrientationTask("pelvis", target=Rotation.from_rotvec(rng.normal(scale=0.2, size=3)).as_matrix(),
+    levels.append(dynbal.OrientationTask("pelvis",
+                                         target=Rotation.from_rotvec(rng.normal(scale=0.2, size=3)).as_matrix(),
                                          velocity=rng.normal(scale=0.5, size=3), kp=rng.uniform(0, 100),
                                          kd=rng.uniform(0, 20)))
     levels.append(dynbal.PostureTask(target=random_state(model, rng, q0)[0], kp=rng.uniform(0, 50),
@@ -372,5 +373,6 @@ def test_physics_against_pinocchio(model):
                 checked_limits += 1
                 excess = (np.abs(out.tau) - np.broadcast_to(limit, out.tau.shape)).max()
                 # rounding relative to the limits themselves (the QPs work on rows scaled to unit norm)
-                assert excess <= 1e-8 * float(np.max(limit)), f"torque limit exceeded by {excess:.3g} N m (level residual {out.levels[0].residual:.3g})"
+                assert excess <= 1e-8 * float(np.max(limit)), (
+                    f"torque limit exceeded by {excess:.3g} N m (level residual {out.levels[0].residual:.3g})")
     assert checked_limits >= 10

@@ -381,7 +381,7 @@ def test_add_frame(humanoid):
 
 def test_bad_input_raises(humanoid):
     model, data = humanoid, humanoid.data()
-    q, v = model.neutral(), np.zeros(model.nv)
+    q = model.neutral()
     with pytest.raises(ValueError, match="q must have size nq = 34, got 3"):
         dynbal.crba(model, data, np.zeros(3))
     with pytest.raises(ValueError, match="finite"):

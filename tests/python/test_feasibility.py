@@ -11,8 +11,8 @@ from scipy.optimize import linprog
 
 import dynbal
 from dynbal import feet
-from conftest import random_contact
 
+from conftest import random_contact
 
 G0 = np.array([0.0, 0.0, -9.81])
 

@@ -89,7 +89,7 @@ def verify_against_pinocchio(model, pinocchio, contacts, sol):
     perm = pin_to_ours_v(model, pmodel)
     tau = pin.rnea(pmodel, pdata, pq, np.zeros(pmodel.nv), np.zeros(pmodel.nv))[perm]  # g(q)
     stance = dynbal.make_stance(contacts)
-    for (name, offset, size), t in zip(stance.layout, contacts):
+    for (_name, offset, size), t in zip(stance.layout, contacts):
         frame = pmodel.getFrameId(model.contact_site(t.site).frame)
         M = pdata.oMf[frame]
         if t.contact.kind == "point":  # its position only: where its point is

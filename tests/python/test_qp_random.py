@@ -98,14 +98,18 @@ def stacked_inequalities(p):
     rows, rhs = [], []
     for i in range(p.C.shape[0]):
         if np.isfinite(p.lower[i]):
-            rows.append(p.C[i]); rhs.append(p.lower[i])
+            rows.append(p.C[i])
+            rhs.append(p.lower[i])
         if np.isfinite(p.upper[i]):
-            rows.append(-p.C[i]); rhs.append(-p.upper[i])
+            rows.append(-p.C[i])
+            rhs.append(-p.upper[i])
     if p.lb is not None:
         I = np.eye(p.n)
         for j in range(p.n):
-            rows.append(I[j]); rhs.append(p.lb[j])
-            rows.append(-I[j]); rhs.append(-p.ub[j])
+            rows.append(I[j])
+            rhs.append(p.lb[j])
+            rows.append(-I[j])
+            rhs.append(-p.ub[j])
     return np.array(rows).reshape(-1, p.n), np.array(rhs)
 
 
@@ -361,19 +365,29 @@ def test_least_violation_point_matches_elastic_reference():
         # Reference: min 1/2 |s|^2 over (x, s) with the same hard equalities/bounds, by quadprog
         # on a slightly regularised x-block (the minimal |s| is unique).
         n, m = p.n, p.C.shape[0]
-        H = np.zeros((n + m, n + m)); H[:n, :n] = 1e-9 * np.eye(n); H[n:, n:] = np.eye(m)
+        H = np.zeros((n + m, n + m))
+        H[:n, :n] = 1e-9 * np.eye(n)
+        H[n:, n:] = np.eye(m)
         rows, rhs = [], []
         for i in range(m):
-            e = np.zeros(m); e[i] = 1
+            e = np.zeros(m)
+            e[i] = 1
             if np.isfinite(p.lower[i]):
-                rows.append(np.concatenate([p.C[i], e])); rhs.append(p.lower[i])
+                rows.append(np.concatenate([p.C[i], e]))
+                rhs.append(p.lower[i])
             if np.isfinite(p.upper[i]):
-                rows.append(np.concatenate([-p.C[i], e])); rhs.append(-p.upper[i])
-            rows.append(np.concatenate([np.zeros(n), e])); rhs.append(0.0)
+                rows.append(np.concatenate([-p.C[i], e]))
+                rhs.append(-p.upper[i])
+            rows.append(np.concatenate([np.zeros(n), e]))
+            rhs.append(0.0)
         if p.lb is not None:
             for j in range(n):
-                e = np.zeros(n + m); e[j] = 1
-                rows.append(e); rhs.append(p.lb[j]); rows.append(-e); rhs.append(-p.ub[j])
+                e = np.zeros(n + m)
+                e[j] = 1
+                rows.append(e)
+                rhs.append(p.lb[j])
+                rows.append(-e)
+                rhs.append(-p.ub[j])
         Aeq = np.hstack([p.A, np.zeros((p.A.shape[0], m))])
         Cq = np.vstack([Aeq, np.array(rows)]).T
         x, *_ = quadprog.solve_qp(H, np.zeros(n + m), Cq, np.concatenate([p.b, rhs]), p.A.shape[0])
