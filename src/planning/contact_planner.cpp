@@ -63,6 +63,14 @@ bool fits(const Surface& surface, const ContactTarget& target, double tolerance)
   return true;
 }
 
+// Same kind and same vertices. Sizes first: Eigen asserts (Debug) or reads past the smaller
+// matrix (Release) when compared matrices differ in shape, as a sole and its edge do.
+bool sameShape(const Contact& a, const Contact& b) {
+  const auto& va = a.vertices();
+  const auto& vb = b.vertices();
+  return a.kind() == b.kind() && va.rows() == vb.rows() && va.cols() == vb.cols() && va == vb;
+}
+
 int indexOfSite(const std::vector<ContactTarget>& targets, const std::string& site) {
   for (std::size_t k = 0; k < targets.size(); ++k)
     if (targets[k].site == site) return static_cast<int>(k);
@@ -402,7 +410,7 @@ ContactPlan planPhases(const Model& model, const World& world, const std::vector
         const int k = indexOfSite(previous, t.site);
         const ContactTarget* before = k >= 0 ? &previous[static_cast<std::size_t>(k)] : nullptr;
         const bool moved = !before || before->position != t.position || before->rotation != t.rotation;
-        const bool reshaped = before && before->contact.vertices() != t.contact.vertices();
+        const bool reshaped = before && !sameShape(before->contact, t.contact);
         if (pass == 0 ? moved : reshaped) {
           changed = &t;
           break;

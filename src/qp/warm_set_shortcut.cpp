@@ -89,11 +89,14 @@ bool WarmSetShortcut::sameHeldSet() const {
 bool WarmSetShortcut::gatherRows(const DenseProblem& p, const Eigen::VectorXi& warm) {
   ne_ = p.ne;
   held_ = ne_;
+  // W has room for n rows: more equality rows than variables (dependent ones, which the dual
+  // method sorts out) cannot be held.
+  if (ne_ > n_) return false;
   if (ne_ > 0) rhs_.head(ne_) = p.b.head(ne_);
   for (int i = 0; i < mCap_ + n_; ++i) {
     const int side = warm(i);
     if (side == kInactive) continue;
-    if (held_ == n_) return false;            // more rows than variables: a degenerate vertex
+    if (held_ >= n_) return false;            // more rows than variables: a degenerate vertex
     if (i < mCap_ && i >= p.m) return false;  // a row the problem no longer has
     const double value = i < mCap_ ? (side == kAtLower ? p.lower(i) : p.upper(i))
                                    : (side == kAtLower ? p.lb(i - mCap_) : p.ub(i - mCap_));

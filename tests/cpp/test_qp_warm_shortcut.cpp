@@ -234,3 +234,36 @@ TEST_CASE("a warm start answered by the shortcut allocates no heap memory", "[qp
   REQUIRE(b == 0);
   CHECK(allocations == 0);
 }
+
+TEST_CASE("a warm start with more equality rows than variables: the shortcut steps aside", "[qp]") {
+  // Regression: W holds at most n rows, and the shortcut copied all of A's rows into it before
+  // checking (a heap overflow under ASan when A had more, dependent, rows than variables).
+  // Eight consistent rows on four variables (each of four rows twice), two inequalities.
+  const int n = 4, ne = 8, m = 2;
+  QPData p(dbm::QPProblem(n, ne, m));
+  p.H = Eigen::MatrixXd::Identity(n, n);
+  p.H(0, 1) = p.H(1, 0) = 0.2;
+  p.g << 1.0, -2.0, 0.5, 0.0;
+  Eigen::MatrixXd a(2, n);
+  a << 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0;
+  for (int k = 0; k < 4; ++k) p.A.row(k) = a.row(k % 2) * (1.0 + k);
+  p.A.bottomRows(4) = p.A.topRows(4);
+  for (int k = 0; k < ne; ++k) p.b(k) = (k % 2 == 0 ? 0.3 : -0.1) * (1.0 + k % 4);
+  p.C << 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0;
+  p.lower << 0.0, -dbm::kInf;
+  p.upper << dbm::kInf, 0.1;
+  dbm::QPSolver warm(n, ne, m), cold(n, ne, m);
+  const dbm::QPResult first = run(warm, p);
+  REQUIRE(first.status == QPStatus::Optimal);
+  for (int tick = 0; tick < 5; ++tick) {
+    p.H(2, 2) += 0.01;  // H changes: the warm start tries the shortcut
+    p.g(3) += 0.02;
+    const dbm::QPResult w = run(warm, p, QPStart::Warm, QPChange::H | QPChange::G);
+    const dbm::QPResult& c = run(cold, p);
+    REQUIRE(c.status == QPStatus::Optimal);
+    REQUIRE(w.status == QPStatus::Optimal);
+    CHECK((w.x - c.x).lpNorm<Eigen::Infinity>() <= 1e-9);
+    CHECK((p.A * w.x - p.b).lpNorm<Eigen::Infinity>() <= 1e-9);
+    CHECK(w.objective == Approx(c.objective).margin(1e-12));
+  }
+}
