@@ -67,7 +67,7 @@ def main():
     q = standing.standing_configuration(model)
     v = np.zeros(model.nv)
     ctrl = standing.standing_controller(model, q, faces=args.faces, hands=2)
-    center = dynbal.com(model, data, q)
+    center = dynbal.compute_center_of_mass(model, data, q)
     com = ctrl.task("com")
     ctrl.compute(q, v)  # the first tick after setup sizes the workspaces: not counted
     dt = 1e-3

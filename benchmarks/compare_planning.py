@@ -93,7 +93,7 @@ class PinocchioPostureProblem:
         x = np.zeros(self.nv + self.w)
         x[:3] = q[:3]
         x[6:self.nv] = q[7:]
-        com = dynbal.com(self.model, self.model.data(), q)
+        com = dynbal.compute_center_of_mass(self.model, self.model.data(), q)
         check = dynbal.check_motion(self.stance, mass=self.model.total_mass, com=com)
         if check.feasible:
             x[self.nv:] = check.wrenches / self.W
@@ -255,7 +255,7 @@ def reference_on_targets(model, reference, targets):
     data = model.data()
     heading, src, dst = np.zeros(2), np.zeros(3), np.zeros(3)
     for t in targets:
-        T = dynbal.frame_placement(model, data, reference, model.contact_site(t.site).frame)
+        T = dynbal.compute_frame_placement(model, data, reference, model.contact_site(t.site).frame)
         local = np.r_[t.contact.vertices[0], 0.0] if t.contact.kind == "point" else np.asarray(t.contact.reference)
         src += (T[:3, :3] @ local + T[:3, 3]) / len(targets)
         dst += t.reference_point() / len(targets)

@@ -28,7 +28,7 @@ def main(duration):
     wall = np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])  # its z axis, the wall's normal, is +y
     ctrl.add_contact("right_hand_contact", dynbal.PointContact(cone=dynbal.FrictionCone(mu=0.5, faces=8)),
                      surface_rotation=wall)
-    center = dynbal.com(model, data, q)
+    center = dynbal.compute_center_of_mass(model, data, q)
     ctrl.set_tasks([
         dynbal.TorqueLimits(),
         dynbal.ContactStability(),

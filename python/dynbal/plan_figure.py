@@ -73,7 +73,7 @@ def draw_step(path, model, world, targets, q, title="", dpi=100):
     ax = fig.add_subplot(projection="3d")
     data = model.data()
     names = set(model.frame_names)
-    position = {n: core.frame_placement(model, data, q, n)[:3, 3] for n in names}
+    position = {n: core.compute_frame_placement(model, data, q, n)[:3, 3] for n in names}
     contact_points = [_contact_points(t) for t in targets]
     everything = np.vstack(contact_points + [np.array(list(position.values()))])
     centre, half = everything.mean(axis=0), (everything.max(axis=0) - everything.min(axis=0)).max() / 2 + 0.2
@@ -99,7 +99,7 @@ def draw_step(path, model, world, targets, q, title="", dpi=100):
             ax.plot(*np.array(pts).T, color="black", linewidth=2)
     if pelvis is not None and "head" in names:
         ax.plot(*np.array([pelvis, _shoulder_root(position, pelvis), position["head"]]).T, color="black", linewidth=3)
-    com = core.com(model, data, q)
+    com = core.compute_center_of_mass(model, data, q)
     floor = min(p[:, 2].min() for p in contact_points)
     region = _hull_2d(np.vstack(contact_points)[:, :2])
     if len(region) >= 3:

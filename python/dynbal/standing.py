@@ -35,7 +35,7 @@ def standing_configuration(model):
         q[model.joint_q_index(f"{side}_ankle_pitch")] = -0.3
         q[model.joint_q_index(f"{side}_shoulder_pitch")] = -0.4
         q[model.joint_q_index(f"{side}_elbow")] = -0.8
-    q[2] -= core.frame_placement(model, model.data(), q, FEET[0])[2, 3]
+    q[2] -= core.compute_frame_placement(model, model.data(), q, FEET[0])[2, 3]
     return q
 
 
@@ -58,11 +58,11 @@ def standing_controller(model, q, *, faces=8, hands=2, right_hand_on_wall=False,
         ctrl.add_contact(HANDS[1], core.PointContact(cone=hand_cone), surface_rotation=RIGHT_WALL)
     data = model.data()
     levels = [core.TorqueLimits(), core.ContactStability(),
-              core.ComTask(target=core.com(model, data, q), kp=COM_GAINS[0], kd=COM_GAINS[1])]
+              core.ComTask(target=core.compute_center_of_mass(model, data, q), kp=COM_GAINS[0], kd=COM_GAINS[1])]
     if hand_task:
-        placement = core.frame_placement(model, data, q, HANDS[0])
+        placement = core.compute_frame_placement(model, data, q, HANDS[0])
         levels.append([core.FrameTask(HANDS[0], target=placement, kp=HAND_GAINS[0], kd=HAND_GAINS[1])])
-    levels.append(core.OrientationTask("pelvis", target=core.frame_placement(model, data, q, "pelvis")[:3, :3],
+    levels.append(core.OrientationTask("pelvis", target=core.compute_frame_placement(model, data, q, "pelvis")[:3, :3],
                                        kp=TRUNK_GAINS[0], kd=TRUNK_GAINS[1]))
     levels.append(core.PostureTask(target=q, kp=POSTURE_GAINS[0], kd=POSTURE_GAINS[1]))
     ctrl.set_tasks(levels)
@@ -99,7 +99,7 @@ def run_closed_loop(model, ctrl, q, v=None, *, duration=2.0, rate=1000.0, amplit
     data = model.data()
     v = np.zeros(model.nv) if v is None else np.array(v, dtype=float)
     q = np.array(q, dtype=float)
-    center = core.com(model, data, q)
+    center = core.compute_center_of_mass(model, data, q)
     com = ctrl.task("com")
     ticks = int(round(duration * rate))
     tick, call, violation, error = (np.zeros(ticks) for _ in range(4))
@@ -112,7 +112,7 @@ def run_closed_loop(model, ctrl, q, v=None, *, duration=2.0, rate=1000.0, amplit
         tick[k] = out.solve_time
         if check_dbm:
             violation[k] = dbm_violation(ctrl.stance, out.wrenches)
-        error[k] = np.linalg.norm(core.com(model, data, q) - target)
+        error[k] = np.linalg.norm(core.compute_center_of_mass(model, data, q) - target)
         v = v + dt * out.qdd
         q = core.integrate(model, q, dt * v)
     return {"tick": tick, "call": call, "dbm_violation": violation, "com_error": error, "q": q, "v": v}

@@ -106,8 +106,8 @@ def test_task_changes_in_place(model, q0):
     before = ctrl.compute(q0, v).qdd.copy()
     com.acceleration = [0.0, 0.3, 0.0]
     out = ctrl.compute(q0, v)
-    J = dynbal.com_jacobian(model, model.data(), q0)
-    a = J @ out.qdd + dynbal.com_acceleration_bias(model, model.data(), q0, v)
+    J = dynbal.compute_center_of_mass_jacobian(model, model.data(), q0)
+    a = J @ out.qdd + dynbal.compute_center_of_mass_acceleration_bias(model, model.data(), q0, v)
     # at the target with zero velocity, the CoM follows the feed-forward exactly
     np.testing.assert_allclose(a, [0.0, 0.3, 0.0], atol=1e-8)
     assert not np.allclose(out.qdd, before)
@@ -116,7 +116,7 @@ def test_task_changes_in_place(model, q0):
     ctrl.set_tasks([dynbal.TorqueLimits(), dynbal.ContactStability(), mine])
     mine.acceleration = [0.0, 0.0, -5.0]
     out = ctrl.compute(q0, v)
-    np.testing.assert_allclose(J @ out.qdd + dynbal.com_acceleration_bias(model, model.data(), q0, v), [0, 0, 0.2],
+    np.testing.assert_allclose(J @ out.qdd + dynbal.compute_center_of_mass_acceleration_bias(model, model.data(), q0, v), [0, 0, 0.2],
                                atol=1e-8)
     # an older task object stays usable (no longer feeds the controller)
     com.kp = 3.0

@@ -22,14 +22,12 @@ def model():
     return dynbal.Model.humanoid()
 
 
-@pytest.mark.parametrize("wall", [False, pytest.param(True, marks=pytest.mark.xfail(
-    strict=False, reason="open defect: with the right hand on a wall the merged controller diverges in this "
-    "Python loop (NaN after a few hundred ticks); the C++ wall loop passes; see issue 13's note"))])
+@pytest.mark.parametrize("wall", [False, True])
 def test_closed_loop_tracks_the_com_and_keeps_every_contact(model, wall):
     q = standing.standing_configuration(model)
     ctrl = standing.standing_controller(model, q, hands=0, right_hand_on_wall=wall)
     data = model.data()
-    feet = [dynbal.frame_placement(model, data, q, foot) for foot in standing.FEET]
+    feet = [dynbal.compute_frame_placement(model, data, q, foot) for foot in standing.FEET]
     run = standing.run_closed_loop(model, ctrl, q, duration=2.0, rate=1000.0, amplitude=0.03, frequency=0.5)
     assert run["dbm_violation"].max() <= DBM_TOL
     # the CoM follows the 3 cm sway to within a few millimetres, after the first tenth of a second
@@ -37,7 +35,7 @@ def test_closed_loop_tracks_the_com_and_keeps_every_contact(model, wall):
     assert all(level.satisfied for level in ctrl.output.levels[:3])
     # the contacts held: the soles (and the hand) are where they started, to integration error
     for foot, start in zip(standing.FEET, feet):
-        np.testing.assert_allclose(dynbal.frame_placement(model, data, run["q"], foot), start, atol=1e-4)
+        np.testing.assert_allclose(dynbal.compute_frame_placement(model, data, run["q"], foot), start, atol=1e-4)
     if wall:
         name, offset, size = ctrl.layout[-1]
         assert (name, size) == (standing.HANDS[1], 3)

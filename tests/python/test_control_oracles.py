@@ -62,7 +62,7 @@ def random_tasks(model, rng, contacts):
     limit = rng.uniform(0.2, 1.0) * model.effort_limit[6:]
     levels = [dynbal.TorqueLimits(limit=limit), dynbal.ContactStability(),
               dynbal.ComTask(acceleration=rng.normal(scale=1.0, size=3),
-                             target=dynbal.com(model, data, q0) + rng.uniform(-0.03, 0.03, 3),
+                             target=dynbal.compute_center_of_mass(model, data, q0) + rng.uniform(-0.03, 0.03, 3),
                              velocity=rng.normal(scale=0.1, size=3), kp=rng.uniform(0, 100), kd=rng.uniform(0, 20))]
     frame_level = [dynbal.FrameTask(hand, acceleration=rng.normal(scale=5.0, size=3), mask="linear",
                                     target=(np.eye(3), rng.uniform(-0.5, 0.5, 3)), kp=rng.uniform(0, 50), kd=5.0)

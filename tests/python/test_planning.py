@@ -51,7 +51,7 @@ def cone(mu):
 
 def target_at(model, q, site, mu=0.8):
     """A target on the site where its frame is at configuration q (a reachable placement)."""
-    T = dynbal.frame_placement(model, model.data(), q, model.contact_site(site).frame)
+    T = dynbal.compute_frame_placement(model, model.data(), q, model.contact_site(site).frame)
     return dynbal.ContactTarget(site, dynbal.Contact.from_site(model.contact_site(site), cone(mu)),
                                 rotation=T[:3, :3], position=T[:3, 3])
 
@@ -74,7 +74,7 @@ def random_standing(model, rng):
                 q[i] = np.clip(mid + half * rng.uniform(-1, 1), lo[i], hi[i])
         targets = [target_at(model, q, s) for s in ("left_sole", "right_sole")]
         check = dynbal.check_motion(dynbal.make_stance(targets), mass=model.total_mass,
-                                    com=dynbal.com(model, model.data(), q))
+                                    com=dynbal.compute_center_of_mass(model, model.data(), q))
         if check.feasible and check.margin >= 5.0:
             return q, targets
 

@@ -35,7 +35,7 @@ def assert_steps_sound(model, scene, plan):
         targets[step.limb] = step.target
         # The posture holds the stance after the step (check_motion at its CoM).
         stance = dynbal.make_stance(list(targets.values()))
-        com = dynbal.com(model, model.data(), step.q)
+        com = dynbal.compute_center_of_mass(model, model.data(), step.q)
         assert dynbal.check_motion(stance, mass=model.total_mass, com=com).feasible
 
 
@@ -82,7 +82,7 @@ def test_ramp_phases_feasible_and_the_edge_needed(model):
     for phase, step in zip(scene.phases, plan.steps):
         assert step.posture.success, (phase.description, step.posture.reason)
         stance = dynbal.make_stance(phase.contacts)
-        com = dynbal.com(model, model.data(), step.q)
+        com = dynbal.compute_center_of_mass(model, model.data(), step.q)
         assert dynbal.check_motion(stance, mass=model.total_mass, com=com).feasible, phase.description
         kinds = {c.site: c.contact.kind for c in phase.contacts}
         kinds_seen.update(kinds.values())
