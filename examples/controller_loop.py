@@ -56,7 +56,8 @@ def main(duration):
         q = dynbal.integrate(model, q, dt * v)
 
     ms = 1e3 * np.array(ticks)
-    print(f"{len(ticks)} ticks: median {np.median(ms):.3f} ms, p99 {np.percentile(ms, 99):.3f} ms, max {ms.max():.3f} ms"
+    print(f"{len(ticks)} ticks: median {np.median(ms):.3f} ms, p99 {np.percentile(ms, 99):.3f} ms,"
+          f" max {ms.max():.3f} ms"
           f" (compute() from Python: median {1e3 * np.median(calls):.3f} ms)")
     print(f"largest DBM violation {max(violation, 0.0):.3g} N; wall force at the end "
           f"{np.linalg.norm(out.wrenches[-3:]):.1f} N; levels: "

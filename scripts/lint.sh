@@ -28,7 +28,7 @@ if (($#)); then
 else
   mapfile -t cxx_files < <(find include src python/src tests benchmarks -name '*.cpp' -o -name '*.hpp' | sort)
   mapfile -t py_files < <(find python tests/python -name '*.py' -o -name '*.pyi' | sort)
-  py_files+=(benchmarks/*.py scripts/*.py)
+  py_files+=(benchmarks/*.py scripts/*.py examples/*.py)
 fi
 
 if ((${#cxx_files[@]})); then

@@ -116,8 +116,8 @@ def test_task_changes_in_place(model, q0):
     ctrl.set_tasks([dynbal.TorqueLimits(), dynbal.ContactStability(), mine])
     mine.acceleration = [0.0, 0.0, -5.0]
     out = ctrl.compute(q0, v)
-    np.testing.assert_allclose(J @ out.qdd + dynbal.compute_center_of_mass_acceleration_bias(model, model.data(), q0, v), [0, 0, 0.2],
-                               atol=1e-8)
+    bias = dynbal.compute_center_of_mass_acceleration_bias(model, model.data(), q0, v)
+    np.testing.assert_allclose(J @ out.qdd + bias, [0, 0, 0.2], atol=1e-8)
     # an older task object stays usable (no longer feeds the controller)
     com.kp = 3.0
     assert com.kp == 3.0
