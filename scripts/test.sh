@@ -7,6 +7,11 @@ cd "$(dirname "$0")/.."
 bash scripts/install.sh
 root=$PWD
 jobs=${JOBS:-2}
+# ccache (installed by install.sh) makes a rebuild of unchanged sources cheap: the three builds
+# below share most translation units with earlier runs on this machine.
+if command -v ccache >/dev/null; then
+  export CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_BASEDIR="$root" CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
+fi
 
 echo "==> lint"
 JOBS=$jobs bash scripts/lint.sh
