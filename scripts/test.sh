@@ -35,5 +35,5 @@ echo "==> C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDBM_SANITIZE=ON -DDBM_BUILD_BENCHMARKS=OFF \
   -DCMAKE_CXX_FLAGS="-O1" >/dev/null
 cmake --build build/asan -j"$jobs" --target dbm_tests
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 build/asan/tests/dbm_tests "~[slow]"
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 build/asan/tests/dbm_tests "~[slow]~[.]"
 echo "all test stages passed"

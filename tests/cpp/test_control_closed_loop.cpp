@@ -1,7 +1,7 @@
 // Closed loop: the humanoid standing on flat ground, simulated by a simple integrator of the
 // controller's own accelerations (qdd -> v -> q, contacts held), tracks a CoM sinusoid with
-// every contact force inside its DBM at every tick; with one hand on a wall, too. Also the
-// benchmark loop ([.bench]).
+// every contact force inside its DBM at every tick; with one hand on a wall, too. Its timing is
+// benchmarks/bench_control.cpp's (BM_ControlTick), not a test's.
 #include <catch2/catch.hpp>
 
 #include <dbm/control.hpp>
@@ -9,8 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <ctime>
 #include <vector>
 
 #include "control_test_helpers.hpp"
@@ -24,15 +22,7 @@ struct LoopReport {
   double worstDbm = 0.0;           // most negative Zbar F (composite DBM), 0 if none
   double worstComError = 0.0;      // largest |c - c_ref| (m)
   double worstContactDrift = 0.0;  // how far a contact point moved (m)
-  std::vector<double> tickTimes;   // seconds (wall clock, ControlOutput::solve_time)
-  std::vector<double> tickCpu;     // seconds of this thread's CPU time (immune to preemption)
 };
-
-double threadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 // Runs `ticks` ticks at 1 kHz of a lateral CoM sinusoid (2 cm amplitude, 0.5 Hz, starting at rest:
 // y = A (1 - cos wt)) from the standing CoM. The CoM task gets the reference's acceleration as
@@ -56,17 +46,12 @@ LoopReport runLoop(WholeBodyController& ctrl, int ticks) {
   hand.kp = 100.0;
   hand.kd = 20.0;
   LoopReport report;
-  report.tickTimes.reserve(static_cast<std::size_t>(ticks));
-  report.tickCpu.reserve(static_cast<std::size_t>(ticks));
   for (int k = 0; k < ticks; ++k) {
     const double t = k * dt;
     com.target = c0 + Eigen::Vector3d(0.0, amplitude * (1.0 - std::cos(omega * t)), 0.0);
     com.velocity = Eigen::Vector3d(0.0, amplitude * omega * std::sin(omega * t), 0.0);
     com.acceleration = Eigen::Vector3d(0.0, amplitude * omega * omega * std::cos(omega * t), 0.0);
-    const double cpu0 = threadCpuSeconds();
     const control::ControlOutput& out = ctrl.compute(q, v);
-    report.tickCpu.push_back(threadCpuSeconds() - cpu0);
-    report.tickTimes.push_back(out.solve_time);
     const CompositeMatrix zbar = ctrl.stance().compositeMatrix();
     if (zbar.Z.rows() > 0) report.worstDbm = std::min(report.worstDbm, (zbar.Z * out.wrenches).minCoeff());
     report.worstComError = std::max(report.worstComError, (computeCenterOfMass(model, data, q) - com.target).norm());
@@ -88,11 +73,6 @@ WholeBodyController standingController(int contacts, int faces = 8) {
   test::addStandardContacts(ctrl, contacts, faces);
   ctrl.setTasks(test::benchmarkTasks(model));
   return ctrl;
-}
-
-double percentile(std::vector<double> values, double p) {
-  std::sort(values.begin(), values.end());
-  return values[std::min(values.size() - 1, static_cast<std::size_t>(p * static_cast<double>(values.size())))];
 }
 
 }  // namespace
@@ -119,25 +99,4 @@ TEST_CASE("closed loop, a short stretch", "[control][closed_loop]") {
   const LoopReport r = runLoop(ctrl, 100);
   CHECK(r.worstDbm >= -1e-8);
   CHECK(r.worstComError <= 2e-3);
-}
-
-// The benchmark case (2 feet with 5-sided soles, 2 point hands, m = 8, six levels) along
-// the 1 kHz loop, and its m = 4 and m = 12 variants and 2 or 3 contacts. Wall-clock times include
-// the machine's preemptions; CPU times do not. Run: dbm_tests "[.bench]" (Release).
-TEST_CASE("benchmark: full tick along the closed loop", "[.bench]") {
-  struct Case {
-    int faces, contacts;
-  };
-  for (const Case c : {Case{4, 4}, Case{8, 4}, Case{12, 4}, Case{8, 2}, Case{8, 3}}) {
-    WholeBodyController ctrl = standingController(c.contacts, c.faces);
-    const LoopReport r = runLoop(ctrl, 3000);
-    const std::vector<double> wall(r.tickTimes.begin() + 10, r.tickTimes.end()),
-        cpu(r.tickCpu.begin() + 10, r.tickCpu.end());
-    std::printf(
-        "m = %2d, %d contacts: wall median %.1f us, p99 %.1f us, max %.1f us; CPU median %.1f us, p99 %.1f us, "
-        "max %.1f us (%zu warm ticks); worst DBM %.2e, CoM error %.2e m\n",
-        c.faces, c.contacts, 1e6 * percentile(wall, 0.5), 1e6 * percentile(wall, 0.99), 1e6 * percentile(wall, 1.0),
-        1e6 * percentile(cpu, 0.5), 1e6 * percentile(cpu, 0.99), 1e6 * percentile(cpu, 1.0), wall.size(), r.worstDbm,
-        r.worstComError);
-  }
 }
