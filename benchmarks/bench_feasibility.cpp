@@ -69,11 +69,11 @@ void runCheck(benchmark::State& state, bool hands, Start start) {
   for (auto _ : state) {
     if (start == Start::Jumps) {
       const auto& j = jumps[static_cast<std::size_t>(tick++ % 64)];
-      d.comAcceleration = j.first;
-      d.angularMomentumRate = j.second;
+      d.com_acceleration = j.first;
+      d.angular_momentum_rate = j.second;
     } else {
       // A small periodic drift of the demanded acceleration, as between control ticks.
-      d.comAcceleration.x() = 0.2 * std::sin(0.01 * tick++);
+      d.com_acceleration.x() = 0.2 * std::sin(0.01 * tick++);
     }
     if (start == Start::Cold) checker.resetWarmStart();
     const dbm::MotionCheck& c = checker.check(d);

@@ -30,7 +30,7 @@ template <class V>
 struct SharedAlternatives;
 template <class... T>
 struct SharedAlternatives<std::variant<T...>> {
-  using type = std::variant<std::shared_ptr<T>...>;
+  using type = std::variant<std::shared_ptr<T>...>;  // NOLINT(readability-identifier-naming): the std trait spelling
 };
 using TaskHandle = SharedAlternatives<ctl::Task>::type;
 

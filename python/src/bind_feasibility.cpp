@@ -79,8 +79,8 @@ using Vec3 = Eigen::Vector3d;
 
 // A C++ message with MotionDemand's field names turned into this module's argument names.
 std::string withArgumentNames(std::string message) {
-  const std::pair<const char*, const char*> names[] = {{"comAcceleration", "com_acc"},
-                                                       {"angularMomentumRate", "angmom_rate"}};
+  const std::pair<const char*, const char*> names[] = {{"com_acceleration", "com_acc"},
+                                                       {"angular_momentum_rate", "angmom_rate"}};
   for (const auto& [field, argument] : names)
     for (std::size_t at = message.find(field); at != std::string::npos; at = message.find(field, at))
       message.replace(at, std::strlen(field), argument);
@@ -93,8 +93,8 @@ dbm::MotionDemand demandFrom(double mass, const Vec3Arg& com, const Vec3Arg& acc
   dbm::MotionDemand d;
   d.mass = mass;
   d.com = com.v;
-  d.comAcceleration = acc.v;
-  d.angularMomentumRate = ldot.v;
+  d.com_acceleration = acc.v;
+  d.angular_momentum_rate = ldot.v;
   d.gravity = gravity.v;
   try {
     d.validate();

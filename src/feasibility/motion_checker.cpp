@@ -117,7 +117,7 @@ MarginVariant& MotionPrograms::marginVariant(int broken) {
   }
   v.residual = A * Ps;
   v.residual.topRows<6>() -= Eigen::Matrix<double, 6, 6>::Identity();
-  v.checkResidual = r < ne;
+  v.check_residual = r < ne;
   v.ZP = Zs * Ps;
   QPProblem& lp = v.lp;  // H = 0; no upper side on C, no lower bounds on y
   lp.C.leftCols(k) = Zs * Ns;
@@ -132,9 +132,9 @@ MarginVariant& MotionPrograms::marginVariant(int broken) {
   v.y.setZero(k + 1);
   v.step.setZero(k + 1);
   v.next.setZero(k + 1);
-  v.rowNorm = lp.C.rowwise().norm();
+  v.row_norm = lp.C.rowwise().norm();
   v.cy.setZero(m);
-  v.cNext.setZero(m);
+  v.c_next.setZero(m);
   return v;
 }
 
@@ -190,10 +190,10 @@ bool MarginVariant::resolveOnActiveSet(double cap) {
   // Every constraint must hold as the solver would require it (see QPSettings).
   const double tol = solver.settings().feasibility_tolerance;
   if (next(k) > cap + tol * (1.0 + cap)) return false;
-  cNext.noalias() = lp.C * next;
-  if (((cNext - lower).array() < -tol * (rowNorm + lower.cwiseAbs()).array()).any()) return false;
+  c_next.noalias() = lp.C * next;
+  if (((c_next - lower).array() < -tol * (row_norm + lower.cwiseAbs()).array()).any()) return false;
   y.swap(next);
-  cy.swap(cNext);
+  cy.swap(c_next);
   return true;
 }
 
@@ -219,7 +219,7 @@ const MotionCheck& MotionPrograms::check(const MotionDemand& demand, int broken)
   v.b.head<3>() = f;
   v.b.tail<3>() = wrench.tail<3>() + demand.com.cross(f);
   check_.wrenches.noalias() = v.P * v.b;
-  if (v.checkResidual) {
+  if (v.check_residual) {
     v.res.noalias() = v.residual * v.b;
     if (v.res.lpNorm<Eigen::Infinity>() > kEqualityTolerance * std::max(1.0, v.b.lpNorm<Eigen::Infinity>())) {
       // The contacts cannot produce this wrench at all.
@@ -243,10 +243,10 @@ const MotionCheck& MotionPrograms::check(const MotionDemand& demand, int broken)
       // (as between control ticks) a warm solve from that set is the faster; after a jump a
       // cold one is (fewer proximal restarts: 5.3 against 7.4 us for 2 feet and 15 against
       // 24 us for 2 feet + 2 hands on random demands, bench_feasibility's Jumps cases).
-      const bool small = (v.b - v.lastB).lpNorm<Eigen::Infinity>() <=
+      const bool small = (v.b - v.last_b).lpNorm<Eigen::Infinity>() <=
                          0.05 * std::max(1.0, v.b.lpNorm<Eigen::Infinity>());
       const QPResult& r = v.solver.solve(v.lp, QPChange::Bounds, v.warm && small ? QPStart::Warm : QPStart::Cold);
-      v.lastB = v.b;
+      v.last_b = v.b;
       v.warm = true;
       v.keepActiveSet(r);
       check_.status = r.status;

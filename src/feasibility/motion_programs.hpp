@@ -18,7 +18,7 @@ namespace dbm::feasibility_detail {
 struct MarginVariant {
   int k = 0;                   // free coordinates z (columns of N)
   int m = 0;                   // Zbar rows of the contacts in use
-  bool checkResidual = false;  // the equalities are rank-deficient: b may be out of range
+  bool check_residual = false;  // the equalities are rank-deficient: b may be out of range
   Eigen::MatrixXd P;           // w x 6: F0 = P b solves the equalities when b is in range
   Eigen::MatrixXd N;           // w x k, orthonormal columns; zero rows on the broken contact
   Eigen::MatrixXd ZP;          // m x 6: Zbar P (rows of the contacts in use)
@@ -28,7 +28,7 @@ struct MarginVariant {
   // the cap ub(k) only.
   QPProblem lp;
   Eigen::VectorXd b, res;
-  Vector6d lastB = Vector6d::Zero();  // b of the last LP solved
+  Vector6d last_b = Vector6d::Zero();  // b of the last LP solved
   bool warm = false;
   // The optimum y of the last solve and its active constraints (rows of C; m stands for the
   // bound t <= t_cap), C_A' = Q R (Q orthonormal, R upper triangular). The LP's multipliers
@@ -38,7 +38,7 @@ struct MarginVariant {
   int q = -1;  // active constraints; -1: no active set known
   Eigen::VectorXi active;
   Eigen::MatrixXd Q, R;
-  Eigen::VectorXd y, next, step, rowNorm, cy, cNext;  // cy = C y
+  Eigen::VectorXd y, next, step, row_norm, cy, c_next;  // cy = C y
 
   MarginVariant(int k, int m, const QPSettings& settings);
   bool resolveOnActiveSet(double cap);  // the shortcut above; false when it does not apply

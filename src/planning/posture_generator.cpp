@@ -103,8 +103,8 @@ struct PostureGenerator::Impl {
   detail::PostureProblem problem;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   // The last successful solve's layout and multipliers, to warm-start a solve on the same layout.
-  std::vector<std::pair<int, int>> warmStructure;
-  Eigen::VectorXd warmZLower, warmZUpper, warmLambda;
+  std::vector<std::pair<int, int>> warm_structure;
+  Eigen::VectorXd warm_z_lower, warm_z_upper, warm_lambda;
 
   Impl(const Model& m, const PostureOptions& o)
       : model(m), options(o), data(model), problem(model, options), app(makeApplication(options)) {}
@@ -136,11 +136,11 @@ PostureResult PostureGenerator::solve(const PostureRequest& request) {
   const Ipopt::SmartPtr<Ipopt::TNLP> nlp = adapter;  // owns the adapter
   // A solve from a given posture on the layout of the last successful one also starts from its
   // multipliers (the constraints are the same but for the targets' values).
-  const bool warm = request.q_init.size() != 0 && s.problem.jacobianStructure() == s.warmStructure;
+  const bool warm = request.q_init.size() != 0 && s.problem.jacobianStructure() == s.warm_structure;
   Ipopt::OptionsList& opt = *s.app->Options();
   opt.SetStringValue("warm_start_init_point", warm ? "yes" : "no");
   opt.SetNumericValue("mu_init", warm ? s.options.warm_mu : 0.1);
-  if (warm) adapter->setStartingMultipliers(s.warmZLower, s.warmZUpper, s.warmLambda);
+  if (warm) adapter->setStartingMultipliers(s.warm_z_lower, s.warm_z_upper, s.warm_lambda);
   const Ipopt::ApplicationReturnStatus status = s.app->OptimizeTNLP(nlp);
   PostureResult result;
   result.status = statusName(status);
@@ -149,12 +149,12 @@ PostureResult PostureGenerator::solve(const PostureRequest& request) {
   detail::checkPosture(s.model, s.data, s.problem.request(), s.problem.stance(), s.problem.configuration(x),
                        s.problem.wrenches(x), result);
   if (result.success && adapter->constraintMultipliers().size() == s.problem.constraintCount()) {
-    s.warmStructure = s.problem.jacobianStructure();
-    s.warmZLower = adapter->lowerBoundMultipliers();
-    s.warmZUpper = adapter->upperBoundMultipliers();
-    s.warmLambda = adapter->constraintMultipliers();
+    s.warm_structure = s.problem.jacobianStructure();
+    s.warm_z_lower = adapter->lowerBoundMultipliers();
+    s.warm_z_upper = adapter->upperBoundMultipliers();
+    s.warm_lambda = adapter->constraintMultipliers();
   } else {
-    s.warmStructure.clear();
+    s.warm_structure.clear();
   }
   result.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

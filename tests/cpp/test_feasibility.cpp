@@ -93,7 +93,7 @@ TEST_CASE("flat double support: feasible at rest, not at 6 m/s^2 forward", "[fea
   // Both feet carry the weight between them.
   CHECK(rest.wrenches(2) + rest.wrenches(8) == Approx(70.0 * 9.81).epsilon(1e-9));
 
-  d.comAcceleration = Eigen::Vector3d(6.0, 0, 0);
+  d.com_acceleration = Eigen::Vector3d(6.0, 0, 0);
   const dbm::MotionCheck forward = checker.check(d);
   REQUIRE_FALSE(forward.feasible);
   CHECK(forward.margin < 0);
@@ -166,8 +166,8 @@ TEST_CASE("feasibility: bad input throws std::invalid_argument", "[feasibility]"
   d = standing(Eigen::Vector3d(0, std::nan(""), 0.9));
   REQUIRE_THROWS_WITH(checker.check(d), Catch::Contains("com must be finite"));
   d = standing(Eigen::Vector3d(0, 0, 0.9));
-  d.comAcceleration.x() = std::nan("");
-  REQUIRE_THROWS_WITH(checker.comOffset(d), Catch::Contains("comAcceleration must be finite"));
+  d.com_acceleration.x() = std::nan("");
+  REQUIRE_THROWS_WITH(checker.comOffset(d), Catch::Contains("com_acceleration must be finite"));
   d = standing(Eigen::Vector3d(0, 0, 0.9));
   REQUIRE_THROWS_WITH(checker.comOffset(d, Eigen::Vector3d(0.1, -1, 0.1)), Catch::Contains("must be >= 0"));
   REQUIRE_THROWS_AS(checker.checkWithout(7, d), std::invalid_argument);
@@ -183,7 +183,7 @@ TEST_CASE("MotionChecker calls allocate no heap memory", "[feasibility][alloc]")
   bool feasible = false, breakLeft = true, breakRight = false, offset = false;
   {
     dbm::test::AllocationScope scope;  // operator new and malloc
-    d.comAcceleration.x() = 0.1;
+    d.com_acceleration.x() = 0.1;
     feasible = checker.check(d).feasible;
     breakLeft = checker.canBreak(2, d);
     breakRight = checker.canBreak(3, d);
@@ -304,13 +304,13 @@ TEST_CASE("reduced margin LP: same margin as the full LP on random stances and d
     for (int step = 0; step < 40; ++step) {
       const int what = step % 8;
       if (what == 0 || what == 5) {  // a jump
-        d.comAcceleration = 2.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-        d.angularMomentumRate = 5.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        d.com_acceleration = 2.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        d.angular_momentum_rate = 5.0 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
       } else if (what == 3) {  // the CoM moves
         d.com += 0.05 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
       } else if (what != 2) {  // a drift (what == 2: the same demand again)
-        d.comAcceleration += 0.01 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-        d.angularMomentumRate += 0.02 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        d.com_acceleration += 0.01 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        d.angular_momentum_rate += 0.02 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
       }
       if (step == 20) checker.resetWarmStart();
       INFO("trial " << trial << ", step " << step);

@@ -13,7 +13,7 @@ namespace dbm {
 /// strictly, it must be so on the null space of A (see QPSolver).
 struct QPProblem {
   /// Throws std::invalid_argument unless n >= 1, n_eq >= 0 and n_ineq >= 0.
-  QPProblem(int n, int n_eq = 0, int n_ineq = 0);
+  explicit QPProblem(int n, int n_eq = 0, int n_ineq = 0);
 
   Eigen::MatrixXd H;      ///< n x n
   Eigen::VectorXd g;      ///< n
