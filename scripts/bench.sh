@@ -28,3 +28,7 @@ fi
 echo "## QP solver vs daqp, quadprog, proxsuite";         $py benchmarks/compare_qp.py --repeat 100 | tee "$out/compare_qp.md"
 echo "## Motion feasibility (C++)";                       bench bench_feasibility | tee "$out/bench_feasibility.txt"
 echo "## Motion feasibility vs double description";       $py benchmarks/compare_feasibility.py --repeats 9 | tee "$out/compare_feasibility.md"
+echo "## Whole-body controller tick (C++)";                  bench bench_control | tee "$out/bench_control.txt"
+echo "## Controller tick vs daqp's hierarchical mode";       $py benchmarks/compare_control.py | tee "$out/compare_control.md"
+echo "## Posture generator and planner (C++)";               bench bench_planning | tee "$out/bench_planning.txt"
+echo "## Posture generator vs scipy SLSQP";                  $py benchmarks/compare_planning.py --repeats 3 | tee "$out/compare_planning.md"
