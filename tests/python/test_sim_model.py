@@ -107,3 +107,13 @@ def test_the_patch_has_its_own_friction_and_priority():
             overlap_y = min(y + half, -0.25) - max(y - half, -0.35)
             overlap_x = min(x + hx, 0.8) - max(x - hx, 0.45)
             assert overlap_y <= 1e-12 or overlap_x <= 1e-12, name
+
+
+def test_joint_ranges_are_the_urdfs_in_radians(sim):
+    model = sim.model
+    lower, upper = np.asarray(model.lower_position_limit), np.asarray(model.upper_position_limit)
+    for name, adr in sim.qpos_index.items():
+        jid = mujoco.mj_name2id(sim.mj, mujoco.mjtObj.mjOBJ_JOINT, name)
+        assert sim.mj.jnt_qposadr[jid] == adr
+        k = model.joint_q_index(name)
+        np.testing.assert_allclose(sim.mj.jnt_range[jid], [lower[k], upper[k]], atol=1e-12, err_msg=name)

@@ -421,6 +421,7 @@ class SimModel:
         spec.modelname = model.name
         spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
         spec.compiler.autolimits = True
+        spec.compiler.degree = False  # joint ranges in radians, as in the URDF
         opt = spec.option
         opt.timestep = timestep
         opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
