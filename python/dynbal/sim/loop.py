@@ -22,6 +22,31 @@ from .mjcf import SimModel
 
 #: Gains of the swing foot's frame task (critically damped).
 SWING_GAINS = (400.0, 40.0)
+#: The controller's sole polygons are the soles shrunk by this much (metres): its ContactStability keeps
+#: the commanded CoP inside them, so MuJoCo's CoP keeps this distance from the real edges (the
+#: controller's lowest-norm wrench distribution otherwise puts CoPs right on the edges, and the soles tip).
+SOLE_MARGIN = 0.01
+
+
+def shrink_polygon(vertices, margin):
+    """A counter-clockwise convex polygon with every edge moved inward by `margin`."""
+    v = np.asarray(vertices, dtype=float)
+    n = len(v)
+    lines = []
+    for i in range(n):
+        a, b = v[i], v[(i + 1) % n]
+        e = (b - a) / np.linalg.norm(b - a)
+        inward = np.array([-e[1], e[0]])
+        lines.append((a + margin * inward, e))
+    out = []
+    for i in range(n):
+        (p, d), (r, f) = lines[i - 1], lines[i]
+        t = np.linalg.solve(np.column_stack([d, -f]), r - p)[0]
+        out.append(p + t * d)
+    out = np.array(out)
+    if polygon_edge_distance(v, out.mean(axis=0)) <= margin:
+        raise ValueError(f"the polygon is too small to shrink by {margin} m")
+    return out
 
 
 def min_jerk(s):
@@ -62,8 +87,10 @@ class ClosedLoop:
     levels: torque limits, contact stability, CoM, the swing frame tasks, trunk orientation, posture.
     """
 
-    def __init__(self, model, q0, world=None, *, control_period=0.002, faces=8, settings=None, noslip=0):
+    def __init__(self, model, q0, world=None, *, control_period=0.002, faces=8, settings=None, noslip=0,
+                 sole_margin=SOLE_MARGIN):
         self.model = model
+        self.sole_margin = sole_margin
         self.sim = SimModel(model, world, noslip=noslip)
         self.mj = self.sim.mj
         self.data = mujoco.MjData(self.mj)
@@ -96,7 +123,11 @@ class ClosedLoop:
         """Adds a contact on `site` (default: its whole polygon or point, `faces`-sided cone of mu)."""
         if contact is None:
             cone = core.FrictionCone(mu=mu, faces=self.faces)
-            contact = core.Contact.from_site(self.model.contact_site(site), cone)
+            vertices = np.asarray(self.model.contact_site(site).vertices)
+            if len(vertices) > 2:
+                contact = core.SurfaceContact(vertices=shrink_polygon(vertices, self.sole_margin), cone=cone)
+            else:
+                contact = core.Contact.from_site(self.model.contact_site(site), cone)
         if contact.kind == "point":
             rotation = np.eye(3) if rotation is None else np.asarray(rotation)
             self.ctrl.add_contact(site, contact, surface_rotation=rotation)
@@ -127,6 +158,9 @@ class ClosedLoop:
             levels.append([task for task, _ in self.swing.values()])
         levels += [self.trunk, self.posture]
         self.ctrl.set_tasks(levels)
+        # set_tasks copies the tasks: the targets are moved on the controller's own copies
+        self.com, self.trunk, self.posture = (self.ctrl.task(t.name) for t in (self.com, self.trunk, self.posture))
+        self.swing = {site: (self.ctrl.task(task.name), path) for site, (task, path) in self.swing.items()}
         self._levels_dirty = False
 
     # -- state
@@ -298,3 +332,107 @@ def standing_loop(model=None, *, control_period=0.002, faces=8):
     for foot in standing.FEET:
         loop.add_contact(foot, mu=standing.FOOT_MU)
     return loop
+
+
+# ----------------------------------------------------------------------------- motions
+
+
+class Motions:
+    """Scripted motions of a ClosedLoop, each run to its end (or to touch) and logged as a phase:
+    ``phases`` is a list of dicts (name, start, end, contacts, ok, note)."""
+
+    def __init__(self, loop, progress=None):
+        self.loop = loop
+        self.phases = []
+        self.progress = progress
+
+    def _phase(self, name, start, ok=True, note=""):
+        entry = {"name": name, "start": start, "end": self.loop.t, "contacts": sorted(self.loop.contacts),
+                 "ok": bool(ok), "note": note}
+        self.phases.append(entry)
+        if self.progress is not None:
+            self.progress(entry)
+        return entry
+
+    def hold(self, duration, name="hold"):
+        start = self.loop.t
+        self.loop.run(duration)
+        return self._phase(name, start)
+
+    def move_com(self, target, duration, name="move the CoM", posture=None):
+        """CoM (and, if given, the posture target) from where they are to `target` on a minimum-jerk path."""
+        loop = self.loop
+        start = loop.t
+        q, v = loop.state()
+        com0 = np.asarray(core.compute_center_of_mass(loop.model, loop.kin, q))
+        path = MinJerk(np.array(loop.com.target), target, start, duration)  # a copy: the task's array is a view
+        del com0
+        posture_path = None
+        if posture is not None:
+            q_start = np.array(loop.posture.target)
+            posture_path = (q_start, np.asarray(posture), start, duration)
+
+        def update(t):
+            c, dc, ddc = path(t)
+            loop.com.target, loop.com.velocity, loop.com.acceleration = c, dc, ddc
+            if posture_path is not None:
+                qa, qb, t0, T = posture_path
+                s = min_jerk((t - t0) / T)[0]
+                loop.posture.target = core.integrate(loop.model, qa, s * np.asarray(core.difference(loop.model,
+                                                                                                     qa, qb)))
+
+        loop.run(duration, update)
+        loop.com.velocity, loop.com.acceleration = np.zeros(3), np.zeros(3)
+        return self._phase(name, start)
+
+    def step(self, site, target, duration=1.2, height=0.06, name=None, contact=None, rotation=None, mu=0.8,
+             min_touch=None, overshoot=0.004, settle=0.3):
+        """Lift `site` (its contact removed first), carry it by a FrameTask along a minimum-jerk swing
+        (lift along its surface normal by `height`, move over `target` (4x4, the frame's placement on the
+        new surface), place), and add its contact when MuJoCo reports touch (`min_touch` of its
+        collision geoms, default all). Returns the phase; ok False when it never touched."""
+        loop = self.loop
+        name = name or f"{site} step"
+        start = loop.t
+        T0 = loop.site_placement(site)
+        if site in loop.contacts:
+            loop.remove_contact(site)
+        n0, n1 = T0[:3, 2], target[:3, 2]
+        p0, p1 = T0[:3, 3], target[:3, 3]
+        a, b = p0 + height * n0, p1 + height * n1
+        end = p1 - overshoot * n1
+        t_lift, t_move, t_place = 0.25 * duration, 0.5 * duration, 0.25 * duration
+        segs = [MinJerk(p0, a, start, t_lift), MinJerk(a, b, start + t_lift, t_move),
+                MinJerk(b, end, start + t_lift + t_move, t_place)]
+        R0, R1 = T0[:3, :3], target[:3, :3]
+        # rotation: from R0 to R1 during the move segment, about the fixed axis of R1 R0'
+        rel = R1 @ R0.T
+        angle = math.acos(max(-1.0, min(1.0, (np.trace(rel) - 1) / 2)))
+        if angle > 1e-9:
+            axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]]) / (2 * math.sin(angle))
+        else:
+            axis = np.zeros(3)
+
+        def trajectory(t):
+            seg = segs[0] if t < segs[1].t0 else segs[1] if t < segs[2].t0 else segs[2]
+            p, dp, ddp = seg(t)
+            s, ds, dds = min_jerk((t - segs[1].t0) / segs[1].T)
+            th = s * angle
+            K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+            R = (np.eye(3) + math.sin(th) * K + (1 - math.cos(th)) * K @ K) @ R0
+            w = axis * angle * ds / segs[1].T
+            dw = axis * angle * dds / segs[1].T ** 2
+            return R, p, np.r_[dp, w], np.r_[ddp, dw]
+
+        loop.start_swing(site, trajectory)
+        geoms = loop.sim.sole_geoms.get(site) or loop.sim.hand_geoms.get(site)
+        need = len(geoms) if min_touch is None else min_touch
+        place_start = segs[2].t0
+        touched = loop.run(duration + 0.5, until=lambda t: t > place_start and loop.touching(site) >= need)
+        ok = loop.touching(site) >= need
+        del touched
+        loop.stop_swing(site)
+        if ok:
+            loop.add_contact(site, contact, rotation=rotation, mu=mu)
+            loop.run(settle)
+        return self._phase(name, start, ok, "" if ok else f"{site} did not touch (touching {loop.touching(site)})")
