@@ -1,4 +1,4 @@
-"""The ``dynbal`` command: ``dbm``, ``table``, ``heatmap``, ``control`` and ``plan``.
+"""The ``dynbal`` command: ``dbm``, ``table``, ``heatmap``, ``control``, ``plan`` and ``scenario``.
 
 Each sub-command works with no options on the built-in rectangular foot (dynbal.feet).
 Bad options end with a one-line message on stderr and exit code 2; nothing here should
@@ -319,6 +319,64 @@ def cmd_plan(args):
     return 0 if plan.complete else 1
 
 
+# ----------------------------------------------------------------------------- scenario
+
+def cmd_scenario(args):
+    if args.steps is not None and args.steps < 0:
+        raise UsageError(f"--steps must be >= 0, got {args.steps}")
+    if not (math.isfinite(args.control_period) and 0.001 <= args.control_period <= 0.01):
+        raise UsageError(f"--control-period must be in [0.001, 0.01] s, got {args.control_period}")
+    try:
+        from .sim import scenario
+    except ImportError as exc:
+        raise UsageError(f"the scenarios need MuJoCo: pip install 'dynbal[sim]' ({exc})") from None
+    # the output folder must be writable before anything runs; results go to a temporary folder inside
+    # it and are moved into place only when written completely
+    out = args.output
+    try:
+        os.makedirs(out, exist_ok=True)
+        probe = os.path.join(out, ".dynbal-write-test")
+        with open(probe, "w"):
+            pass
+        os.remove(probe)
+    except OSError as exc:
+        raise UsageError(f"-o: cannot write to {out!r} ({exc.strerror or exc})") from None
+    say = None
+    scn = scenario.Scenario(args.scenario, control_period=args.control_period)
+    total = len(scn.plan.steps) if args.steps is None else min(args.steps, len(scn.plan.steps))
+    if not args.quiet:
+        say = scenario.progress_bar(total)
+        scn.motions.progress = say
+    scn.run(max_steps=args.steps)
+    if say is not None:
+        sys.stderr.write("\n")
+    summary = scn.summary(requested_steps=args.steps)
+    import tempfile
+
+    tmp = tempfile.mkdtemp(prefix=".partial-", dir=out)
+    try:
+        scenario.write_outputs(scn, summary, tmp, render=not args.no_render)
+        for name in os.listdir(tmp):
+            os.replace(os.path.join(tmp, name), os.path.join(out, name))
+    finally:
+        for name in os.listdir(tmp):
+            os.remove(os.path.join(tmp, name))
+        os.rmdir(tmp)
+    print(f"{scn.scene.description}")
+    print(f"{'completed' if summary['completed'] else 'NOT completed'}: {summary['steps_run']} of "
+          f"{summary['steps_planned']} planned steps, {summary['simulated_time_s']:.2f} s simulated, realtime factor "
+          f"{summary['realtime_factor']:.2f}" + (f"; stopped: {summary['error']}" if summary["error"] else ""))
+    edge = summary["min_cop_edge_distance_m"]
+    print(f"largest sole slide {1e3 * summary['max_slide_m']:.2f} mm; smallest CoP distance to a sole edge "
+          + ("n/a" if edge is None else f"{1e3 * edge:.2f} mm")
+          + f"; torque limits exceeded by {summary['torque_limit_exceeded_by']:.3g} N m (<= 0: never)")
+    tick = summary["tick_ms"]
+    print(f"controller tick: median {tick['median']:.2f} ms, p99 {tick['p99']:.2f} ms, max {tick['max']:.2f} ms; "
+          f"{summary['rendering']}")
+    print(f"wrote summary.json, model.xml, log.npz, com_cop.png, torques.png, report.html in {out}")
+    return 0 if summary["completed"] else 1
+
+
 # ----------------------------------------------------------------------------- parser
 
 def _add_common(p, mu):
@@ -401,6 +459,23 @@ def build_parser():
     p.add_argument("--dpi", type=int, default=100, help="resolution of the pictures (default 100)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("scenario", help="a section 5 scenario simulated in MuJoCo with the controller in the loop",
+                       description="Run a scenario of the paper's section 5 in MuJoCo (slope: 5.2, walking sideways "
+                                   "with a low-friction patch; ramp: 5.1, climbing with handlebars), the "
+                                   "WholeBodyController closing the loop on MuJoCo's state and following the contact "
+                                   "planner's steps; writes DIR/summary.json, model.xml, log.npz, com_cop.png, "
+                                   "torques.png, frames.png (if headless rendering works) and report.html. Needs "
+                                   "the sim extra (mujoco). Exit code 1 when the scenario does not complete.")
+    p.add_argument("scenario", choices=["slope", "ramp"])
+    p.add_argument("-o", "--output", default="scenario-out", metavar="DIR",
+                   help="output folder (created if missing; default scenario-out)")
+    p.add_argument("--steps", type=int, help="run only the first N planned steps (default all)")
+    p.add_argument("--control-period", type=float, default=0.002,
+                   help="seconds between controller ticks (default 0.002; MuJoCo steps 1 ms)")
+    p.add_argument("--no-render", action="store_true", help="skip frames.png")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_scenario)
     return parser
 
 

@@ -87,8 +87,9 @@ class ClosedLoop:
     levels: torque limits, contact stability, CoM, the swing frame tasks, trunk orientation, posture.
     """
 
-    def __init__(self, model, q0, world=None, *, control_period=0.002, faces=8, settings=None, noslip=0,
-                 sole_margin=SOLE_MARGIN):
+    def __init__(
+        self, model, q0, world=None, *, control_period=0.002, faces=8, settings=None, noslip=0, sole_margin=SOLE_MARGIN
+    ):
         self.model = model
         self.sole_margin = sole_margin
         self.sim = SimModel(model, world, noslip=noslip)
@@ -142,9 +143,12 @@ class ClosedLoop:
         self.contacts.pop(site, None)
         self._levels_dirty = True
 
-    def start_swing(self, site, trajectory, gains=SWING_GAINS):
-        """A FrameTask carrying `site` along trajectory(t) -> (R, p, v, a) (v, a: 6-vectors)."""
-        task = core.FrameTask(site, target=self.site_placement(site), kp=gains[0], kd=gains[1], name=f"swing_{site}")
+    def start_swing(self, site, trajectory, gains=SWING_GAINS, mask="full"):
+        """A FrameTask carrying `site` along trajectory(t) -> (R, p, v, a) (v, a: 6-vectors; mask "linear":
+        the position only)."""
+        task = core.FrameTask(
+            site, target=self.site_placement(site), kp=gains[0], kd=gains[1], mask=mask, name=f"swing_{site}"
+        )
         self.swing[site] = (task, trajectory)
         self._levels_dirty = True
 
@@ -195,6 +199,8 @@ class ClosedLoop:
         for task, trajectory in self.swing.values():
             R, p, vel, acc = trajectory(self.t)
             task.target = (R, p)
+            if task.mask == "linear":
+                vel, acc = vel[:3], acc[:3]
             task.velocity, task.acceleration = vel, acc
         q, v = self.state()
         start = time.perf_counter()
@@ -207,6 +213,8 @@ class ClosedLoop:
         self.recorder.record(self.t, out, elapsed)
         for _ in range(self.substeps):
             mujoco.mj_step(self.mj, self.data)
+            if self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:  # MuJoCo reset the state
+                raise FloatingPointError(f"MuJoCo's simulation became unstable at t = {self.t:.3f} s")
         self.t = float(self.data.time)
         return out
 
@@ -232,6 +240,7 @@ class Recorder:
         self.rows = {k: [] for k in ("time", "qpos", "qvel", "tau", "tick")}
         self.wrench_sim, self.wrench_ctrl, self.cop, self.edge, self.active = {}, {}, {}, {}, []
         self.dbm_violation = []
+        self.site_pos, self.site_normal, self.cop_world = {}, {}, {}
         names = list(loop.sim.sole_geoms) + list(loop.sim.hand_geoms)
         self.site_of_geom = {}
         for site in names:
@@ -294,6 +303,10 @@ class Recorder:
             else:
                 wc.append(np.full(6, np.nan))
         self.dbm_violation.append(standing.dbm_violation(stance, measured) if len(layout) else 0.0)
+        for name in self.names:
+            T = loop.site_placement(name)
+            self.site_pos.setdefault(name, []).append(T[:3, 3].copy())
+            self.site_normal.setdefault(name, []).append(T[:3, 2].copy())
         for sole in self.soles:
             T = loop.site_placement(sole)
             R, o = T[:3, :3], T[:3, 3]
@@ -308,6 +321,7 @@ class Recorder:
             else:
                 cop, edge = np.full(2, np.nan), np.nan
             self.cop.setdefault(sole, []).append(cop)
+            self.cop_world.setdefault(sole, []).append(o + R[:, :2] @ cop)
             self.edge.setdefault(sole, []).append(edge)
 
     def arrays(self):
@@ -315,9 +329,12 @@ class Recorder:
         for name in self.names:
             a[f"wrench_sim/{name}"] = np.array(self.wrench_sim[name])
             a[f"wrench_ctrl/{name}"] = np.array(self.wrench_ctrl[name])
+            a[f"site_pos/{name}"] = np.array(self.site_pos[name])
+            a[f"site_normal/{name}"] = np.array(self.site_normal[name])
         for sole in self.soles:
             a[f"cop/{sole}"] = np.array(self.cop[sole])
             a[f"edge/{sole}"] = np.array(self.edge[sole])
+            a[f"cop_world/{sole}"] = np.array(self.cop_world[sole])
         a["dbm_violation"] = np.array(self.dbm_violation)
         a["active"] = np.array([[name in act for name in self.names] for act in self.active], dtype=bool)
         a["contact_names"] = np.array(self.names)
@@ -347,8 +364,14 @@ class Motions:
         self.progress = progress
 
     def _phase(self, name, start, ok=True, note=""):
-        entry = {"name": name, "start": start, "end": self.loop.t, "contacts": sorted(self.loop.contacts),
-                 "ok": bool(ok), "note": note}
+        entry = {
+            "name": name,
+            "start": start,
+            "end": self.loop.t,
+            "contacts": sorted(self.loop.contacts),
+            "ok": bool(ok),
+            "note": note,
+        }
         self.phases.append(entry)
         if self.progress is not None:
             self.progress(entry)
@@ -378,15 +401,29 @@ class Motions:
             if posture_path is not None:
                 qa, qb, t0, T = posture_path
                 s = min_jerk((t - t0) / T)[0]
-                loop.posture.target = core.integrate(loop.model, qa, s * np.asarray(core.difference(loop.model,
-                                                                                                     qa, qb)))
+                loop.posture.target = core.integrate(
+                    loop.model, qa, s * np.asarray(core.difference(loop.model, qa, qb))
+                )
 
         loop.run(duration, update)
         loop.com.velocity, loop.com.acceleration = np.zeros(3), np.zeros(3)
         return self._phase(name, start)
 
-    def step(self, site, target, duration=1.2, height=0.06, name=None, contact=None, rotation=None, mu=0.8,
-             min_touch=None, overshoot=0.004, settle=0.3):
+    def step(
+        self,
+        site,
+        target,
+        duration=1.2,
+        height=0.06,
+        name=None,
+        contact=None,
+        rotation=None,
+        mu=0.8,
+        min_touch=None,
+        overshoot=0.004,
+        settle=0.3,
+        mask="full",
+    ):
         """Lift `site` (its contact removed first), carry it by a FrameTask along a minimum-jerk swing
         (lift along its surface normal by `height`, move over `target` (4x4, the frame's placement on the
         new surface), place), and add its contact when MuJoCo reports touch (`min_touch` of its
@@ -402,14 +439,19 @@ class Motions:
         a, b = p0 + height * n0, p1 + height * n1
         end = p1 - overshoot * n1
         t_lift, t_move, t_place = 0.25 * duration, 0.5 * duration, 0.25 * duration
-        segs = [MinJerk(p0, a, start, t_lift), MinJerk(a, b, start + t_lift, t_move),
-                MinJerk(b, end, start + t_lift + t_move, t_place)]
+        segs = [
+            MinJerk(p0, a, start, t_lift),
+            MinJerk(a, b, start + t_lift, t_move),
+            MinJerk(b, end, start + t_lift + t_move, t_place),
+        ]
         R0, R1 = T0[:3, :3], target[:3, :3]
         # rotation: from R0 to R1 during the move segment, about the fixed axis of R1 R0'
         rel = R1 @ R0.T
         angle = math.acos(max(-1.0, min(1.0, (np.trace(rel) - 1) / 2)))
         if angle > 1e-9:
-            axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]]) / (2 * math.sin(angle))
+            axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]]) / (
+                2 * math.sin(angle)
+            )
         else:
             axis = np.zeros(3)
 
@@ -424,7 +466,7 @@ class Motions:
             dw = axis * angle * dds / segs[1].T ** 2
             return R, p, np.r_[dp, w], np.r_[ddp, dw]
 
-        loop.start_swing(site, trajectory)
+        loop.start_swing(site, trajectory, mask=mask)
         geoms = loop.sim.sole_geoms.get(site) or loop.sim.hand_geoms.get(site)
         need = len(geoms) if min_touch is None else min_touch
         place_start = segs[2].t0

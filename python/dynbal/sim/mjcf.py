@@ -24,8 +24,10 @@ Contact geometry
   which moves the support polygon's edge by up to 7 mm), while sphere-plane and sphere-box are
   analytic, one point each: the contact forces then act at the polygon's vertices, which is the
   model the DBM is computed from.
-- Hands: a sphere of radius ``HAND_SPHERE`` whose lowest point (along the contact frame's -z) is the
-  hand contact point.
+- Hands: a sphere of radius ``HAND_SPHERE`` (2 mm) centred on the hand contact point: a point contact's
+  frame need not have its z along the surface normal (the controller takes the normal from the
+  surface), so the sphere cannot be offset along it; it starts 2 mm deep in its support, which the
+  soft contact absorbs in a few milliseconds, and the contact acts within 2 mm of the point.
 - Scene surfaces: each ``dynbal.World`` surface is a box ``SURFACE_THICKNESS`` thick whose top face
   is the surface polygon (rectangles; a surface lying inside another one of the same plane, the
   μ = 0.2 "patch" inside the ledge, is cut out of it so that a contact on the strip touches only the
@@ -63,7 +65,7 @@ from ..robots import humanoid_urdf_path
 
 TIMESTEP = 1e-3
 SOLE_SPHERE = 0.003
-HAND_SPHERE = 0.01
+HAND_SPHERE = 0.002
 SURFACE_THICKNESS = 0.05
 SOLREF = (0.005, 1.0)
 SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
@@ -252,8 +254,8 @@ class RobotBuilder:
             if cs.frame != frame:
                 continue
             verts = np.asarray(cs.vertices)
-            if len(verts) == 1:  # a point: a sphere touching along -z of the frame at the point
-                centre = p + R @ np.array([verts[0, 0], verts[0, 1], HAND_SPHERE])
+            if len(verts) == 1:  # a point: a small sphere centred on it (its frame's z need not be the normal)
+                centre = p + R @ np.array([verts[0, 0], verts[0, 1], 0.0])
                 g = body.add_geom(
                     name=f"{cs.name}_sphere",
                     type=mujoco.mjtGeom.mjGEOM_SPHERE,

@@ -1,0 +1,461 @@
+"""``dynbal scenario slope|ramp``: a scenario of the paper's section 5 run in MuJoCo with the
+WholeBodyController in the loop, following the contact planner's steps (dynbal.scenes).
+
+For each planned step of a limb: the CoM and the posture move (minimum jerk) to the step's
+posture, the CoM shifted by ``MotionChecker.com_offset`` so that the stance *without* the limb
+holds it (with the controller's shrunk soles); the limb's contact is removed, a FrameTask carries it
+along a minimum-jerk swing (lift along the surface normal, move, place) and its contact is added
+when MuJoCo reports touch. A planned lift (the ramp's single supports) removes the contact and
+holds the limb 5 cm off its surface. Phases are logged with their contacts; a phase that fails
+(no touch, a fall, a non-finite torque) ends the run with ``completed: false``.
+
+Outputs (``write_outputs``): summary.json, model.xml, log.npz, com_cop.png, torques.png,
+report.html (see LOG_KEYS for log.npz's keys).
+"""
+
+import base64
+import html
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+from .. import _dynbal as core
+from .. import scenes
+from .loop import ClosedLoop, Motions, shrink_polygon
+
+SCENARIOS = ("slope", "ramp")
+#: Ticks right after a contact is added (the landing impact: the sole bounces for some 40 ms) are left out of
+#: the CoP and DBM measurements (seconds).
+LANDING = 0.05
+#: Keys of log.npz.
+LOG_KEYS = {
+    "time": "(T,) simulated time of each control tick, s",
+    "qpos": "(T, nq) MuJoCo's qpos (free joint: position, quaternion w x y z; then the hinges)",
+    "qvel": "(T, nv) MuJoCo's qvel (free joint: world linear velocity, body angular velocity; then the hinges)",
+    "joint_names": "(nq - 7,) hinge names in qpos order (after the free joint)",
+    "tau": "(T, nv - 6) commanded torques, in dynbal's torque order (= joint_names' order here)",
+    "tick": "(T,) wall time of WholeBodyController.compute, s",
+    "contact_names": "(K,) contact sites (soles, hand points)",
+    "active": "(T, K) whether each contact is in the controller's stance",
+    "wrench_sim/<site>": "(T, 6) MuJoCo's contact wrench on the robot, world frame, about the controller's "
+    "reference point ([F; M]; points: M about the site)",
+    "wrench_ctrl/<site>": "(T, 6) the controller's wrench in the same layout (NaN when not in contact; points: M = 0)",
+    "cop/<sole>": "(T, 2) CoP in the sole frame from MuJoCo's contact forces (NaN under 1 N)",
+    "edge/<sole>": "(T,) signed distance of that CoP to the sole polygon's edges, m (> 0 inside)",
+    "site_pos/<site>": "(T, 3) the site's world position (MuJoCo)",
+    "site_normal/<site>": "(T, 3) the site's z axis in the world (MuJoCo)",
+    "cop_world/<sole>": "(T, 3) the same CoP in the world frame",
+    "dbm_violation": "(T,) violation of the composite DBM by MuJoCo's measured wrenches, N",
+    "com": "(T, 3) centre of mass (dynbal, from MuJoCo's state)",
+}
+
+
+def _controller_contact(target):
+    """The controller's contact for a planned target: soles shrunk (dynbal.sim.loop.SOLE_MARGIN)."""
+    from .loop import SOLE_MARGIN
+
+    c = target.contact
+    if c.kind == "surface":
+        return core.SurfaceContact(vertices=shrink_polygon(c.vertices, SOLE_MARGIN), cone=c.cone, reference=c.reference)
+    return c
+
+
+def _placement(target):
+    T = np.eye(4)
+    T[:3, :3] = np.asarray(target.rotation)
+    T[:3, 3] = np.asarray(target.position)
+    return T
+
+
+class Scenario:
+    """One scenario run: scene, plan, closed loop, phases, measurements."""
+
+    def __init__(self, name, control_period=0.002, faces=8, progress=None):
+        if name not in SCENARIOS:
+            raise ValueError(f"unknown scenario {name!r} (choose from {', '.join(SCENARIOS)})")
+        self.name = name
+        self.model = core.Model.humanoid()
+        self.scene = scenes.slope(model=self.model) if name == "slope" else scenes.ramp(model=self.model)
+        t = time.perf_counter()
+        self.plan = self.scene.plan(self.model)
+        self.plan_time = time.perf_counter() - t
+        self.loop = ClosedLoop(
+            self.model, self.plan.start_q, self.scene.world, control_period=control_period, faces=faces
+        )
+        self.targets = {}
+        for target in self.plan.start:
+            self._add(target)
+        self.motions = Motions(self.loop, progress=progress)
+        self.error = ""
+        self.wall = 0.0
+
+    def _add(self, target):
+        contact = _controller_contact(target)
+        rotation = np.asarray(target.rotation) if contact.kind == "point" else None
+        self.loop.add_contact(target.site, contact, rotation=rotation)
+        self.targets[target.site] = target
+
+    def _stance_without(self, limb):
+        targets = [
+            core.ContactTarget(t.site, _controller_contact(t), t.rotation, t.position)
+            for site, t in self.targets.items()
+            if site != limb
+        ]
+        return core.make_stance(targets)
+
+    def _safe_com(self, limb, com):
+        """`com` moved by the smallest shift that lets the stance without `limb` hold it, plus 1 cm."""
+        stance = self._stance_without(limb)
+        res = core.com_offset(stance, mass=self.model.total_mass, com=com)
+        if not res.feasible:
+            return None
+        delta = np.asarray(res.delta)
+        n = np.linalg.norm(delta)
+        return com + (delta * (1.0 + 0.01 / n) if n > 1e-6 else delta)
+
+    def run(self, max_steps=None, move_time=1.0, swing_time=1.2):
+        loop, mo = self.loop, self.motions
+        start = time.perf_counter()
+        try:
+            mo.hold(0.5, name="start")
+            steps = self.plan.steps if max_steps is None else self.plan.steps[:max_steps]
+            for i, step in enumerate(steps, 1):
+                limb = step.limb
+                com_next = np.asarray(core.compute_center_of_mass(self.model, loop.kin, step.q))
+                safe = self._safe_com(limb, com_next) if limb in self.targets else com_next
+                if safe is None:
+                    self.error = f"step {i}: no CoM lets the stance without {limb} hold the robot"
+                    break
+                mo.move_com(safe, move_time, name=f"step {i}: shift for {limb}", posture=step.q)
+                if not step.surface:  # a planned lift
+                    T = loop.site_placement(limb)
+                    T[:3, 3] += 0.05 * T[:3, 2]
+                    phase = mo.step(
+                        limb,
+                        T,
+                        duration=swing_time,
+                        height=0.0,
+                        name=f"step {i}: lift {limb}",
+                        min_touch=10**6,
+                        overshoot=-0.05,
+                    )
+                    phase["ok"], phase["note"] = True, "lifted"
+                    self.targets.pop(limb, None)
+                    # the lifted limb keeps a frame task where it is
+                    hold = loop.site_placement(limb)
+                    loop.start_swing(limb, lambda t, h=hold: (h[:3, :3], h[:3, 3], np.zeros(6), np.zeros(6)))
+                    continue
+                hand = step.target.contact.kind == "point"
+                contact = _controller_contact(step.target)
+                rotation = np.asarray(step.target.rotation) if hand else None
+                self.targets.pop(limb, None)
+                phase = mo.step(
+                    limb,
+                    _placement(step.target),
+                    duration=swing_time,
+                    height=0.05,
+                    name=f"step {i}: {limb} -> {step.surface}",
+                    contact=contact,
+                    rotation=rotation,
+                    mask="linear" if hand else "full",
+                    min_touch=1 if hand else None,
+                )
+                if not phase["ok"]:
+                    self.error = f"step {i}: {phase['note']}"
+                    break
+                self.targets[limb] = step.target
+                if self._fallen():
+                    self.error = f"step {i}: the robot fell"
+                    break
+            else:
+                mo.hold(0.5, name="end")
+        except (FloatingPointError, ValueError, RuntimeError) as exc:
+            self.error = f"{type(exc).__name__}: {exc}"
+        self.wall = time.perf_counter() - start
+        return not self.error
+
+    def _fallen(self):
+        q, _ = self.loop.state()
+        return q[2] < 0.3 or not np.all(np.isfinite(q))
+
+    # -- measurements
+    def summary(self, requested_steps=None):
+        loop = self.loop
+        a = loop.recorder.arrays()
+        names = list(a["contact_names"])
+        t = a["time"]
+        lim = np.asarray(self.model.effort_limit)[6:]
+        joint_names = [n for n in self.model.joint_names if n in loop.sim.qpos_index]
+        joint_names.sort(key=self.model.joint_v_index)
+        slides, margins = [], []
+        for k, name in enumerate(names):
+            act = a["active"][:, k]
+            # stance phases: runs of consecutive active ticks
+            edges = np.flatnonzero(np.diff(np.r_[0, act.astype(int), 0]))
+            for s, e in zip(edges[::2], edges[1::2]):
+                pos, nrm = a[f"site_pos/{name}"][s:e], a[f"site_normal/{name}"][s]
+                d = pos - pos[0]
+                tangential = d - np.outer(d @ nrm, nrm)
+                entry = {
+                    "site": name,
+                    "start": float(t[s]),
+                    "end": float(t[e - 1]),
+                    "slide_m": float(np.max(np.linalg.norm(tangential, axis=1))),
+                }
+                slides.append(entry)
+                if name.endswith("sole"):
+                    window = (t[s:e] >= t[s] + LANDING) & (t[s:e] > 0.01)
+                    edge = a[f"edge/{name}"][s:e][window]
+                    margins.append(
+                        {
+                            "site": name,
+                            "start": float(t[s]),
+                            "end": float(t[e - 1]),
+                            "min_cop_edge_distance_m": float(np.nanmin(edge)) if np.any(np.isfinite(edge)) else None,
+                            "unloaded_ticks": int(np.sum(~np.isfinite(edge))),
+                        }
+                    )
+        landing = np.zeros(len(t), dtype=bool)
+        act = a["active"]
+        added = np.flatnonzero((act[1:] & ~act[:-1]).any(axis=1)) + 1
+        for i in added:
+            landing |= (t >= t[i]) & (t < t[i] + LANDING)
+        ticks_ms = 1e3 * a["tick"]
+        steps = [
+            {
+                "limb": s.limb,
+                "surface": s.surface,
+                "kind": s.target.contact.kind,
+                "reordered": s.reordered,
+                "reason": s.reason,
+                "margin_before": s.margin_before,
+            }
+            for s in self.plan.steps
+        ]
+        sim_time = float(loop.t)
+        q, _ = loop.state()
+        out = {
+            "scenario": self.name,
+            "completed": not self.error and (requested_steps is None or requested_steps >= len(self.plan.steps)),
+            "error": self.error,
+            "steps_run": sum(
+                1 for p in self.motions.phases if p["name"].startswith("step") and "shift" not in p["name"]
+            ),
+            "steps_planned": len(self.plan.steps),
+            "simulated_time_s": sim_time,
+            "wall_time_s": self.wall,
+            "realtime_factor": sim_time / self.wall if self.wall > 0 else None,
+            "timestep_s": float(loop.mj.opt.timestep),
+            "control_period_s": float(loop.mj.opt.timestep * loop.substeps),
+            "phases": self.motions.phases,
+            "plan_steps": steps,
+            "plan_time_s": self.plan_time,
+            "slides": slides,
+            "max_slide_m": max((s["slide_m"] for s in slides), default=0.0),
+            "cop_margins": margins,
+            "min_cop_edge_distance_m": min(
+                (m["min_cop_edge_distance_m"] for m in margins if m["min_cop_edge_distance_m"] is not None),
+                default=None,
+            ),
+            "peak_torque": {n: float(v) for n, v in zip(joint_names, np.max(np.abs(a["tau"]), axis=0))},
+            "torque_limits": {n: float(v) for n, v in zip(joint_names, lim)},
+            "torque_limit_exceeded_by": float(np.max(np.abs(a["tau"]) - lim)),
+            "max_dbm_violation_N": float(np.max(a["dbm_violation"])),
+            "max_dbm_violation_outside_landings_N": float(np.max(a["dbm_violation"][~landing], initial=0.0)),
+            "tick_ms": {
+                "median": float(np.median(ticks_ms)),
+                "p99": float(np.percentile(ticks_ms, 99)),
+                "max": float(np.max(ticks_ms)),
+            },
+            "pelvis_final": [float(x) for x in q[:3]],
+            "landing_window_s": LANDING,
+        }
+        if self.name == "slope":
+            y0 = float(np.asarray(self.plan.start_q)[1])
+            out["sideways_travel_m"] = float(y0 - q[1])
+        return out
+
+    def log(self):
+        a = self.loop.recorder.arrays()
+        joint_names = [None] * (self.loop.mj.nq - 7)
+        for name, adr in self.loop.sim.qpos_index.items():
+            joint_names[adr - 7] = name
+        a["joint_names"] = np.array(joint_names)
+        coms = []
+        for qpos, qvel in zip(a["qpos"], a["qvel"]):
+            d = self.loop.data
+            saved = d.qpos.copy(), d.qvel.copy()
+            d.qpos[:], d.qvel[:] = qpos, qvel
+            q, _ = self.loop.sim.from_mujoco(d)
+            d.qpos[:], d.qvel[:] = saved
+            coms.append(np.asarray(core.compute_center_of_mass(self.model, self.loop.kin, q)))
+        a["com"] = np.array(coms)
+        return a
+
+
+# ----------------------------------------------------------------------------- outputs
+
+
+def _figures(scn, log, out_dir):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 6))
+    for target in scn.plan.start + [s.target for s in scn.plan.steps if s.surface]:
+        if target.contact.kind == "point":
+            continue
+        v = np.asarray(target.contact.vertices)
+        R, p = np.asarray(target.rotation), np.asarray(target.position)
+        w = (R @ np.c_[v, np.zeros(len(v))].T).T + p
+        w = np.vstack([w, w[:1]])
+        ax.plot(w[:, 0], w[:, 1], color="0.6", lw=0.8)
+    ax.plot(log["com"][:, 0], log["com"][:, 1], "k-", lw=1.2, label="CoM")
+    for sole, color in (("left_sole", "tab:blue"), ("right_sole", "tab:red")):
+        world = _cop_world(scn, log, sole)
+        ax.plot(world[:, 0], world[:, 1], ".", ms=1.5, color=color, label=f"CoP {sole}")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(f"{scn.name}: CoM and CoPs (MuJoCo), footprints of the plan")
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "com_cop.png"), dpi=110)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(8, 4))
+    jn = [n for n in scn.model.joint_names if n in scn.loop.sim.qpos_index]
+    jn.sort(key=scn.model.joint_v_index)
+    for j in (
+        "left_knee",
+        "right_knee",
+        "left_ankle_pitch",
+        "right_ankle_pitch",
+        "left_ankle_roll",
+        "right_ankle_roll",
+    ):
+        ax.plot(log["time"], log["tau"][:, jn.index(j)], lw=0.8, label=j)
+    ax.axhline(130, color="k", ls="--", lw=0.8)
+    ax.axhline(-130, color="k", ls="--", lw=0.8)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("torque (N m)")
+    ax.set_title(f"{scn.name}: knee and ankle torques against the ±130 N m limits")
+    ax.legend(fontsize=7, ncol=3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "torques.png"), dpi=110)
+    plt.close(fig)
+
+
+def _cop_world(scn, log, sole):
+    """World CoPs of a sole while it is in contact and loaded."""
+    k = list(log["contact_names"]).index(sole)
+    cop = log[f"cop_world/{sole}"]
+    return cop[log["active"][:, k] & np.isfinite(cop[:, 0])]
+
+
+_RENDER = r"""
+import json, math, os, sys
+import numpy as np
+import mujoco
+out = sys.argv[1]
+m = mujoco.MjModel.from_xml_path(os.path.join(out, "model.xml"))
+log = np.load(os.path.join(out, "log.npz"))
+phases = json.load(open(os.path.join(out, "phases.json")))
+r = mujoco.Renderer(m, 360, 480)
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+phases = phases[:12]
+cols = min(4, len(phases)); rows = int(math.ceil(len(phases) / cols))
+fig, axes = plt.subplots(rows, cols, figsize=(3 * cols, 2.4 * rows), squeeze=False)
+for ax in axes.ravel():
+    ax.axis("off")
+d = mujoco.MjData(m)
+cam = mujoco.MjvCamera()
+cam.azimuth, cam.elevation, cam.distance = 150, -15, 2.6
+for ax, ph in zip(axes.ravel(), phases):
+    i = min(int(np.searchsorted(log["time"], ph["end"] - 1e-9)), len(log["time"]) - 1)
+    d.qpos[:] = log["qpos"][i]
+    mujoco.mj_forward(m, d)
+    cam.lookat[:] = d.qpos[:3]
+    r.update_scene(d, cam)
+    ax.imshow(r.render())
+    ax.set_title(ph["name"][:40], fontsize=6)
+fig.tight_layout()
+fig.savefig(os.path.join(out, "frames.png"), dpi=110)
+"""
+
+
+def render_frames(out_dir):
+    """frames.png (a snapshot at the end of each phase) by MuJoCo's offscreen renderer in a child process
+    (MUJOCO_GL must be set before mujoco is imported): MUJOCO_GL=egl, then osmesa. Returns a message."""
+    import subprocess
+
+    tried = []
+    for backend in ("egl", "osmesa"):
+        env = dict(os.environ, MUJOCO_GL=backend)
+        try:
+            res = subprocess.run(
+                [sys.executable, "-c", _RENDER, out_dir], env=env, capture_output=True, text=True, timeout=300
+            )
+        except subprocess.TimeoutExpired:
+            tried.append(f"{backend}: timed out")
+            continue
+        if res.returncode == 0 and os.path.exists(os.path.join(out_dir, "frames.png")):
+            return f"frames.png rendered with MUJOCO_GL={backend}"
+        last = (res.stderr.strip().splitlines() or [f"exit code {res.returncode}"])[-1]
+        tried.append(f"{backend}: {last[:200]}")
+    return "no headless rendering, frames.png skipped (" + "; ".join(tried) + ")"
+
+
+def _img(path):
+    with open(path, "rb") as fh:
+        return "data:image/png;base64," + base64.b64encode(fh.read()).decode()
+
+
+def write_outputs(scn, summary, out_dir, render=True):
+    """Writes the run's files into out_dir (which must exist)."""
+    log = scn.log()
+    with open(os.path.join(out_dir, "model.xml"), "w") as fh:
+        fh.write(scn.loop.sim.xml())
+    np.savez_compressed(os.path.join(out_dir, "log.npz"), **log)
+    with open(os.path.join(out_dir, "phases.json"), "w") as fh:
+        json.dump(scn.motions.phases, fh, indent=1)
+    _figures(scn, log, out_dir)
+    summary["rendering"] = render_frames(out_dir) if render else "rendering not asked for (--no-render)"
+    summary["log_keys"] = LOG_KEYS
+    with open(os.path.join(out_dir, "summary.json"), "w") as fh:
+        json.dump(summary, fh, indent=1)
+        fh.write("\n")
+    images = [f for f in ("frames.png", "com_cop.png", "torques.png") if os.path.exists(os.path.join(out_dir, f))]
+    body = "".join(f'<h2>{f}</h2><img src="{_img(os.path.join(out_dir, f))}" style="max-width:100%">' for f in images)
+    text = json.dumps({k: v for k, v in summary.items() if k != "log_keys"}, indent=1)
+    with open(os.path.join(out_dir, "report.html"), "w") as fh:
+        fh.write(
+            f"<!doctype html><meta charset='utf-8'><title>dynbal scenario {scn.name}</title>"
+            f"<h1>dynbal scenario {scn.name}: {'completed' if summary['completed'] else 'NOT completed'}</h1>"
+            f"<p>{html.escape(scn.scene.description)}</p>{body}<h2>summary.json</h2>"
+            f"<pre>{html.escape(text)}</pre>"
+        )
+
+
+def progress_bar(total):
+    """A progress callback for Motions: one line on stderr, redrawn per phase."""
+    state = {"done": 0}
+
+    def say(entry):
+        if entry["name"].startswith("step") and "shift" not in entry["name"]:
+            state["done"] += 1
+        width = 30
+        filled = int(round(width * state["done"] / max(total, 1)))
+        sys.stderr.write(
+            f"\r[{'#' * filled}{'.' * (width - filled)}] {state['done']}/{total} "
+            f"t={entry['end']:6.2f}s {entry['name'][:40]:<40}"
+        )
+        sys.stderr.flush()
+
+    return say
