@@ -423,6 +423,7 @@ class Motions:
         overshoot=0.004,
         settle=0.3,
         mask="full",
+        dwell=0.0,
     ):
         """Lift `site` (its contact removed first), carry it by a FrameTask along a minimum-jerk swing
         (lift along its surface normal by `height`, move over `target` (4x4, the frame's placement on the
@@ -473,6 +474,10 @@ class Motions:
         touched = loop.run(duration + 0.5, until=lambda t: t > place_start and loop.touching(site) >= need)
         ok = loop.touching(site) >= need
         del touched
+        if ok and dwell > 0:  # let the limb come to rest on its surface before its contact is added
+            T = loop.site_placement(site)
+            loop.swing[site] = (loop.swing[site][0], lambda t, R=T[:3, :3], p=end: (R, p, np.zeros(6), np.zeros(6)))
+            loop.run(dwell)
         loop.stop_swing(site)
         if ok:
             loop.add_contact(site, contact, rotation=rotation, mu=mu)

@@ -162,6 +162,7 @@ class Scenario:
                     rotation=rotation,
                     mask="linear" if hand else "full",
                     min_touch=1 if hand else None,
+                    dwell=0.1 if hand else 0.0,
                 )
                 if not phase["ok"]:
                     self.error = f"step {i}: {phase['note']}"
