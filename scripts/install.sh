@@ -8,7 +8,8 @@ packages=(build-essential cmake ninja-build pkg-config git
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libqhull-dev libcdd-dev
   catch2 libbenchmark-dev liburdfdom-dev coinor-libipopt-dev libblas-dev liblapack-dev
   colcon python3-colcon-cmake python3-colcon-ros python3-venv
-  clang-format clang-tidy)
+  clang-format clang-tidy
+  libegl1 libgl1-mesa-dri libosmesa6)  # headless rendering of `dynbal scenario` (MUJOCO_GL=egl, osmesa fallback)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
