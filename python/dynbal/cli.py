@@ -342,7 +342,12 @@ def cmd_scenario(args):
     except OSError as exc:
         raise UsageError(f"-o: cannot write to {out!r} ({exc.strerror or exc})") from None
     say = None
-    scn = scenario.Scenario(args.scenario, control_period=args.control_period)
+    if args.patch_mu is not None and args.scenario != "slope":
+        raise UsageError("--patch-mu applies to the slope scenario only")
+    if args.patch_mu is not None and not (math.isfinite(args.patch_mu) and args.patch_mu > 0):
+        raise UsageError(f"--patch-mu must be positive and finite, got {args.patch_mu}")
+    scn = scenario.Scenario(args.scenario, control_period=args.control_period,
+                            patch_mu=0.2 if args.patch_mu is None else args.patch_mu)
     total = len(scn.plan.steps) if args.steps is None else min(args.steps, len(scn.plan.steps))
     if not args.quiet:
         say = scenario.progress_bar(total)
@@ -369,6 +374,9 @@ def cmd_scenario(args):
     edge = summary["min_cop_edge_distance_m"]
     print(f"largest sole slide {1e3 * summary['max_slide_m']:.2f} mm; smallest CoP distance to a sole edge "
           + ("n/a" if edge is None else f"{1e3 * edge:.2f} mm")
+          + ("" if summary["min_cop_edge_distance_loaded_m"] is None else
+             f" ({1e3 * summary['min_cop_edge_distance_loaded_m']:.2f} mm when it carries "
+             f"{summary['cop_loaded_threshold_N']:g} N or more)")
           + f"; torque limits exceeded by {summary['torque_limit_exceeded_by']:.3g} N m (<= 0: never)")
     tick = summary["tick_ms"]
     print(f"controller tick: median {tick['median']:.2f} ms, p99 {tick['p99']:.2f} ms, max {tick['max']:.2f} ms; "
@@ -473,6 +481,7 @@ def build_parser():
     p.add_argument("--steps", type=int, help="run only the first N planned steps (default all)")
     p.add_argument("--control-period", type=float, default=0.002,
                    help="seconds between controller ticks (default 0.002; MuJoCo steps 1 ms)")
+    p.add_argument("--patch-mu", type=float, help="slope: friction of the patch (default 0.2)")
     p.add_argument("--no-render", action="store_true", help="skip frames.png")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_scenario)

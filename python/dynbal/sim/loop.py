@@ -361,6 +361,7 @@ class Motions:
     def __init__(self, loop, progress=None):
         self.loop = loop
         self.phases = []
+        self.touches = []  # times at which a stepping limb touched down
         self.progress = progress
 
     def _phase(self, name, start, ok=True, note=""):
@@ -474,6 +475,8 @@ class Motions:
         touched = loop.run(duration + 0.5, until=lambda t: t > place_start and loop.touching(site) >= need)
         ok = loop.touching(site) >= need
         del touched
+        if ok:
+            self.touches.append(loop.t)
         if ok and dwell > 0:  # let the limb come to rest on its surface before its contact is added
             T = loop.site_placement(site)
             loop.swing[site] = (loop.swing[site][0], lambda t, R=T[:3, :3], p=end: (R, p, np.zeros(6), np.zeros(6)))

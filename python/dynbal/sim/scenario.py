@@ -27,9 +27,12 @@ from .. import scenes
 from .loop import ClosedLoop, Motions, shrink_polygon
 
 SCENARIOS = ("slope", "ramp")
-#: Ticks right after a contact is added (the landing impact: the sole bounces for some 40 ms) are left out of
-#: the CoP and DBM measurements (seconds).
+#: Ticks right after a limb touches down or a contact is added (the landing impact: a sole bounces for some
+#: 40 ms, and a hand's impact shakes the soles) are left out of the CoP and DBM measurements (seconds).
 LANDING = 0.05
+#: A sole's CoP is also reported over the ticks where it carries at least this normal force (N): the CoP of a
+#: sole being unloaded before its lift (a few newtons) sits anywhere.
+LOADED = 50.0
 #: Keys of log.npz.
 LOG_KEYS = {
     "time": "(T,) simulated time of each control tick, s",
@@ -73,12 +76,14 @@ def _placement(target):
 class Scenario:
     """One scenario run: scene, plan, closed loop, phases, measurements."""
 
-    def __init__(self, name, control_period=0.002, faces=8, progress=None):
+    def __init__(self, name, control_period=0.002, faces=8, progress=None, patch_mu=0.2):
         if name not in SCENARIOS:
             raise ValueError(f"unknown scenario {name!r} (choose from {', '.join(SCENARIOS)})")
         self.name = name
         self.model = core.Model.humanoid()
-        self.scene = scenes.slope(model=self.model) if name == "slope" else scenes.ramp(model=self.model)
+        self.scene = (
+            scenes.slope(patch_mu=patch_mu, model=self.model) if name == "slope" else scenes.ramp(model=self.model)
+        )
         t = time.perf_counter()
         self.plan = self.scene.plan(self.model)
         self.plan_time = time.perf_counter() - t
@@ -94,9 +99,18 @@ class Scenario:
 
     def _add(self, target):
         contact = _controller_contact(target)
-        rotation = np.asarray(target.rotation) if contact.kind == "point" else None
+        rotation = self._surface_rotation(target) if contact.kind == "point" else None
         self.loop.add_contact(target.site, contact, rotation=rotation)
         self.targets[target.site] = target
+
+    def _surface_rotation(self, target, surface=None):
+        """A point contact's surface rotation (z: the normal): its surface's, not the hand frame's (a target's
+        rotation is where the hand's frame goes, whose z need not be the normal)."""
+        world = self.scene.world
+        surface = surface or world.surface_at(target.reference_point())
+        if not surface:
+            raise ValueError(f"no surface under the contact {target.site} at {np.asarray(target.position)}")
+        return np.asarray(world.surface(surface).rotation)
 
     def _stance_without(self, limb):
         targets = [
@@ -150,7 +164,7 @@ class Scenario:
                     continue
                 hand = step.target.contact.kind == "point"
                 contact = _controller_contact(step.target)
-                rotation = np.asarray(step.target.rotation) if hand else None
+                rotation = self._surface_rotation(step.target, step.surface) if hand else None
                 self.targets.pop(limb, None)
                 phase = mo.step(
                     limb,
@@ -191,6 +205,11 @@ class Scenario:
         lim = np.asarray(self.model.effort_limit)[6:]
         joint_names = [n for n in self.model.joint_names if n in loop.sim.qpos_index]
         joint_names.sort(key=self.model.joint_v_index)
+        landing = np.zeros(len(t), dtype=bool)
+        act = a["active"]
+        added = np.flatnonzero((act[1:] & ~act[:-1]).any(axis=1)) + 1
+        for t0 in list(t[added]) + list(self.motions.touches):
+            landing |= (t >= t0) & (t < t0 + LANDING)
         slides, margins = [], []
         for k, name in enumerate(names):
             act = a["active"][:, k]
@@ -208,8 +227,10 @@ class Scenario:
                 }
                 slides.append(entry)
                 if name.endswith("sole"):
-                    window = (t[s:e] >= t[s] + LANDING) & (t[s:e] > 0.01)
+                    window = (t[s:e] >= t[s] + LANDING) & (t[s:e] > LANDING) & ~landing[s:e]
                     edge = a[f"edge/{name}"][s:e][window]
+                    fn = np.einsum("ij,ij->i", a[f"wrench_sim/{name}"][s:e, :3], a[f"site_normal/{name}"][s:e])
+                    loaded = a[f"edge/{name}"][s:e][window & (fn >= LOADED)]
                     margins.append(
                         {
                             "site": name,
@@ -217,13 +238,11 @@ class Scenario:
                             "end": float(t[e - 1]),
                             "min_cop_edge_distance_m": float(np.nanmin(edge)) if np.any(np.isfinite(edge)) else None,
                             "unloaded_ticks": int(np.sum(~np.isfinite(edge))),
+                            "min_cop_edge_distance_loaded_m": float(np.nanmin(loaded))
+                            if np.any(np.isfinite(loaded))
+                            else None,
                         }
                     )
-        landing = np.zeros(len(t), dtype=bool)
-        act = a["active"]
-        added = np.flatnonzero((act[1:] & ~act[:-1]).any(axis=1)) + 1
-        for i in added:
-            landing |= (t >= t[i]) & (t < t[i] + LANDING)
         ticks_ms = 1e3 * a["tick"]
         steps = [
             {
@@ -261,6 +280,15 @@ class Scenario:
                 (m["min_cop_edge_distance_m"] for m in margins if m["min_cop_edge_distance_m"] is not None),
                 default=None,
             ),
+            "min_cop_edge_distance_loaded_m": min(
+                (
+                    m["min_cop_edge_distance_loaded_m"]
+                    for m in margins
+                    if m["min_cop_edge_distance_loaded_m"] is not None
+                ),
+                default=None,
+            ),
+            "cop_loaded_threshold_N": LOADED,
             "peak_torque": {n: float(v) for n, v in zip(joint_names, np.max(np.abs(a["tau"]), axis=0))},
             "torque_limits": {n: float(v) for n, v in zip(joint_names, lim)},
             "torque_limit_exceeded_by": float(np.max(np.abs(a["tau"]) - lim)),

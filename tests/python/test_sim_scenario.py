@@ -1,0 +1,55 @@
+"""The first steps of the section 5.2 slope in MuJoCo with the controller in the loop (dynbal.sim.scenario),
+measured from MuJoCo's state: both hands moved along the ledge, no sole slides by 5 mm, the soles'
+CoPs (while they carry weight, outside landing impacts) keep 2 mm from the edges, no torque above
+its limit. The patch at mu = 0.8: with mu = 0.2 the run falls when the right hand lands on the patch
+(an open defect, see the report). And `dynbal scenario` writes its files."""
+
+import json
+
+import numpy as np
+import pytest
+
+mujoco = pytest.importorskip("mujoco")
+
+from dynbal import cli  # noqa: E402
+from dynbal.sim import scenario  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def run():
+    scn = scenario.Scenario("slope", patch_mu=0.8)
+    ok = scn.run(max_steps=2)
+    return scn, ok, scn.summary(requested_steps=2)
+
+
+def test_first_steps_complete(run):
+    scn, ok, summary = run
+    assert ok, scn.error
+    assert summary["steps_run"] == 2 and not summary["completed"]  # 2 of 14 planned
+    assert [p["ok"] for p in summary["phases"]] == [True] * len(summary["phases"])
+    assert summary["phases"][-1]["contacts"] == ["left_hand_contact", "left_sole", "right_hand_contact", "right_sole"]
+
+
+def test_soles_hold_and_torques_within_limits(run):
+    summary = run[2]
+    for s in summary["slides"]:
+        if s["site"].endswith("sole"):
+            assert s["slide_m"] < 5e-3, s
+    assert summary["min_cop_edge_distance_loaded_m"] >= 2e-3
+    assert summary["torque_limit_exceeded_by"] <= 1e-9
+    assert summary["max_dbm_violation_outside_landings_N"] < 25.0
+
+
+def test_cli_writes_the_outputs(tmp_path):
+    out = tmp_path / "run"
+    code = cli.main(["scenario", "slope", "--steps", "0", "--no-render", "-q", "-o", str(out)])
+    assert code == 1  # not completed: 0 of 14 steps asked for
+    for name in ("summary.json", "model.xml", "log.npz", "com_cop.png", "torques.png", "report.html"):
+        assert (out / name).stat().st_size > 0, name
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["scenario"] == "slope" and summary["completed"] is False and summary["steps_run"] == 0
+    log = np.load(out / "log.npz")
+    assert log["qpos"].shape[1] == 34 and len(log["joint_names"]) == 27
+    m = mujoco.MjModel.from_xml_path(str(out / "model.xml"))  # the model is replayable
+    assert m.nu == 27 and mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "left_sole") >= 0
+    assert not [p for p in out.iterdir() if p.name.startswith(".partial")]
