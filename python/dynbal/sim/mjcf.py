@@ -43,15 +43,17 @@ Contact settings and why
   controller models the soles as point forces at the polygon's vertices and the hands as points,
   and yaw moments come from the vertices' tangential forces, as in the DBM.
 - ``cone`` elliptic: the Coulomb cone itself, which the controller's 8-faced pyramids are inscribed
-  in (a pyramidal MuJoCo cone would be a second approximation); ``impratio`` 10 makes the friction
-  dimensions stiffer than the normal one, which removes most of the creep that soft contacts allow
-  under a tangential load (a sole on the 45-degree slope otherwise creeps by millimetres per second).
+  in (a pyramidal MuJoCo cone would be a second approximation). ``impratio`` 10 makes the friction
+  dimensions stiffer than the normal one: MuJoCo's soft contacts let a loaded contact creep. Measured
+  standing 3 s at the slope's start (45 degrees, hands on the ledge): impratio 1 -> soles slid 8.7 and
+  12.3 mm, hands 27 and 21 mm; impratio 10 -> soles 0.8 and 1.5 mm, hands 3.6 and 3.2 mm (the creep
+  that remains, some 0.3-0.5 mm/s on the slope, is what the scenario's slides mostly are).
 - ``solref`` (0.005, 1): a critically damped contact with a 5 ms time constant (5 steps, above
-  MuJoCo's advice of at least 2 steps), stiffer than the default 20 ms so that the soles sink by
-  less than a millimetre under the body's weight; ``solimp`` (0.95, 0.99, 0.001) (impedance close to
-  1 within 1 mm of penetration).
-- ``noslip_iterations`` 0: the elliptic cone with impratio 10 kept slides under a millimetre in our
-  runs; noslip post-processing is available with ``noslip=...`` for comparison.
+  MuJoCo's advice of at least 2 steps), stiffer than the default 20 ms: the soles sink by 0.06 mm
+  under the body's weight on flat ground. ``solimp`` (0.95, 0.99, 0.001): impedance close to 1 within
+  1 mm of penetration.
+- ``noslip_iterations`` 0 by default (``SimModel(..., noslip=n)`` turns MuJoCo's noslip post-processing
+  on; not used in the runs reported).
 """
 
 import math
