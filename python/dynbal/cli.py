@@ -372,7 +372,8 @@ def cmd_scenario(args):
           f"{summary['steps_planned']} planned steps, {summary['simulated_time_s']:.2f} s simulated, realtime factor "
           f"{summary['realtime_factor']:.2f}" + (f"; stopped: {summary['error']}" if summary["error"] else ""))
     edge = summary["min_cop_edge_distance_m"]
-    print(f"largest sole slide {1e3 * summary['max_slide_m']:.2f} mm; smallest CoP distance to a sole edge "
+    print(f"largest slide of a sole {1e3 * summary['max_sole_slide_m']:.2f} mm (of any contact "
+          f"{1e3 * summary['max_slide_m']:.2f} mm); smallest CoP distance to a sole edge "
           + ("n/a" if edge is None else f"{1e3 * edge:.2f} mm")
           + ("" if summary["min_cop_edge_distance_loaded_m"] is None else
              f" ({1e3 * summary['min_cop_edge_distance_loaded_m']:.2f} mm when it carries "

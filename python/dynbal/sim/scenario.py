@@ -139,7 +139,7 @@ class Scenario:
             for i, step in enumerate(steps, 1):
                 limb = step.limb
                 com_next = np.asarray(core.compute_center_of_mass(self.model, loop.kin, step.q))
-                safe = self._safe_com(limb, com_next) if limb in self.targets else com_next
+                safe = self._safe_com(limb, com_next)  # the stance without the limb (also when it is lifted already)
                 if safe is None:
                     self.error = f"step {i}: no CoM lets the stance without {limb} hold the robot"
                     break
@@ -275,6 +275,7 @@ class Scenario:
             "plan_time_s": self.plan_time,
             "slides": slides,
             "max_slide_m": max((s["slide_m"] for s in slides), default=0.0),
+            "max_sole_slide_m": max((s["slide_m"] for s in slides if s["site"].endswith("sole")), default=0.0),
             "cop_margins": margins,
             "min_cop_edge_distance_m": min(
                 (m["min_cop_edge_distance_m"] for m in margins if m["min_cop_edge_distance_m"] is not None),
