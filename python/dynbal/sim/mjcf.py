@@ -170,6 +170,14 @@ def _read_urdf(path):
 # ----------------------------------------------------------------------------- building
 
 
+def _add_contact_sphere(body, name, centre, radius, rgba):
+    """A colliding sphere of the robot (a hand's point, a sole's corner) at `centre` in the body."""
+    g = body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[radius, 0, 0], pos=list(centre))
+    _robot_geom_defaults(g)
+    g.rgba = rgba
+    return g
+
+
 def _robot_geom_defaults(geom):
     geom.contype, geom.conaffinity = _ROBOT_BITS, _WORLD_BITS
     geom.condim = CONDIM
@@ -258,27 +266,13 @@ class RobotBuilder:
             verts = np.asarray(cs.vertices)
             if len(verts) == 1:  # a point: a small sphere centred on it (its frame's z need not be the normal)
                 centre = p + R @ np.array([verts[0, 0], verts[0, 1], 0.0])
-                g = body.add_geom(
-                    name=f"{cs.name}_sphere",
-                    type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                    size=[HAND_SPHERE, 0, 0],
-                    pos=list(centre),
-                )
-                _robot_geom_defaults(g)
-                g.rgba = [0.9, 0.75, 0.2, 1]
+                g = _add_contact_sphere(body, f"{cs.name}_sphere", centre, HAND_SPHERE, [0.9, 0.75, 0.2, 1])
                 self.hand_geoms[cs.name] = [g.name]
                 continue
             names = []
             for k, (x, y) in enumerate(verts):
                 centre = p + R @ np.array([x, y, SOLE_SPHERE])
-                g = body.add_geom(
-                    name=f"{cs.name}_v{k}",
-                    type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                    size=[SOLE_SPHERE, 0, 0],
-                    pos=list(centre),
-                )
-                _robot_geom_defaults(g)
-                g.rgba = [0.2, 0.3, 0.8, 1]
+                g = _add_contact_sphere(body, f"{cs.name}_v{k}", centre, SOLE_SPHERE, [0.2, 0.3, 0.8, 1])
                 names.append(g.name)
             self.sole_geoms[cs.name] = names
             prism = np.vstack([np.c_[verts, np.zeros(len(verts))], np.c_[verts, np.full(len(verts), 0.01)]])
