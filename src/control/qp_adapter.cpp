@@ -12,22 +12,12 @@ QPSettings withoutLeastViolation(QPSettings settings) {
 }  // namespace
 
 QpAdapter::QpAdapter(int n, int n_eq, int n_ineq, QPSettings settings)
-    : solver_(n, n_eq, n_ineq, withoutLeastViolation(settings)) {}
-
-QPProblem& QpAdapter::problemFor(const QpProblem& p) {
-  // Keyed by the equality count only (it changes with the number of fixed directions, a few
-  // values); the inequalities are padded up to the solver's room with inert rows (x_0 within
-  // +-inf), since the cascade hands over a different number of working rows at most ticks.
-  const Eigen::Index n = solver_.variables(), nEq = p.A.rows();
-  for (const auto& kept : problems_)
-    if (kept->A.rows() == nEq) return *kept;
-  problems_.push_back(
-      std::make_unique<QPProblem>(static_cast<int>(n), static_cast<int>(nEq), solver_.maxInequalities()));
-  return *problems_.back();
-}
+    : solver_(n, n_eq, n_ineq, withoutLeastViolation(settings)),
+      noLower_(Eigen::VectorXd::Constant(n, -kInf)),
+      noUpper_(Eigen::VectorXd::Constant(n, kInf)) {}
 
 QPChange QpAdapter::solverChanges(unsigned changes, bool sameShape) const {
-  if (!sameShape) return QPChange::All;  // the solver's copies are of another problem
+  if (!sameShape) return QPChange::All;  // another number of rows: every part is new to the solver
   QPChange out = QPChange::None;
   if (changes & kQpObjectiveMatrix) out |= QPChange::H;
   if (changes & kQpObjectiveVector) out |= QPChange::G;
@@ -37,52 +27,21 @@ QPChange QpAdapter::solverChanges(unsigned changes, bool sameShape) const {
   return out;
 }
 
-namespace {
-// Copies the caller's views into the solver's problem (no allocation: the shapes match).
-void copyInto(const QpProblem& p, QPProblem& out) {
-  out.H = p.H;
-  out.g = p.g;
-  out.A = p.A;
-  out.b = p.b;
-  const Eigen::Index rows = p.C.rows(), pad = out.C.rows() - rows;
-  out.C.topRows(rows) = p.C;
-  out.lower.head(rows) = p.lower;
-  out.upper.head(rows) = p.upper;
-  out.C.bottomRows(pad).setZero();  // unit rows (a zero row has no direction to measure by)
-  out.C.bottomRows(pad).col(0).setOnes();
-  out.lower.tail(pad).setConstant(-kInf);
-  out.upper.tail(pad).setConstant(kInf);
-  if (p.lb.size() != 0) {
-    out.lb = p.lb;
-  } else {
-    out.lb.setConstant(-kInf);
-  }
-  if (p.ub.size() != 0) {
-    out.ub = p.ub;
-  } else {
-    out.ub.setConstant(kInf);
-  }
+QPStatus QpAdapter::run(const QpProblem& p, unsigned changes, QPStart start) {
+  const bool sameShape = p.A.rows() == lastEqualities_ && p.C.rows() == lastInequalities_;
+  lastEqualities_ = p.A.rows();
+  lastInequalities_ = p.C.rows();
+  const QPProblemView view(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper,
+                           p.lb.size() != 0 ? p.lb : QpProblem::VectorRef(noLower_),
+                           p.ub.size() != 0 ? p.ub : QpProblem::VectorRef(noUpper_));
+  return solver_.solve(view, solverChanges(changes, sameShape), start).status;
 }
-}  // namespace
 
 QPStatus QpAdapter::solve(const QpProblem& p, unsigned changes, const Eigen::VectorXi* warm) {
-  QPProblem& problem = problemFor(p);
-  const bool sameShape = &problem == last_ && p.C.rows() == lastInequalities_;
-  lastInequalities_ = p.C.rows();
-  copyInto(p, problem);
-  last_ = &problem;
   if (warm != nullptr) solver_.setActiveSet(*warm);
-  return solver_.solve(problem, solverChanges(changes, sameShape), warm != nullptr ? QPStart::Warm : QPStart::Cold)
-      .status;
+  return run(p, changes, warm != nullptr ? QPStart::Warm : QPStart::Cold);
 }
 
-QPStatus QpAdapter::resolve(const QpProblem& p, unsigned changes) {
-  QPProblem& problem = problemFor(p);
-  const bool sameShape = &problem == last_ && p.C.rows() == lastInequalities_;
-  lastInequalities_ = p.C.rows();
-  copyInto(p, problem);
-  last_ = &problem;
-  return solver_.solve(problem, solverChanges(changes, sameShape), QPStart::Warm).status;
-}
+QPStatus QpAdapter::resolve(const QpProblem& p, unsigned changes) { return run(p, changes, QPStart::Warm); }
 
 }  // namespace dbm::control::detail

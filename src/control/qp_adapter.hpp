@@ -8,8 +8,6 @@
 #include <dbm/qp/solver.hpp>
 
 #include <Eigen/Core>
-#include <memory>
-#include <vector>
 
 namespace dbm::control::detail {
 
@@ -60,14 +58,13 @@ class QpAdapter {
   double solveTime() const { return solver_.result().solve_time; }
 
  private:
-  // The solver takes a QPProblem it copies from; one is kept per equality count the cascade uses
-  // (the count of fixed directions varies), each allocated the first time its count occurs.
-  QPProblem& problemFor(const QpProblem& p);
+  QPStatus run(const QpProblem& p, unsigned changes, QPStart start);
   QPChange solverChanges(unsigned changes, bool sameShape) const;
   QPSolver solver_;
-  std::vector<std::unique_ptr<QPProblem>> problems_;
-  const QPProblem* last_ = nullptr;     // the problem of the previous solve
-  Eigen::Index lastInequalities_ = -1;  // and its count of (unpadded) inequality rows
+  // The solver reads the caller's views directly (QPProblemView): no copy, and no inert rows to
+  // pad them to its room with. A problem without bounds on u gets these infinite ones.
+  Eigen::VectorXd noLower_, noUpper_;
+  Eigen::Index lastEqualities_ = -1, lastInequalities_ = -1;  // the previous solve's row counts
 };
 
 }  // namespace dbm::control::detail

@@ -23,13 +23,13 @@ bool sumIsFinite(const Eigen::MatrixBase<Derived>& m) {
   return m.size() == 0 || std::isfinite(m.sum());
 }
 
-void requireSize(const Eigen::VectorXd& v, Eigen::Index size, const char* name, const char* what) {
+void requireSize(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index size, const char* name, const char* what) {
   if (v.size() != size)
     fail(std::string(name) + " must have " + show(size) + " entries (" + what + "), got " + show(v.size()));
 }
 
 // A problem for n variables with at most nEq equalities and nIneq inequalities.
-void requireProblemShape(int n, int nEq, int nIneq, const QPProblem& q) {
+void requireProblemShape(int n, int nEq, int nIneq, const QPProblemView& q) {
   detail::requireShape(q.H, n, n, "H");
   detail::requireShape(q.g, n, 1, "g");
   if (q.A.rows() > nEq) fail("A has " + show(q.A.rows()) + " rows, more than n_eq = " + show(nEq));
@@ -45,7 +45,7 @@ void requireProblemShape(int n, int nEq, int nIneq, const QPProblem& q) {
 }
 
 // Debug builds: the parts the caller said are unchanged are the workspace's copies.
-void assertUnchanged(const qp_detail::DenseProblem& p, const QPProblem& q, QPChange kept) {
+void assertUnchanged(const qp_detail::DenseProblem& p, const QPProblemView& q, QPChange kept) {
 #ifdef NDEBUG
   (void)p, (void)q, (void)kept;
 #else
@@ -147,6 +147,10 @@ void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const
 }
 
 const QPResult& QPSolver::solve(const QPProblem& problem, QPChange changed, QPStart start) {
+  return solve(QPProblemView(problem), changed, start);
+}
+
+const QPResult& QPSolver::solve(const QPProblemView& problem, QPChange changed, QPStart start) {
   const auto t0 = std::chrono::steady_clock::now();
   requireProblemShape(n_, nEq_, nIneq_, problem);
   qp_detail::CacheState& cache = work_->main.cache;
@@ -162,7 +166,7 @@ const QPResult& QPSolver::solve(const QPProblem& problem, QPChange changed, QPSt
   return result_;
 }
 
-void QPSolver::readProblem(const QPProblem& problem, QPChange read) {
+void QPSolver::readProblem(const QPProblemView& problem, QPChange read) {
   qp_detail::Workspace& w = *work_;
   qp_detail::DenseProblem& p = w.main.problem;
   qp_detail::CacheState& cache = w.main.cache;
@@ -186,7 +190,7 @@ void QPSolver::readProblem(const QPProblem& problem, QPChange read) {
   // The matrices are checked as they are copied (one pass each); from here on nothing derived
   // from the parts being read may be reused, even if a check throws.
   cache.invalidate(read);
-  const QPProblem& q = problem;
+  const QPProblemView& q = problem;
   if (hasAny(read, QPChange::H)) {
     if (!p.copyH(q.H)) detail::requireFinite(q.H, "H");  // throws, naming the entry
     if (p.hAsymmetry > settings_.symmetry_tolerance * p.hScale) {

@@ -30,6 +30,33 @@ struct QPProblem {
   int inequalities() const { return static_cast<int>(C.rows()); }
 };
 
+/// A QPProblem's parts as views of storage the caller keeps (same meanings and shapes), so that
+/// a caller holding them elsewhere need not copy them into a QPProblem first; QPSolver::solve
+/// reads it as it reads a QPProblem.
+struct QPProblemView {
+  using MatrixRef = Eigen::Ref<const Eigen::MatrixXd>;
+  using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
+  QPProblemView(MatrixRef H, VectorRef g, MatrixRef A, VectorRef b, MatrixRef C, VectorRef lower, VectorRef upper,
+                VectorRef lb, VectorRef ub)
+      : H(H), g(g), A(A), b(b), C(C), lower(lower), upper(upper), lb(lb), ub(ub) {}
+  QPProblemView(const QPProblem& p)  // NOLINT(google-explicit-constructor): a view of p
+      : H(p.H), g(p.g), A(p.A), b(p.b), C(p.C), lower(p.lower), upper(p.upper), lb(p.lb), ub(p.ub) {}
+
+  MatrixRef H;
+  VectorRef g;
+  MatrixRef A;
+  VectorRef b;
+  MatrixRef C;
+  VectorRef lower;
+  VectorRef upper;
+  VectorRef lb;
+  VectorRef ub;
+
+  int variables() const { return static_cast<int>(H.rows()); }
+  int equalities() const { return static_cast<int>(A.rows()); }
+  int inequalities() const { return static_cast<int>(C.rows()); }
+};
+
 /// The parts of a QPProblem that changed since the previous QPSolver::solve (a bit mask).
 enum class QPChange : unsigned {
   None = 0,

@@ -91,6 +91,9 @@ class QPSolver {
   /// lb > ub, or H not symmetric or not positive semi-definite. The result stays valid (and is
   /// overwritten) until the next solve.
   const QPResult& solve(const QPProblem& problem, QPChange changed, QPStart start = QPStart::Cold);
+  /// The same on views of the caller's storage (no copy beyond the one solve() makes of the
+  /// parts it reads).
+  const QPResult& solve(const QPProblemView& problem, QPChange changed, QPStart start = QPStart::Cold);
 
   /// Sets the active set the next warm solve starts from (encoding of QPResult::active_set,
   /// size n_ineq + n).
@@ -105,7 +108,7 @@ class QPSolver {
  private:
   // Copies and checks the parts of `problem` in `read` into the workspace (what they invalidate
   // first); the vectors are checked before anything is touched.
-  void readProblem(const QPProblem& problem, QPChange read);
+  void readProblem(const QPProblemView& problem, QPChange read);
   // The solve once the workspace holds the problem.
   void solveStored(QPStart start, std::chrono::steady_clock::time_point t0);
   // The objective (from H x at x when given), the violation (from C x at x when given), the time
