@@ -105,9 +105,10 @@ void QPSolver::setSettings(const QPSettings& s) {
 void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) {
   if (activeSet.size() != nIneq_ + n_)
     fail("active set must have n_ineq + n = " + show(nIneq_ + n_) + " entries, got " + show(activeSet.size()));
-  for (Eigen::Index i = 0; i < activeSet.size(); ++i)
-    if (activeSet(i) < -1 || activeSet(i) > 1)
-      fail("active set entries must be -1, 0 or 1, got " + show(activeSet(i)) + " at " + show(i));
+  if (((activeSet.array() < -1) || (activeSet.array() > 1)).any())  // one vectorised test first
+    for (Eigen::Index i = 0; i < activeSet.size(); ++i)
+      if (activeSet(i) < -1 || activeSet(i) > 1)
+        fail("active set entries must be -1, 0 or 1, got " + show(activeSet(i)) + " at " + show(i));
   work_->main.warm = activeSet;
   qp_detail::CacheState& cache = work_->main.cache;
   cache.warmSet = true;
@@ -264,6 +265,8 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
         r.active_set = w.shortcut.activeSet();
         w.lastSetChanges = static_cast<int>((r.active_set.array() != w.main.warm.array()).count());
         w.shortcut.multipliers(r.y, r.z, r.z_box);
+        if (w.zExtent > m) r.z.segment(m, w.zExtent - m).setZero();  // left by a solve with more rows
+        w.zExtent = m;
         finishResult(&w.shortcut.rowValues(), &w.shortcut.hx(), t0);
         return;
       }
@@ -348,6 +351,7 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
   // evidence either way).
   w.lastSetChanges = warm ? static_cast<int>((r.active_set.array() != w.main.warm.array()).count()) : 0;
   answer->multipliers(r.y, r.z, r.z_box);
+  w.zExtent = nIneq_;  // (it zeroes all of z first: conservative)
   // An optimal solve's last scan already evaluated C x at the answer.
   finishResult(status == QPStatus::Optimal ? answer->rowValuesAtX() : nullptr, nullptr, t0);
 }

@@ -88,16 +88,20 @@ bool WarmSetShortcut::sameHeldSet() const {
 
 bool WarmSetShortcut::gatherRows(const DenseProblem& p, const Eigen::VectorXi& warm) {
   ne_ = p.ne;
+  m_ = p.m;
   held_ = ne_;
   // W has room for n rows: more equality rows than variables (dependent ones, which the dual
   // method sorts out) cannot be held.
   if (ne_ > n_) return false;
+  // A row the problem no longer has cannot be held (one vectorised test; the loop below then
+  // visits the rows in use and the bounds only).
+  if (m_ < mCap_ && (warm.segment(m_, mCap_ - m_).array() != kInactive).any()) return false;
   if (ne_ > 0) rhs_.head(ne_) = p.b.head(ne_);
   for (int i = 0; i < mCap_ + n_; ++i) {
+    if (i == m_) i = mCap_;  // past the rows in use: the bounds
     const int side = warm(i);
     if (side == kInactive) continue;
-    if (held_ >= n_) return false;            // more rows than variables: a degenerate vertex
-    if (i < mCap_ && i >= p.m) return false;  // a row the problem no longer has
+    if (held_ >= n_) return false;  // more rows than variables: a degenerate vertex
     const double value = i < mCap_ ? (side == kAtLower ? p.lower(i) : p.upper(i))
                                    : (side == kAtLower ? p.lb(i - mCap_) : p.ub(i - mCap_));
     if (!std::isfinite(value)) return false;  // the active side has gone
@@ -203,7 +207,7 @@ bool WarmSetShortcut::minimiseOnRows(const DenseProblem& p) {
 
 void WarmSetShortcut::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::VectorXd& zBox) const {
   y.setZero();
-  z.setZero();
+  z.head(m_).setZero();  // the caller keeps the entries beyond the rows in use zero
   zBox.setZero();
   for (int k = 0; k < ne_ && k < y.size(); ++k) y(k) = -u_(k);
   // Rows of W (a removed one has u = 0), then the constraints the repair added (pi is the

@@ -64,7 +64,8 @@ class WarmSetShortcut {
   const Eigen::VectorXi& activeSet() const { return active_; }
   /// Dual steps taken after the first candidate (0 when the warm set was optimal).
   int steps() const { return steps_; }
-  /// Multipliers in QPResult's convention H x + g + A'y + C'z + z_box = 0.
+  /// Multipliers in QPResult's convention H x + g + A'y + C'z + z_box = 0. Writes the first
+  /// p.m entries of z only (the caller keeps the others zero).
   void multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::VectorXd& zBox) const;
 
  private:
@@ -99,6 +100,7 @@ class WarmSetShortcut {
 
   int n_ = 0, mCap_ = 0;
   int ne_ = 0, held_ = 0;  // rows of A in use; rows of W (A's included)
+  int m_ = 0;              // rows of C in use
   EqualityBasis basis_;    // of W, capacity n rows
   Eigen::MatrixXd Wt_;     // n x n: column k is row k of W
   Eigen::VectorXd rhs_;    // W's right-hand side

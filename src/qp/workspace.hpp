@@ -53,6 +53,9 @@ class Workspace {
   int shortcutWait = 0;
   /// Entries of the active set that changed in the last warm solve (0 after a cold one).
   int lastSetChanges = 0;
+  /// Entries of QPResult::z that may be nonzero (the others are): the shortcut's multipliers
+  /// write the rows in use only.
+  int zExtent = 0;
   Eigen::VectorXd originalLower, originalUpper, Hx, cx;
   Eigen::VectorXd initialPoint;  // valid when main.cache.initialPoint
   // The last optimal x (main.cache.lastX): the first proximal centre of a warm start
