@@ -96,13 +96,15 @@ void Cascade::enableRows(const ReducedProblem& p, int k, Eigen::VectorXd& lower,
 }
 
 bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-                        const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing) {
+                        const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing,
+                        double hMin) {
   if (!continuing) {
     working_.select(p.C(), lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin);
   }
   for (int round = 0;; ++round) {
     const QpProblem problem{
-        H, g, Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(), empty_, empty_};
+        H,      g,   Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(), empty_,
+        empty_, hMin};
     // The solver can misjudge a degenerate problem (many rows tight at once) infeasible from one
     // start and solve it from another: an infeasible verdict is retried warm, then cold.
     QPStatus status = QPStatus::Infeasible;
@@ -150,12 +152,14 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
   Gtr_.noalias() = level.G.transpose() * level.r;
   previous_ = u_;
   g_ = -Gtr_ - eps * u_;
-  bool ok = solveMain(p, H_, g_, trialLower_, trialUpper_, slot);
+  // H = G'G + eps I: lambda_min(H) >= eps (less G'G's rounding, far below eps / 2), which
+  // spares the QP solver its own definiteness test.
+  bool ok = solveMain(p, H_, g_, trialLower_, trialUpper_, slot, false, 0.5 * eps);
   if (!ok && !pending_.empty()) {
     resolvePending(p);
     previous_ = u_;
     g_ = -Gtr_ - eps * u_;
-    ok = solveMain(p, H_, g_, trialLower_, trialUpper_, slot);
+    ok = solveMain(p, H_, g_, trialLower_, trialUpper_, slot, false, 0.5 * eps);
   }
   if (!ok) {
     ++stats_.failures;  // keep the last answer; this level then adds no constraint
@@ -172,7 +176,8 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
   for (int step = 0; step < kMaxProximalSteps; ++step) {
     previous_ = u_;
     g_ = -Gtr_ - epsNow * u_;
-    if (!solveMain(p, H_, g_, trialLower_, trialUpper_, slot, !refactor_)) break;  // u_ keeps the last answer
+    if (!solveMain(p, H_, g_, trialLower_, trialUpper_, slot, !refactor_, 0.5 * epsNow))
+      break;  // u_ keeps the last answer
     refactor_ = false;
     previous_ -= u_;
     rows.noalias() = level.G * previous_;

@@ -76,9 +76,11 @@ class Cascade {
 
   // One QP on u under the equalities and the bounds given; u_ and the slot on success.
   // continuing: start from the previous main solve (same H, A, C: the solver keeps its
-  // factorisation) instead of the slot's active set.
+  // factorisation) instead of the slot's active set. hMin: a lower bound on H's smallest
+  // eigenvalue (0: none known).
   bool solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-                 const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing = false);
+                 const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing = false,
+                 double hMin = 0.0);
   // Equality level k's QP (retrying after the pending levels are resolved).
   void solveEqualityLevel(const ReducedProblem& p, int k);
   void solveTieBreak(const ReducedProblem& p);

@@ -31,9 +31,10 @@ QPStatus QpAdapter::run(const QpProblem& p, unsigned changes, QPStart start) {
   const bool sameShape = p.A.rows() == lastEqualities_ && p.C.rows() == lastInequalities_;
   lastEqualities_ = p.A.rows();
   lastInequalities_ = p.C.rows();
-  const QPProblemView view(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper,
-                           p.lb.size() != 0 ? p.lb : QpProblem::VectorRef(noLower_),
-                           p.ub.size() != 0 ? p.ub : QpProblem::VectorRef(noUpper_));
+  QPProblemView view(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper,
+                     p.lb.size() != 0 ? p.lb : QpProblem::VectorRef(noLower_),
+                     p.ub.size() != 0 ? p.ub : QpProblem::VectorRef(noUpper_));
+  view.h_min_eigenvalue = p.minEigenvalue;
   return solver_.solve(view, solverChanges(changes, sameShape), start).status;
 }
 

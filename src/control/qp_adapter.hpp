@@ -25,6 +25,7 @@ struct QpProblem {
   VectorRef upper;
   VectorRef lb;
   VectorRef ub;
+  double minEigenvalue = 0.0;  // a lower bound on lambda_min(H) the caller proves (0: none)
 };
 
 /// Parts of a QpProblem that differ from the adapter's previous solve (bit mask).

@@ -33,7 +33,8 @@ struct DenseProblem {
   // tol * (|row| + |bound|), i.e. tol * (1 + |bound| / |row|) per unit row norm.
   Eigen::VectorXd inverseRowNorm, lowerThreshold, upperThreshold;  // size mCap
   Eigen::VectorXd lbThreshold, ubThreshold;                        // size n
-  double tolerance = 1e-9;  ///< the feasibility tolerance of the thresholds (set by prepare)
+  double tolerance = 1e-9;      ///< the feasibility tolerance of the thresholds (set by prepare)
+  double hMinEigenvalue = 0.0;  ///< the caller's lower bound on lambda_min(H) (0: none)
 
   void allocate(int variables, int equalityCapacity, int inequalityCapacity) {
     n = variables;

@@ -202,6 +202,7 @@ void QPSolver::readProblem(const QPProblemView& problem, QPChange read) {
                  ", " + show(i) + ") = " + show(q.H(j, i)));
     }
     // Symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle.
+    p.hMinEigenvalue = q.h_min_eigenvalue > 0.0 ? q.h_min_eigenvalue : 0.0;  // NaN: none
   }
   if (hasAny(read, QPChange::A)) {
     p.ne = ne;

@@ -142,6 +142,7 @@ bool WarmSetShortcut::hIsDefinite(const DenseProblem& p, double definitenessTole
   const double maxDiag = p.H.diagonal().maxCoeff();
   if (!(maxDiag > 0)) return false;
   const double required = definitenessTolerance * maxDiag;
+  if (p.hMinEigenvalue >= required) return true;  // the caller's proof
   bool& referenceValid = cache_->definiteReference;
   if (referenceValid) {
     double distance2 = 0;

@@ -51,6 +51,10 @@ struct QPProblemView {
   VectorRef upper;
   VectorRef lb;
   VectorRef ub;
+  /// A lower bound on H's smallest eigenvalue that the caller can prove (0: none known). When it
+  /// settles H's definiteness (see QPSolver: the warm-set shortcut's test), solve() skips its
+  /// own factorisation for that test. Read with H.
+  double h_min_eigenvalue = 0.0;
 
   int variables() const { return static_cast<int>(H.rows()); }
   int equalities() const { return static_cast<int>(A.rows()); }
