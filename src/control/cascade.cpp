@@ -209,10 +209,10 @@ void Cascade::solveTieBreak(const ReducedProblem& p) {
   }
   const Eigen::MatrixXd& H = p.tieBreakHessian();
   const Eigen::VectorXd& g = p.tieBreakGradient();
-  bool ok = solveMain(p, H, g, trialLower_, trialUpper_, tieBreakSlot_);
+  bool ok = solveMain(p, H, g, trialLower_, trialUpper_, tieBreakSlot_, false, p.tieBreakMinEigenvalue());
   if (!ok && !pending_.empty()) {
     resolvePending(p);
-    ok = solveMain(p, H, g, trialLower_, trialUpper_, tieBreakSlot_);
+    ok = solveMain(p, H, g, trialLower_, trialUpper_, tieBreakSlot_, false, p.tieBreakMinEigenvalue());
   }
   if (!ok) ++stats_.failures;
 }
@@ -223,7 +223,7 @@ void Cascade::resolvePending(const ReducedProblem& p) {
     trialUpper_ = heldUpper_;
     enableRows(p, k, trialLower_, trialUpper_);
     if (solveMain(p, p.tieBreakHessian(), p.tieBreakGradient(), trialLower_, trialUpper_,
-                  checkSlots_[static_cast<std::size_t>(k)])) {
+                  checkSlots_[static_cast<std::size_t>(k)], false, p.tieBreakMinEigenvalue())) {
       heldLower_ = trialLower_;
       heldUpper_ = trialUpper_;
     } else {

@@ -1,5 +1,6 @@
 #include "reduced_problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dbm::control::detail {
@@ -51,6 +52,10 @@ void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double fo
   const auto phiF = phi_.bottomRows(sizes.nf);
   Hr_.noalias() = -(1.0 - forceWeight) * (phiF.transpose() * phiF);
   Hr_.diagonal().array() += 1.0;
+  // Its eigenvalues lie in [min(1, w), max(1, w)] up to the rounding of the scaled basis
+  // (Phi_tau' Phi_tau + Phi_F' Phi_F = I to a few ulps times the condition of L), far below
+  // half of min(1, w) unless w is tiny; then no bound is claimed.
+  tieBreakMin_ = forceWeight >= 1e-6 ? 0.5 * std::min(1.0, forceWeight) : 0.0;
   gr_.noalias() = phi_.middleRows(sizes.nv, sizes.na).transpose() * x0.segment(sizes.nv, sizes.na);
   gr_.noalias() += forceWeight * (phiF.transpose() * x0.tail(sizes.nf));
   const Eigen::MatrixXd& phi = phi_;

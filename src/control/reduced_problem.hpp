@@ -46,6 +46,8 @@ class ReducedProblem {
   const Eigen::VectorXd& upper() const { return upper_; }
   const Eigen::MatrixXd& tieBreakHessian() const { return Hr_; }
   const Eigen::VectorXd& tieBreakGradient() const { return gr_; }
+  /// A lower bound on the tie-break Hessian's smallest eigenvalue (0: none claimed).
+  double tieBreakMinEigenvalue() const { return tieBreakMin_; }
   /// x = x0 + phi() u (level 0's basis, scaled as above).
   const Eigen::MatrixXd& phi() const { return phi_; }
 
@@ -56,6 +58,7 @@ class ReducedProblem {
   Eigen::VectorXd lower_, upper_, offset_;
   Eigen::MatrixXd Hr_, phi_;
   Eigen::VectorXd gr_;
+  double tieBreakMin_ = 0.0;
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 

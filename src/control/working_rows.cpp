@@ -95,6 +95,7 @@ int WorkingRows::addViolated(const Eigen::MatrixXd& C, const Eigen::VectorXd& lo
   // tolerance less how far u may have moved it; only those rows are evaluated at u.
   gap_ = (lower - values_).cwiseMax(values_ - upper) - (tolerance + moved) * norms_;
   int added = 0;
+  if (!(gap_.array() > 0.0).any()) return 0;  // the usual case, settled in one vectorised pass
   for (int i = 0; i < rows_; ++i) {
     if (!(gap_[i] > 0.0) || member_[static_cast<std::size_t>(i)]) continue;
     const double value = moved > 0.0 ? C.row(i).dot(u) : values_[i], allowed = tolerance * norms_[i];
