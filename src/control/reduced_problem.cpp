@@ -5,6 +5,60 @@
 
 namespace dbm::control::detail {
 
+namespace {
+constexpr int kNarrow = 8;  // most columns of a block multiplied by narrowProduct
+
+// out = M P for M with at most kNarrow columns (a DBM's rows have 6, a point contact's 3): two
+// columns of out at a time, each packet of rows accumulated in registers over M's columns (the
+// blocked product's packing and zeroing of out cost more than the arithmetic at these shapes).
+template <class Out, class Right>
+void narrowProduct(const Eigen::MatrixXd& M, const Right& P, Out& out) {
+  using namespace Eigen::internal;
+  using Packet = packet_traits<double>::type;
+  constexpr int kSize = packet_traits<double>::size;
+  const int rows = static_cast<int>(M.rows()), depth = static_cast<int>(M.cols()), cols = static_cast<int>(P.cols());
+  const int full = rows - rows % kSize;
+  Packet b0[kNarrow], b1[kNarrow];
+  int j = 0;
+  for (; j + 2 <= cols; j += 2) {
+    for (int k = 0; k < depth; ++k) {
+      b0[k] = pset1<Packet>(P(k, j));
+      b1[k] = pset1<Packet>(P(k, j + 1));
+    }
+    double* __restrict o0 = out.col(j).data();
+    double* __restrict o1 = out.col(j + 1).data();
+    for (int i = 0; i < full; i += kSize) {
+      const Packet m = ploadu<Packet>(M.col(0).data() + i);
+      Packet a0 = pmul(m, b0[0]), a1 = pmul(m, b1[0]);
+      for (int k = 1; k < depth; ++k) {
+        const Packet mk = ploadu<Packet>(M.col(k).data() + i);
+        a0 = padd(a0, pmul(mk, b0[k]));
+        a1 = padd(a1, pmul(mk, b1[k]));
+      }
+      pstoreu(o0 + i, a0);
+      pstoreu(o1 + i, a1);
+    }
+    for (int i = full; i < rows; ++i) {
+      double s0 = M(i, 0) * P(0, j), s1 = M(i, 0) * P(0, j + 1);
+      for (int k = 1; k < depth; ++k) {
+        s0 += M(i, k) * P(k, j);
+        s1 += M(i, k) * P(k, j + 1);
+      }
+      o0[i] = s0;
+      o1[i] = s1;
+    }
+  }
+  for (; j < cols; ++j) {
+    double* __restrict o = out.col(j).data();
+    for (int i = 0; i < rows; ++i) {
+      double s = M(i, 0) * P(0, j);
+      for (int k = 1; k < depth; ++k) s += M(i, k) * P(k, j);
+      o[i] = s;
+    }
+  }
+}
+}  // namespace
+
 void ReducedProblem::allocate(const TaskRows& rows, int d) {
   d_ = d;
   levels_.clear();
@@ -74,7 +128,10 @@ void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double fo
         target = phiBlock;
         value = x0Block;
       } else {
-        target.noalias() = b.matrix * phiBlock;
+        if (b.matrix.cols() >= 1 && b.matrix.cols() <= kNarrow)
+          narrowProduct(b.matrix, phiBlock, target);
+        else
+          target.noalias() = b.matrix * phiBlock;
         value.noalias() = b.matrix * x0Block;
       }
       // Rows on x read M x = M x0 + (M Phi) u: move M x0 to the other side.
