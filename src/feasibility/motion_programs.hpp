@@ -16,13 +16,13 @@ namespace dbm::feasibility_detail {
 // The margin LP on the contacts other than `broken` (-1: all of them), in the reduced form:
 // over y = (z, t), minimise -t subject to (Zbar N) z - t >= -Zbar P b and t <= t_cap.
 struct MarginVariant {
-  int k = 0;                   // free coordinates z (columns of N)
-  int m = 0;                   // Zbar rows of the contacts in use
+  int k = 0;                    // free coordinates z (columns of N)
+  int m = 0;                    // Zbar rows of the contacts in use
   bool check_residual = false;  // the equalities are rank-deficient: b may be out of range
-  Eigen::MatrixXd P;           // w x 6: F0 = P b solves the equalities when b is in range
-  Eigen::MatrixXd N;           // w x k, orthonormal columns; zero rows on the broken contact
-  Eigen::MatrixXd ZP;          // m x 6: Zbar P (rows of the contacts in use)
-  Eigen::MatrixXd residual;    // (6 + n_eq) x 6: [G_0; Ebar] P - [I; 0]
+  Eigen::MatrixXd P;            // w x 6: F0 = P b solves the equalities when b is in range
+  Eigen::MatrixXd N;            // w x k, orthonormal columns; zero rows on the broken contact
+  Eigen::MatrixXd ZP;           // m x 6: Zbar P (rows of the contacts in use)
+  Eigen::MatrixXd residual;     // (6 + n_eq) x 6: [G_0; Ebar] P - [I; 0]
   QPSolver solver;
   // H = 0, g = -e_t and C = [Zbar N, -1] are fixed; each demand changes lower (-Zbar P b) and
   // the cap ub(k) only.

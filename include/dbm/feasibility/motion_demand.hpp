@@ -11,11 +11,11 @@ namespace dbm {
 
 /// What a motion asks of the contacts: m (a_C - g) of force and dL_C/dt of moment about the CoM.
 struct MotionDemand {
-  double mass = 1.0;                                              ///< kg, finite and > 0
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();                  ///< world CoM position, m
-  Eigen::Vector3d com_acceleration = Eigen::Vector3d::Zero();      ///< desired a_C, m/s^2
+  double mass = 1.0;                                                ///< kg, finite and > 0
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();                    ///< world CoM position, m
+  Eigen::Vector3d com_acceleration = Eigen::Vector3d::Zero();       ///< desired a_C, m/s^2
   Eigen::Vector3d angular_momentum_rate = Eigen::Vector3d::Zero();  ///< desired dL_C/dt about the CoM, N m
-  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);     ///< m/s^2
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);       ///< m/s^2
 
   /// The wrench the contacts must supply about the CoM: [m (a_C - g); dL_C/dt].
   Vector6d requiredWrench() const;
