@@ -26,6 +26,10 @@ SWING_GAINS = (400.0, 40.0)
 #: the commanded CoP inside them, so MuJoCo's CoP keeps this distance from the real edges (the
 #: controller's lowest-norm wrench distribution otherwise puts CoPs right on the edges, and the soles tip).
 SOLE_MARGIN = 0.01
+#: Horizon (s) of the JointLimits level right under ContactStability (None: no such level). Without it, a
+#: level that cannot be met exactly (the CoM) leaves the lower levels absurd joint accelerations (thousands
+#: of rad/s^2), whose torques shake the robot off its contacts.
+JOINT_LIMIT_HORIZON = 0.05
 
 
 def shrink_polygon(vertices, margin):
@@ -88,9 +92,20 @@ class ClosedLoop:
     """
 
     def __init__(
-        self, model, q0, world=None, *, control_period=0.002, faces=8, settings=None, noslip=0, sole_margin=SOLE_MARGIN
+        self,
+        model,
+        q0,
+        world=None,
+        *,
+        control_period=0.002,
+        faces=8,
+        settings=None,
+        noslip=0,
+        sole_margin=SOLE_MARGIN,
+        joint_limits=JOINT_LIMIT_HORIZON,
     ):
         self.model = model
+        self.joint_limits = joint_limits
         self.sole_margin = sole_margin
         self.sim = SimModel(model, world, noslip=noslip)
         self.mj = self.sim.mj
@@ -157,7 +172,10 @@ class ClosedLoop:
         self._levels_dirty = True
 
     def _set_levels(self):
-        levels = [core.TorqueLimits(), core.ContactStability(), self.com]
+        levels = [core.TorqueLimits(), core.ContactStability()]
+        if self.joint_limits is not None:
+            levels.append(core.JointLimits(horizon=self.joint_limits))
+        levels.append(self.com)
         if self.swing:
             levels.append([task for task, _ in self.swing.values()])
         levels += [self.trunk, self.posture]
