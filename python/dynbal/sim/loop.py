@@ -26,10 +26,13 @@ SWING_GAINS = (400.0, 40.0)
 #: the commanded CoP inside them, so MuJoCo's CoP keeps this distance from the real edges (the
 #: controller's lowest-norm wrench distribution otherwise puts CoPs right on the edges, and the soles tip).
 SOLE_MARGIN = 0.01
-#: Horizon (s) of the JointLimits level right under ContactStability (None: no such level). Without it, a
+#: Horizon (s) of the JointLimits level right under ContactStability (ClosedLoop's joint_limits; 0: none). Without it, a
 #: level that cannot be met exactly (the CoM) leaves the lower levels absurd joint accelerations (thousands
 #: of rad/s^2), whose torques shake the robot off its contacts.
 JOINT_LIMIT_HORIZON = 0.05
+#: Where a limb's frame task holds it during a step's dwell (after touch, before its contact is added):
+#: "touch" where it touched, "end" its path's end (`overshoot` under the surface), "path" along its path.
+DWELL_HOLD = "touch"
 
 
 def shrink_polygon(vertices, margin):
@@ -102,10 +105,10 @@ class ClosedLoop:
         settings=None,
         noslip=0,
         sole_margin=SOLE_MARGIN,
-        joint_limits=JOINT_LIMIT_HORIZON,
+        joint_limits=None,
     ):
         self.model = model
-        self.joint_limits = joint_limits
+        self.joint_limits = JOINT_LIMIT_HORIZON if joint_limits is None else joint_limits
         self.sole_margin = sole_margin
         self.sim = SimModel(model, world, noslip=noslip)
         self.mj = self.sim.mj
@@ -173,7 +176,7 @@ class ClosedLoop:
 
     def _set_levels(self):
         levels = [core.TorqueLimits(), core.ContactStability()]
-        if self.joint_limits is not None:
+        if self.joint_limits > 0:
             levels.append(core.JointLimits(horizon=self.joint_limits))
         levels.append(self.com)
         if self.swing:
@@ -496,8 +499,11 @@ class Motions:
         if ok:
             self.touches.append(loop.t)
         if ok and dwell > 0:  # let the limb come to rest on its surface before its contact is added
-            T = loop.site_placement(site)
-            loop.swing[site] = (loop.swing[site][0], lambda t, R=T[:3, :3], p=end: (R, p, np.zeros(6), np.zeros(6)))
+            if DWELL_HOLD != "path":  # else the swing goes on along its path (to `overshoot` under the surface)
+                T = loop.site_placement(site)
+                R, p = T[:3, :3], (T[:3, 3] if DWELL_HOLD == "touch" else end)
+                zero = np.zeros(6)
+                loop.swing[site] = (loop.swing[site][0], lambda t: (R, p, zero, zero))
             loop.run(dwell)
         loop.stop_swing(site)
         if ok:

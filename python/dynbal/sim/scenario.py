@@ -33,6 +33,9 @@ LANDING = 0.05
 #: A sole's CoP is also reported over the ticks where it carries at least this normal force (N): the CoP of a
 #: sole being unloaded before its lift (a few newtons) sits anywhere.
 LOADED = 50.0
+#: The CoM target of a step is moved this far (m) beyond the smallest shift that lets the stance without the
+#: stepping limb hold it.
+COM_MARGIN = 0.03
 #: Keys of log.npz.
 LOG_KEYS = {
     "time": "(T,) simulated time of each control tick, s",
@@ -121,14 +124,14 @@ class Scenario:
         return core.make_stance(targets)
 
     def _safe_com(self, limb, com):
-        """`com` moved by the smallest shift that lets the stance without `limb` hold it, plus 1 cm."""
+        """`com` moved by the smallest shift that lets the stance without `limb` hold it, plus COM_MARGIN."""
         stance = self._stance_without(limb)
         res = core.com_offset(stance, mass=self.model.total_mass, com=com)
         if not res.feasible:
             return None
         delta = np.asarray(res.delta)
         n = np.linalg.norm(delta)
-        return com + (delta * (1.0 + 0.01 / n) if n > 1e-6 else delta)
+        return com + (delta * (1.0 + COM_MARGIN / n) if n > 1e-6 else delta)
 
     def run(self, max_steps=None, move_time=1.0, swing_time=1.2):
         loop, mo = self.loop, self.motions
