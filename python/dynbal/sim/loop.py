@@ -33,6 +33,9 @@ JOINT_LIMIT_HORIZON = 0.05
 #: Where a limb's frame task holds it during a step's dwell (after touch, before its contact is added):
 #: "touch" where it touched, "end" its path's end (`overshoot` under the surface), "path" along its path.
 DWELL_HOLD = "touch"
+#: A step's swing comes to rest APPROACH (m) above its surface, then goes on along the normal at LAND_SPEED
+#: (m/s) until it touches (the landing impact of a minimum-jerk placement at 0.2-0.3 m/s shook the soles).
+APPROACH, LAND_SPEED = 0.01, 0.05
 
 
 def shrink_polygon(vertices, margin):
@@ -73,6 +76,21 @@ class MinJerk:
         s, ds, dds = min_jerk((t - self.t0) / self.T)
         d = self.b - self.a
         return self.a + s * d, ds / self.T * d, dds / self.T**2 * d
+
+
+class Linear:
+    """x(t) from a to b over [t0, t0 + T] at constant velocity, then at rest at b."""
+
+    def __init__(self, a, b, t0, duration):
+        self.a, self.b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        self.t0, self.T = float(t0), float(duration)
+
+    def __call__(self, t):
+        s = (t - self.t0) / self.T
+        if s >= 1.0:
+            return self.b.copy(), np.zeros(3), np.zeros(3)
+        s = max(s, 0.0)
+        return self.a + s * (self.b - self.a), (self.b - self.a) / self.T, np.zeros(3)
 
 
 def polygon_edge_distance(vertices, point):
@@ -443,6 +461,8 @@ class Motions:
         mu=0.8,
         min_touch=None,
         overshoot=0.004,
+        approach=APPROACH,
+        land_speed=LAND_SPEED,
         settle=0.3,
         mask="full",
         dwell=0.0,
@@ -462,11 +482,15 @@ class Motions:
         a, b = p0 + height * n0, p1 + height * n1
         end = p1 - overshoot * n1
         t_lift, t_move, t_place = 0.25 * duration, 0.5 * duration, 0.25 * duration
+        slow = approach > 0 and overshoot > -approach
         segs = [
             MinJerk(p0, a, start, t_lift),
             MinJerk(a, b, start + t_lift, t_move),
-            MinJerk(b, end, start + t_lift + t_move, t_place),
+            MinJerk(b, p1 + approach * n1 if slow else end, start + t_lift + t_move, t_place),
         ]
+        t_land = (approach + overshoot) / land_speed if slow else 0.0
+        if slow:  # the last `approach` above the surface and `overshoot` into it at land_speed
+            segs.append(Linear(p1 + approach * n1, end, segs[2].t0 + t_place, t_land))
         R0, R1 = T0[:3, :3], target[:3, :3]
         # rotation: from R0 to R1 during the move segment, about the fixed axis of R1 R0'
         rel = R1 @ R0.T
@@ -480,6 +504,8 @@ class Motions:
 
         def trajectory(t):
             seg = segs[0] if t < segs[1].t0 else segs[1] if t < segs[2].t0 else segs[2]
+            if len(segs) > 3 and t >= segs[3].t0:
+                seg = segs[3]
             p, dp, ddp = seg(t)
             s, ds, dds = min_jerk((t - segs[1].t0) / segs[1].T)
             th = s * angle
@@ -493,7 +519,7 @@ class Motions:
         geoms = loop.sim.sole_geoms.get(site) or loop.sim.hand_geoms.get(site)
         need = len(geoms) if min_touch is None else min_touch
         place_start = segs[2].t0
-        touched = loop.run(duration + 0.5, until=lambda t: t > place_start and loop.touching(site) >= need)
+        touched = loop.run(duration + t_land + 0.5, until=lambda t: t > place_start and loop.touching(site) >= need)
         ok = loop.touching(site) >= need
         del touched
         if ok:

@@ -36,6 +36,11 @@ LOADED = 50.0
 #: The CoM target of a step is moved this far (m) beyond the smallest shift that lets the stance without the
 #: stepping limb hold it.
 COM_MARGIN = 0.03
+#: A hand rests this long (s) on its surface after touching before its contact is added.
+HAND_DWELL = 0.1
+#: Durations (s) of a foot's and a hand's swing (lift, move, place; then the slow landing, see
+#: dynbal.sim.loop.APPROACH): the reaction of a hand's placement shakes the lightly loaded soles.
+SWING_TIME, HAND_SWING_TIME = 1.2, 1.2
 #: Keys of log.npz.
 LOG_KEYS = {
     "time": "(T,) simulated time of each control tick, s",
@@ -133,7 +138,9 @@ class Scenario:
         n = np.linalg.norm(delta)
         return com + (delta * (1.0 + COM_MARGIN / n) if n > 1e-6 else delta)
 
-    def run(self, max_steps=None, move_time=1.0, swing_time=1.2):
+    def run(self, max_steps=None, move_time=1.0, swing_time=None, hand_swing_time=None):
+        swing_time = SWING_TIME if swing_time is None else swing_time
+        hand_swing_time = HAND_SWING_TIME if hand_swing_time is None else hand_swing_time
         loop, mo = self.loop, self.motions
         start = time.perf_counter()
         try:
@@ -172,14 +179,14 @@ class Scenario:
                 phase = mo.step(
                     limb,
                     _placement(step.target),
-                    duration=swing_time,
+                    duration=hand_swing_time if hand else swing_time,
                     height=0.05,
                     name=f"step {i}: {limb} -> {step.surface}",
                     contact=contact,
                     rotation=rotation,
                     mask="linear" if hand else "full",
                     min_touch=1 if hand else None,
-                    dwell=0.1 if hand else 0.0,
+                    dwell=HAND_DWELL if hand else 0.0,
                 )
                 if not phase["ok"]:
                     self.error = f"step {i}: {phase['note']}"
