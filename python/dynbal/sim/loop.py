@@ -380,11 +380,14 @@ class Recorder:
         return a
 
 
-def standing_loop(model=None, *, control_period=0.002, faces=8):
-    """The standing humanoid (dynbal.standing's pose) on flat ground, both soles in contact."""
+def standing_loop(model=None, *, control_period=0.002, faces=8, joint_limits=0.0):
+    """The standing humanoid (dynbal.standing's pose) on flat ground, both soles in contact. No JointLimits
+    level by default: on flat ground it is not needed, and with it (horizon 0.05 s) the stepping test of
+    tests/python/test_sim_loop.py drives the neck and forearm joints to 0.97 of their velocity limits and the soles
+    lose load for a few ticks (measured; without it these joints stay below 0.3 of their limits)."""
     model = model or core.Model.humanoid()
     q = standing.standing_configuration(model)
-    loop = ClosedLoop(model, q, control_period=control_period, faces=faces)
+    loop = ClosedLoop(model, q, control_period=control_period, faces=faces, joint_limits=joint_limits)
     for foot in standing.FEET:
         loop.add_contact(foot, mu=standing.FOOT_MU)
     return loop
