@@ -1,8 +1,8 @@
 """The first steps of the section 5.2 slope in MuJoCo with the controller in the loop (dynbal.sim.scenario),
 measured from MuJoCo's state: both hands moved along the ledge, no sole slides by 5 mm, the soles'
 CoPs (while they carry weight, outside landing impacts) keep 2 mm from the edges, no torque above
-its limit. The patch at mu = 0.8: with mu = 0.2 the run falls when the right hand lands on the patch
-(an open defect, see the report). And `dynbal scenario` writes its files."""
+its limit. The paper's mu = 0.2 patch: the right hand lands on it, then (the planner's reordering) moves on
+to the ledge before the left hand moves. And `dynbal scenario` writes its files."""
 
 import json
 
@@ -17,7 +17,7 @@ from dynbal.sim import scenario  # noqa: E402
 
 @pytest.fixture(scope="module")
 def run():
-    scn = scenario.Scenario("slope", patch_mu=0.8)
+    scn = scenario.Scenario("slope", patch_mu=0.2)
     ok = scn.run(max_steps=2)
     return scn, ok, scn.summary(requested_steps=2)
 
@@ -28,6 +28,12 @@ def test_first_steps_complete(run):
     assert summary["steps_run"] == 2 and not summary["completed"]  # 2 of 14 planned
     assert [p["ok"] for p in summary["phases"]] == [True] * len(summary["phases"])
     assert summary["phases"][-1]["contacts"] == ["left_hand_contact", "left_sole", "right_hand_contact", "right_sole"]
+    # the plan's section 5.2 reordering: the right hand leaves the patch for the ledge before the left hand moves
+    assert [p["name"] for p in summary["phases"] if "->" in p["name"]] == [
+        "step 1: right_hand_contact -> patch",
+        "step 2: right_hand_contact -> ledge",
+    ]
+    assert summary["plan_steps"][1]["reordered"]
 
 
 def test_soles_hold_and_torques_within_limits(run):
