@@ -41,6 +41,10 @@ HAND_DWELL = 0.1
 #: Durations (s) of a foot's and a hand's swing (lift, move, place; then the slow landing, see
 #: dynbal.sim.loop.APPROACH): the reaction of a hand's placement shakes the lightly loaded soles.
 SWING_TIME, HAND_SWING_TIME = 1.2, 1.2
+#: Horizon (s) of the loop's JointLimits level per scenario (None: dynbal.sim.loop.JOINT_LIMIT_HORIZON).
+#: Measured: the slope at mu = 0.2 completes with 0.05 s (fails at step 6 with 0.5 s, at its start without
+#: the level); the ramp runs 4 of 7 steps with 0.2 s, 2 with 0.05 s.
+JOINT_LIMIT_HORIZON = {"slope": None, "ramp": 0.2}
 #: Keys of log.npz.
 LOG_KEYS = {
     "time": "(T,) simulated time of each control tick, s",
@@ -96,7 +100,12 @@ class Scenario:
         self.plan = self.scene.plan(self.model)
         self.plan_time = time.perf_counter() - t
         self.loop = ClosedLoop(
-            self.model, self.plan.start_q, self.scene.world, control_period=control_period, faces=faces
+            self.model,
+            self.plan.start_q,
+            self.scene.world,
+            control_period=control_period,
+            faces=faces,
+            joint_limits=JOINT_LIMIT_HORIZON.get(name),
         )
         self.targets = {}
         for target in self.plan.start:
@@ -150,6 +159,8 @@ class Scenario:
                 limb = step.limb
                 com_next = np.asarray(core.compute_center_of_mass(self.model, loop.kin, step.q))
                 safe = self._safe_com(limb, com_next)  # the stance without the limb (also when it is lifted already)
+                if safe is None and limb not in self.targets:  # lifted already: the CoM stays where it is held
+                    safe = self._safe_com(limb, np.array(loop.com.target))
                 if safe is None:
                     self.error = f"step {i}: no CoM lets the stance without {limb} hold the robot"
                     break
