@@ -59,3 +59,10 @@ def test_cli_writes_the_outputs(tmp_path):
     m = mujoco.MjModel.from_xml_path(str(out / "model.xml"))  # the model is replayable
     assert m.nu == 27 and mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "left_sole") >= 0
     assert not [p for p in out.iterdir() if p.name.startswith(".partial")]
+
+
+def test_scene_steps_bad_input():
+    with pytest.raises(ValueError, match="scene_steps applies to the slope only.*got 3"):
+        scenario.Scenario("ramp", scene_steps=3)
+    with pytest.raises(ValueError, match="got -1"):
+        scenario.Scenario("slope", scene_steps=-1)

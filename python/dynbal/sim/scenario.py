@@ -88,7 +88,9 @@ def _placement(target):
 class Scenario:
     """One scenario run: scene, plan, closed loop, phases, measurements."""
 
-    def __init__(self, name, control_period=0.002, faces=8, progress=None, patch_mu=0.2):
+    def __init__(self, name, control_period=0.002, faces=8, progress=None, patch_mu=0.2, scene_steps=None):
+        """scene_steps: the slope's number of planned steps (the scene's steps; None: its default, 14, some
+        0.5 m sideways; 30 steps go some 1.05 m)."""
         if name not in SCENARIOS:
             raise ValueError(f"unknown scenario {name!r} (choose from {', '.join(SCENARIOS)})")
         self.name = name
@@ -96,6 +98,10 @@ class Scenario:
         self.scene = (
             scenes.slope(patch_mu=patch_mu, model=self.model) if name == "slope" else scenes.ramp(model=self.model)
         )
+        if scene_steps is not None:
+            if name != "slope" or int(scene_steps) < 0:
+                raise ValueError(f"scene_steps applies to the slope only and must be >= 0, got {scene_steps!r}")
+            self.scene.steps = int(scene_steps)
         t = time.perf_counter()
         self.plan = self.scene.plan(self.model)
         self.plan_time = time.perf_counter() - t
