@@ -45,6 +45,8 @@ SWING_TIME, HAND_SWING_TIME = 1.2, 1.2
 #: Measured: the slope at mu = 0.2 completes with 0.05 s (fails at step 6 with 0.5 s, at its start without
 #: the level); the ramp runs 4 of 7 steps with 0.2 s, 2 with 0.05 s.
 JOINT_LIMIT_HORIZON = {"slope": None, "ramp": 0.2}
+#: How far (m) a hand's and a foot's swing lifts it off its surface (along the normal) before it moves.
+HAND_HEIGHT, FOOT_HEIGHT = 0.05, 0.05
 #: Keys of log.npz.
 LOG_KEYS = {
     "time": "(T,) simulated time of each control tick, s",
@@ -197,7 +199,7 @@ class Scenario:
                     limb,
                     _placement(step.target),
                     duration=hand_swing_time if hand else swing_time,
-                    height=0.05,
+                    height=HAND_HEIGHT if hand else FOOT_HEIGHT,
                     name=f"step {i}: {limb} -> {step.surface}",
                     contact=contact,
                     rotation=rotation,
