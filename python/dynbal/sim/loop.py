@@ -28,8 +28,10 @@ SWING_GAINS = (400.0, 40.0)
 SOLE_MARGIN = 0.01
 #: Horizon (s) of the JointLimits level right under ContactStability (ClosedLoop's joint_limits; 0: none). Without it, a
 #: level that cannot be met exactly (the CoM) leaves the lower levels absurd joint accelerations (thousands
-#: of rad/s^2), whose torques shake the robot off its contacts.
-JOINT_LIMIT_HORIZON = 0.05
+#: of rad/s^2), whose torques shake the robot off its contacts. Measured (the controller of main 3f5e8fe): the
+#: slope at mu = 0.2 completes with 0.2 s, falls at step 13 with 0.05 s, at step 6 with 0.5 s and at its start
+#: without the level; the ramp runs 4 of its 7 steps with 0.2 s, 2 with 0.05 s.
+JOINT_LIMIT_HORIZON = 0.2
 #: Where a limb's frame task holds it during a step's dwell (after touch, before its contact is added):
 #: "touch" where it touched, "end" its path's end (`overshoot` under the surface), "path" along its path.
 DWELL_HOLD = "touch"

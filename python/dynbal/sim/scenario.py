@@ -41,10 +41,6 @@ HAND_DWELL = 0.1
 #: Durations (s) of a foot's and a hand's swing (lift, move, place; then the slow landing, see
 #: dynbal.sim.loop.APPROACH): the reaction of a hand's placement shakes the lightly loaded soles.
 SWING_TIME, HAND_SWING_TIME = 1.2, 1.2
-#: Horizon (s) of the loop's JointLimits level per scenario (None: dynbal.sim.loop.JOINT_LIMIT_HORIZON).
-#: Measured: the slope at mu = 0.2 completes with 0.05 s (fails at step 6 with 0.5 s, at its start without
-#: the level); the ramp runs 4 of 7 steps with 0.2 s, 2 with 0.05 s.
-JOINT_LIMIT_HORIZON = {"slope": None, "ramp": 0.2}
 #: How far (m) a hand's and a foot's swing lifts it off its surface (along the normal) before it moves.
 HAND_HEIGHT, FOOT_HEIGHT = 0.05, 0.05
 #: Keys of log.npz.
@@ -113,7 +109,6 @@ class Scenario:
             self.scene.world,
             control_period=control_period,
             faces=faces,
-            joint_limits=JOINT_LIMIT_HORIZON.get(name),
         )
         self.targets = {}
         for target in self.plan.start:
