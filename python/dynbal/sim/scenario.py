@@ -3,11 +3,12 @@ WholeBodyController in the loop, following the contact planner's steps (dynbal.s
 
 For each planned step of a limb: the CoM and the posture move (minimum jerk) to the step's
 posture, the CoM shifted by ``MotionChecker.com_offset`` so that the stance *without* the limb
-holds it (with the controller's shrunk soles); the limb's contact is removed, a FrameTask carries it
-along a minimum-jerk swing (lift along the surface normal, move, place) and its contact is added
-when MuJoCo reports touch. A planned lift (the ramp's single supports) removes the contact and
-holds the limb 5 cm off its surface. Phases are logged with their contacts; a phase that fails
-(no touch, a fall, a non-finite torque) ends the run with ``completed: false``.
+holds it (with the controller's shrunk soles), plus COM_MARGIN; the limb's contact is removed, a
+FrameTask carries it along a minimum-jerk swing (lift along the surface normal, move, place 1 cm
+above the surface, then along the normal at 5 cm/s: dynbal.sim.loop.APPROACH, LAND_SPEED) and its
+contact is added when MuJoCo reports touch (a hand's after HAND_DWELL). A planned lift (the ramp's
+single supports) removes the contact and holds the limb 5 cm off its surface. Phases are logged with
+their contacts; a phase that fails (no touch, a fall, a non-finite torque) ends the run with ``completed: false``.
 
 Outputs (``write_outputs``): summary.json, model.xml, log.npz, com_cop.png, torques.png,
 report.html (see LOG_KEYS for log.npz's keys).
