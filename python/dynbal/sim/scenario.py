@@ -43,7 +43,7 @@ HAND_DWELL = 0.1
 #: dynbal.sim.loop.APPROACH): the reaction of a hand's placement shakes the lightly loaded soles.
 SWING_TIME, HAND_SWING_TIME = 1.2, 1.2
 #: How far (m) a hand's and a foot's swing lifts it off its surface (along the normal) before it moves.
-HAND_HEIGHT, FOOT_HEIGHT = 0.05, 0.05
+HAND_HEIGHT, FOOT_HEIGHT = 0.03, 0.05
 #: Keys of log.npz.
 LOG_KEYS = {
     "time": "(T,) simulated time of each control tick, s",
