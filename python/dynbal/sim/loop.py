@@ -26,6 +26,18 @@ SWING_GAINS = (400.0, 40.0)
 #: the commanded CoP inside them, so MuJoCo's CoP keeps this distance from the real edges (the
 #: controller's lowest-norm wrench distribution otherwise puts CoPs right on the edges, and the soles tip).
 SOLE_MARGIN = 0.01
+#: Horizon (s) of the JointLimits level right under ContactStability (ClosedLoop's joint_limits; 0: none). Without it, a
+#: level that cannot be met exactly (the CoM) leaves the lower levels absurd joint accelerations (thousands
+#: of rad/s^2), whose torques shake the robot off its contacts. Measured (the controller of main 3f5e8fe): the
+#: slope at mu = 0.2 completes with 0.2 s, falls at step 13 with 0.05 s, at step 6 with 0.5 s and at its start
+#: without the level; the ramp runs 4 of its 7 steps with 0.2 s, 2 with 0.05 s.
+JOINT_LIMIT_HORIZON = 0.2
+#: Where a limb's frame task holds it during a step's dwell (after touch, before its contact is added):
+#: "touch" where it touched, "end" its path's end (`overshoot` under the surface), "path" along its path.
+DWELL_HOLD = "touch"
+#: A step's swing comes to rest APPROACH (m) above its surface, then goes on along the normal at LAND_SPEED
+#: (m/s) until it touches (the landing impact of a minimum-jerk placement at 0.2-0.3 m/s shook the soles).
+APPROACH, LAND_SPEED = 0.01, 0.05
 
 
 def shrink_polygon(vertices, margin):
@@ -68,6 +80,21 @@ class MinJerk:
         return self.a + s * d, ds / self.T * d, dds / self.T**2 * d
 
 
+class Linear:
+    """x(t) from a to b over [t0, t0 + T] at constant velocity, then at rest at b."""
+
+    def __init__(self, a, b, t0, duration):
+        self.a, self.b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        self.t0, self.T = float(t0), float(duration)
+
+    def __call__(self, t):
+        s = (t - self.t0) / self.T
+        if s >= 1.0:
+            return self.b.copy(), np.zeros(3), np.zeros(3)
+        s = max(s, 0.0)
+        return self.a + s * (self.b - self.a), (self.b - self.a) / self.T, np.zeros(3)
+
+
 def polygon_edge_distance(vertices, point):
     """Signed distance of a 2-D point to the edges of a counter-clockwise convex polygon (> 0 inside)."""
     v = np.asarray(vertices)
@@ -88,9 +115,20 @@ class ClosedLoop:
     """
 
     def __init__(
-        self, model, q0, world=None, *, control_period=0.002, faces=8, settings=None, noslip=0, sole_margin=SOLE_MARGIN
+        self,
+        model,
+        q0,
+        world=None,
+        *,
+        control_period=0.002,
+        faces=8,
+        settings=None,
+        noslip=0,
+        sole_margin=SOLE_MARGIN,
+        joint_limits=None,
     ):
         self.model = model
+        self.joint_limits = JOINT_LIMIT_HORIZON if joint_limits is None else joint_limits
         self.sole_margin = sole_margin
         self.sim = SimModel(model, world, noslip=noslip)
         self.mj = self.sim.mj
@@ -157,7 +195,10 @@ class ClosedLoop:
         self._levels_dirty = True
 
     def _set_levels(self):
-        levels = [core.TorqueLimits(), core.ContactStability(), self.com]
+        levels = [core.TorqueLimits(), core.ContactStability()]
+        if self.joint_limits > 0:
+            levels.append(core.JointLimits(horizon=self.joint_limits))
+        levels.append(self.com)
         if self.swing:
             levels.append([task for task, _ in self.swing.values()])
         levels += [self.trunk, self.posture]
@@ -341,11 +382,14 @@ class Recorder:
         return a
 
 
-def standing_loop(model=None, *, control_period=0.002, faces=8):
-    """The standing humanoid (dynbal.standing's pose) on flat ground, both soles in contact."""
+def standing_loop(model=None, *, control_period=0.002, faces=8, joint_limits=0.0):
+    """The standing humanoid (dynbal.standing's pose) on flat ground, both soles in contact. No JointLimits
+    level by default: on flat ground it is not needed, and with it (horizon 0.05 s) the stepping test of
+    tests/python/test_sim_loop.py drives the neck and forearm joints to 0.97 of their velocity limits and the soles
+    lose load for a few ticks (measured; without it these joints stay below 0.3 of their limits)."""
     model = model or core.Model.humanoid()
     q = standing.standing_configuration(model)
-    loop = ClosedLoop(model, q, control_period=control_period, faces=faces)
+    loop = ClosedLoop(model, q, control_period=control_period, faces=faces, joint_limits=joint_limits)
     for foot in standing.FEET:
         loop.add_contact(foot, mu=standing.FOOT_MU)
     return loop
@@ -422,6 +466,8 @@ class Motions:
         mu=0.8,
         min_touch=None,
         overshoot=0.004,
+        approach=APPROACH,
+        land_speed=LAND_SPEED,
         settle=0.3,
         mask="full",
         dwell=0.0,
@@ -441,11 +487,15 @@ class Motions:
         a, b = p0 + height * n0, p1 + height * n1
         end = p1 - overshoot * n1
         t_lift, t_move, t_place = 0.25 * duration, 0.5 * duration, 0.25 * duration
+        slow = approach > 0 and overshoot > -approach
         segs = [
             MinJerk(p0, a, start, t_lift),
             MinJerk(a, b, start + t_lift, t_move),
-            MinJerk(b, end, start + t_lift + t_move, t_place),
+            MinJerk(b, p1 + approach * n1 if slow else end, start + t_lift + t_move, t_place),
         ]
+        t_land = (approach + overshoot) / land_speed if slow else 0.0
+        if slow:  # the last `approach` above the surface and `overshoot` into it at land_speed
+            segs.append(Linear(p1 + approach * n1, end, segs[2].t0 + t_place, t_land))
         R0, R1 = T0[:3, :3], target[:3, :3]
         # rotation: from R0 to R1 during the move segment, about the fixed axis of R1 R0'
         rel = R1 @ R0.T
@@ -459,6 +509,8 @@ class Motions:
 
         def trajectory(t):
             seg = segs[0] if t < segs[1].t0 else segs[1] if t < segs[2].t0 else segs[2]
+            if len(segs) > 3 and t >= segs[3].t0:
+                seg = segs[3]
             p, dp, ddp = seg(t)
             s, ds, dds = min_jerk((t - segs[1].t0) / segs[1].T)
             th = s * angle
@@ -472,14 +524,17 @@ class Motions:
         geoms = loop.sim.sole_geoms.get(site) or loop.sim.hand_geoms.get(site)
         need = len(geoms) if min_touch is None else min_touch
         place_start = segs[2].t0
-        touched = loop.run(duration + 0.5, until=lambda t: t > place_start and loop.touching(site) >= need)
+        touched = loop.run(duration + t_land + 0.5, until=lambda t: t > place_start and loop.touching(site) >= need)
         ok = loop.touching(site) >= need
         del touched
         if ok:
             self.touches.append(loop.t)
         if ok and dwell > 0:  # let the limb come to rest on its surface before its contact is added
-            T = loop.site_placement(site)
-            loop.swing[site] = (loop.swing[site][0], lambda t, R=T[:3, :3], p=end: (R, p, np.zeros(6), np.zeros(6)))
+            if DWELL_HOLD != "path":  # else the swing goes on along its path (to `overshoot` under the surface)
+                T = loop.site_placement(site)
+                R, p = T[:3, :3], (T[:3, 3] if DWELL_HOLD == "touch" else end)
+                zero = np.zeros(6)
+                loop.swing[site] = (loop.swing[site][0], lambda t: (R, p, zero, zero))
             loop.run(dwell)
         loop.stop_swing(site)
         if ok:

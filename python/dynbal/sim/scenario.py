@@ -3,11 +3,12 @@ WholeBodyController in the loop, following the contact planner's steps (dynbal.s
 
 For each planned step of a limb: the CoM and the posture move (minimum jerk) to the step's
 posture, the CoM shifted by ``MotionChecker.com_offset`` so that the stance *without* the limb
-holds it (with the controller's shrunk soles); the limb's contact is removed, a FrameTask carries it
-along a minimum-jerk swing (lift along the surface normal, move, place) and its contact is added
-when MuJoCo reports touch. A planned lift (the ramp's single supports) removes the contact and
-holds the limb 5 cm off its surface. Phases are logged with their contacts; a phase that fails
-(no touch, a fall, a non-finite torque) ends the run with ``completed: false``.
+holds it (with the controller's shrunk soles), plus COM_MARGIN; the limb's contact is removed, a
+FrameTask carries it along a minimum-jerk swing (lift along the surface normal, move, place 1 cm
+above the surface, then along the normal at 5 cm/s: dynbal.sim.loop.APPROACH, LAND_SPEED) and its
+contact is added when MuJoCo reports touch (a hand's after HAND_DWELL). A planned lift (the ramp's
+single supports) removes the contact and holds the limb 5 cm off its surface. Phases are logged with
+their contacts; a phase that fails (no touch, a fall, a non-finite torque) ends the run with ``completed: false``.
 
 Outputs (``write_outputs``): summary.json, model.xml, log.npz, com_cop.png, torques.png,
 report.html (see LOG_KEYS for log.npz's keys).
@@ -33,6 +34,16 @@ LANDING = 0.05
 #: A sole's CoP is also reported over the ticks where it carries at least this normal force (N): the CoP of a
 #: sole being unloaded before its lift (a few newtons) sits anywhere.
 LOADED = 50.0
+#: The CoM target of a step is moved this far (m) beyond the smallest shift that lets the stance without the
+#: stepping limb hold it.
+COM_MARGIN = 0.03
+#: A hand rests this long (s) on its surface after touching before its contact is added.
+HAND_DWELL = 0.1
+#: Durations (s) of a foot's and a hand's swing (lift, move, place; then the slow landing, see
+#: dynbal.sim.loop.APPROACH): the reaction of a hand's placement shakes the lightly loaded soles.
+SWING_TIME, HAND_SWING_TIME = 1.2, 1.2
+#: How far (m) a hand's and a foot's swing lifts it off its surface (along the normal) before it moves.
+HAND_HEIGHT, FOOT_HEIGHT = 0.03, 0.05
 #: Keys of log.npz.
 LOG_KEYS = {
     "time": "(T,) simulated time of each control tick, s",
@@ -76,7 +87,9 @@ def _placement(target):
 class Scenario:
     """One scenario run: scene, plan, closed loop, phases, measurements."""
 
-    def __init__(self, name, control_period=0.002, faces=8, progress=None, patch_mu=0.2):
+    def __init__(self, name, control_period=0.002, faces=8, progress=None, patch_mu=0.2, scene_steps=None):
+        """scene_steps: the slope's number of planned steps (the scene's steps; None: its default, 14, some
+        0.5 m sideways; 30 steps go some 1.05 m)."""
         if name not in SCENARIOS:
             raise ValueError(f"unknown scenario {name!r} (choose from {', '.join(SCENARIOS)})")
         self.name = name
@@ -84,11 +97,19 @@ class Scenario:
         self.scene = (
             scenes.slope(patch_mu=patch_mu, model=self.model) if name == "slope" else scenes.ramp(model=self.model)
         )
+        if scene_steps is not None:
+            if name != "slope" or int(scene_steps) < 0:
+                raise ValueError(f"scene_steps applies to the slope only and must be >= 0, got {scene_steps!r}")
+            self.scene.steps = int(scene_steps)
         t = time.perf_counter()
         self.plan = self.scene.plan(self.model)
         self.plan_time = time.perf_counter() - t
         self.loop = ClosedLoop(
-            self.model, self.plan.start_q, self.scene.world, control_period=control_period, faces=faces
+            self.model,
+            self.plan.start_q,
+            self.scene.world,
+            control_period=control_period,
+            faces=faces,
         )
         self.targets = {}
         for target in self.plan.start:
@@ -121,16 +142,18 @@ class Scenario:
         return core.make_stance(targets)
 
     def _safe_com(self, limb, com):
-        """`com` moved by the smallest shift that lets the stance without `limb` hold it, plus 1 cm."""
+        """`com` moved by the smallest shift that lets the stance without `limb` hold it, plus COM_MARGIN."""
         stance = self._stance_without(limb)
         res = core.com_offset(stance, mass=self.model.total_mass, com=com)
         if not res.feasible:
             return None
         delta = np.asarray(res.delta)
         n = np.linalg.norm(delta)
-        return com + (delta * (1.0 + 0.01 / n) if n > 1e-6 else delta)
+        return com + (delta * (1.0 + COM_MARGIN / n) if n > 1e-6 else delta)
 
-    def run(self, max_steps=None, move_time=1.0, swing_time=1.2):
+    def run(self, max_steps=None, move_time=1.0, swing_time=None, hand_swing_time=None):
+        swing_time = SWING_TIME if swing_time is None else swing_time
+        hand_swing_time = HAND_SWING_TIME if hand_swing_time is None else hand_swing_time
         loop, mo = self.loop, self.motions
         start = time.perf_counter()
         try:
@@ -140,6 +163,8 @@ class Scenario:
                 limb = step.limb
                 com_next = np.asarray(core.compute_center_of_mass(self.model, loop.kin, step.q))
                 safe = self._safe_com(limb, com_next)  # the stance without the limb (also when it is lifted already)
+                if safe is None and limb not in self.targets:  # lifted already: the CoM stays where it is held
+                    safe = self._safe_com(limb, np.array(loop.com.target))
                 if safe is None:
                     self.error = f"step {i}: no CoM lets the stance without {limb} hold the robot"
                     break
@@ -169,14 +194,14 @@ class Scenario:
                 phase = mo.step(
                     limb,
                     _placement(step.target),
-                    duration=swing_time,
-                    height=0.05,
+                    duration=hand_swing_time if hand else swing_time,
+                    height=HAND_HEIGHT if hand else FOOT_HEIGHT,
                     name=f"step {i}: {limb} -> {step.surface}",
                     contact=contact,
                     rotation=rotation,
                     mask="linear" if hand else "full",
                     min_touch=1 if hand else None,
-                    dwell=0.1 if hand else 0.0,
+                    dwell=HAND_DWELL if hand else 0.0,
                 )
                 if not phase["ok"]:
                     self.error = f"step {i}: {phase['note']}"
