@@ -347,8 +347,12 @@ def cmd_scenario(args):
         raise UsageError("--patch-mu applies to the slope scenario only")
     if args.patch_mu is not None and not (math.isfinite(args.patch_mu) and args.patch_mu > 0):
         raise UsageError(f"--patch-mu must be positive and finite, got {args.patch_mu}")
+    if args.scene_steps is not None and args.scenario != "slope":
+        raise UsageError("--scene-steps applies to the slope scenario only")
+    if args.scene_steps is not None and args.scene_steps < 1:
+        raise UsageError(f"--scene-steps must be at least 1, got {args.scene_steps}")
     scn = scenario.Scenario(args.scenario, control_period=args.control_period,
-                            patch_mu=0.2 if args.patch_mu is None else args.patch_mu)
+                            patch_mu=0.2 if args.patch_mu is None else args.patch_mu, scene_steps=args.scene_steps)
     total = len(scn.plan.steps) if args.steps is None else min(args.steps, len(scn.plan.steps))
     if not args.quiet:
         say = scenario.progress_bar(total)
@@ -465,6 +469,8 @@ def build_parser():
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder (created if missing)")
     p.add_argument("--steps", type=int, help="slope: number of steps (default the scene's, 14)")
     p.add_argument("--patch-mu", type=float, help="slope: friction of the patch (default 0.2)")
+    p.add_argument("--scene-steps", type=int, metavar="N",
+                   help="slope: limb moves to plan (default the scene's, 14; 30 walk about 1.1 m)")
     p.add_argument("--no-png", action="store_true", help="write the JSON only")
     p.add_argument("--dpi", type=int, default=100, help="resolution of the pictures (default 100)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
@@ -484,6 +490,8 @@ def build_parser():
     p.add_argument("--control-period", type=float, default=0.002,
                    help="seconds between controller ticks (default 0.002; MuJoCo steps 1 ms)")
     p.add_argument("--patch-mu", type=float, help="slope: friction of the patch (default 0.2)")
+    p.add_argument("--scene-steps", type=int, metavar="N",
+                   help="slope: limb moves to plan (default the scene's, 14; 30 walk about 1.1 m)")
     p.add_argument("--no-render", action="store_true", help="skip frames.png")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_scenario)

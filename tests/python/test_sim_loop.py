@@ -100,3 +100,10 @@ def test_unwritable_output(tmp_path, capsys):
 def test_bad_steps(capsys):
     assert cli.main(["scenario", "ramp", "--steps", "-1"]) == 2
     assert "--steps must be >= 0" in capsys.readouterr().err
+
+
+def test_bad_scene_steps(tmp_path, capsys):
+    assert cli.main(["scenario", "ramp", "--scene-steps", "20", "-o", str(tmp_path / "a")]) == 2
+    assert "--scene-steps applies to the slope scenario only" in capsys.readouterr().err
+    assert cli.main(["scenario", "slope", "--scene-steps", "0", "-o", str(tmp_path / "b")]) == 2
+    assert "--scene-steps must be at least 1, got 0" in capsys.readouterr().err
