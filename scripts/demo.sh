@@ -4,14 +4,13 @@
 # in the loop, written to results/slope/ (report.html, summary.json, figures, log.npz, model.xml);
 # then Table 1 and the Fig. 4 heatmap of the DBM core.
 #
-# The default run gives the ledge's strip the ledge's own friction (mu = 0.8): with the paper's
-# mu = 0.2 strip the robot falls after the first step in MuJoCo (issue 15 is open on it); run
-# `.venv/bin/dynbal scenario slope -o results/slope-mu02` to see that run and its report.
+# The slope's ledge has the paper's mu = 0.2 strip; 30 planned limb moves walk about 1.1 m sideways
+# (about a minute on an idle 2-core machine).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install.sh
 mkdir -p results
-MUJOCO_GL=${MUJOCO_GL:-egl} .venv/bin/dynbal scenario slope --patch-mu 0.8 -o results/slope
+MUJOCO_GL=${MUJOCO_GL:-egl} .venv/bin/dynbal scenario slope --scene-steps 30 -o results/slope
 echo "wrote $(pwd)/results/slope/report.html"
 .venv/bin/dynbal table
 .venv/bin/dynbal heatmap -o results/heatmap.png
