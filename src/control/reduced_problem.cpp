@@ -83,7 +83,9 @@ void ReducedProblem::allocate(const TaskRows& rows, int d) {
   Hr_.setIdentity(d, d);
   gr_.setZero(d);
   phi_.setZero(rows.sizes().nx(), d);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(d);
+  // Sizes the factor once. Not LLT(d): that constructor leaves info() uninitialised, and moving
+  // it here loads the garbage enum (UBSan).
+  llt_.compute(Eigen::MatrixXd::Identity(d, d));
 }
 
 void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double forceWeight) {

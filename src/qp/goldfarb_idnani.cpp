@@ -17,7 +17,9 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   mCap_ = mCap;
   dim_ = n;
   eliminated_ = false;
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+  // Sizes the factor once. Not LLT(n): that constructor leaves info() uninitialised, and moving
+  // it here loads the garbage enum (UBSan).
+  llt_.compute(Eigen::MatrixXd::Identity(n, n));
   factorInput_.setZero(n, n);
   J0_.setZero(n, n);
   J_.setZero(n, n);
