@@ -75,10 +75,9 @@ if ((!$#)); then
     --concise || failed+=(stubtest)
 fi
 
-# Stages listed in LINT_ADVISORY report their findings without failing the run. Until the tree
-# is clean of it (issue 12: the naming renames), CI keeps clang-tidy advisory; clang-format, ruff
-# and stubtest are enforced.
-advisory=" ${LINT_ADVISORY-clang-tidy} "
+# Every stage is enforced. Stages listed in LINT_ADVISORY (e.g. LINT_ADVISORY="clang-tidy" for a
+# work-in-progress branch) report their findings without failing the run.
+advisory=" ${LINT_ADVISORY-} "
 fatal=()
 for stage in ${failed[@]+"${failed[@]}"}; do
   if [[ "$advisory" == *" $stage "* ]]; then

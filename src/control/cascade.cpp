@@ -10,7 +10,7 @@
 namespace dbm::control::detail {
 
 namespace {
-constexpr unsigned kNewMatrices = kQpEverything;  // every QP of a tick has a new H (and C, per tick)
+constexpr QPChange kNewMatrices = QPChange::All;  // every QP of a tick has a new H (and C, per tick)
 // Proximal steps of a level: at most this many, ending once a step moves the level's rows by
 // less than kProximalTolerance relative to their size.
 constexpr int kMaxProximalSteps = 24;
@@ -102,15 +102,15 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
     working_.select(p.C(), lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin);
   }
   for (int round = 0;; ++round) {
-    const QpProblem problem{
-        H,      g,   Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(), empty_,
-        empty_, hMin};
+    QPProblemView problem(H, g, Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(),
+                          empty_, empty_);
+    problem.h_min_eigenvalue = hMin;
     // The solver can misjudge a degenerate problem (many rows tight at once) infeasible from one
     // start and solve it from another: an infeasible verdict is retried warm, then cold.
     QPStatus status = QPStatus::Infeasible;
     for (int attempt = continuing ? 0 : 1; attempt < 3; ++attempt) {
       if (attempt == 0)
-        status = main_->resolve(problem, kQpObjectiveVector);
+        status = main_->resolve(problem, QPChange::G);
       else if (attempt == 1)
         status = main_->solve(problem, kNewMatrices, &working_.warm());
       else
@@ -174,6 +174,13 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
   refactor_ = false;
   const double epsFloor = kMinRegularization * (H_.trace() - d_ * eps) / d_;
   for (int step = 0; step < kMaxProximalSteps; ++step) {
+    // u_ is feasible for the next step's QP, so that step cannot raise |G u - r|: it moves G u by
+    // at most 2 |G u_ - r|. A level met to within half the tolerance (every level that can hold
+    // exactly, after its first QP) needs no step.
+    rows.noalias() = level.G * u_;
+    const double reach = rows.norm() + level.r.norm();
+    rows -= level.r;
+    if (2.0 * rows.norm() <= kProximalTolerance * reach) break;
     previous_ = u_;
     g_ = -Gtr_ - epsNow * u_;
     if (!solveMain(p, H_, g_, trialLower_, trialUpper_, slot, !refactor_, 0.5 * epsNow))
@@ -270,7 +277,7 @@ void Cascade::holdWithSlack(const ReducedProblem& p, int k) {
   s.upper.segment(offset, rows) = p.upper().segment(offset, rows);
   s.C.block(offset + rows, 0, rows, d_) = Ck;
   s.lower.segment(offset + rows, rows) = p.lower().segment(offset, rows);
-  const QpProblem problem{s.H, s.g, s.A.topRows(fixed_), c_.head(fixed_), s.C, s.lower, s.upper, s.lb, s.ub};
+  const QPProblemView problem(s.H, s.g, s.A.topRows(fixed_), c_.head(fixed_), s.C, s.lower, s.upper, s.lb, s.ub);
   QPStatus status = s.qp->solve(problem, kNewMatrices, s.slot.valid ? &s.slot.active : nullptr);
   ++stats_.qp_solves;
   ++stats_.slack_solves;
@@ -286,7 +293,7 @@ void Cascade::holdWithSlack(const ReducedProblem& p, int k) {
   slack = s.qp->x().tail(rows);
   for (int step = 0; step < kMaxProximalSteps; ++step) {  // proximal steps, as for equality levels
     s.g.head(d_) = -eps * u_;
-    status = s.qp->resolve(problem, kQpObjectiveVector);
+    status = s.qp->resolve(problem, QPChange::G);
     ++stats_.qp_solves;
     stats_.iterations += s.qp->iterations();
     if (status != QPStatus::Optimal) break;

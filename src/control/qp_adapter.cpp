@@ -16,33 +16,24 @@ QpAdapter::QpAdapter(int n, int n_eq, int n_ineq, QPSettings settings)
       noLower_(Eigen::VectorXd::Constant(n, -kInf)),
       noUpper_(Eigen::VectorXd::Constant(n, kInf)) {}
 
-QPChange QpAdapter::solverChanges(unsigned changes, bool sameShape) const {
-  if (!sameShape) return QPChange::All;  // another number of rows: every part is new to the solver
-  QPChange out = QPChange::None;
-  if (changes & kQpObjectiveMatrix) out |= QPChange::H;
-  if (changes & kQpObjectiveVector) out |= QPChange::G;
-  if (changes & kQpEqualities) out |= QPChange::A | QPChange::B;
-  if (changes & kQpInequalityMatrix) out |= QPChange::C;
-  if (changes & kQpBounds) out |= QPChange::Bounds | QPChange::B;
-  return out;
-}
-
-QPStatus QpAdapter::run(const QpProblem& p, unsigned changes, QPStart start) {
+QPStatus QpAdapter::run(const QPProblemView& p, QPChange changes, QPStart start) {
   const bool sameShape = p.A.rows() == lastEqualities_ && p.C.rows() == lastInequalities_;
   lastEqualities_ = p.A.rows();
   lastInequalities_ = p.C.rows();
+  if (!sameShape) changes = QPChange::All;  // another number of rows: every part is new to the solver
+  if (p.lb.size() != 0 && p.ub.size() != 0) return solver_.solve(p, changes, start).status;
   QPProblemView view(p.H, p.g, p.A, p.b, p.C, p.lower, p.upper,
-                     p.lb.size() != 0 ? p.lb : QpProblem::VectorRef(noLower_),
-                     p.ub.size() != 0 ? p.ub : QpProblem::VectorRef(noUpper_));
-  view.h_min_eigenvalue = p.minEigenvalue;
-  return solver_.solve(view, solverChanges(changes, sameShape), start).status;
+                     p.lb.size() != 0 ? p.lb : QPProblemView::VectorRef(noLower_),
+                     p.ub.size() != 0 ? p.ub : QPProblemView::VectorRef(noUpper_));
+  view.h_min_eigenvalue = p.h_min_eigenvalue;
+  return solver_.solve(view, changes, start).status;
 }
 
-QPStatus QpAdapter::solve(const QpProblem& p, unsigned changes, const Eigen::VectorXi* warm) {
+QPStatus QpAdapter::solve(const QPProblemView& p, QPChange changes, const Eigen::VectorXi* warm) {
   if (warm != nullptr) solver_.setActiveSet(*warm);
   return run(p, changes, warm != nullptr ? QPStart::Warm : QPStart::Cold);
 }
 
-QPStatus QpAdapter::resolve(const QpProblem& p, unsigned changes) { return run(p, changes, QPStart::Warm); }
+QPStatus QpAdapter::resolve(const QPProblemView& p, QPChange changes) { return run(p, changes, QPStart::Warm); }
 
 }  // namespace dbm::control::detail

@@ -52,10 +52,10 @@ class WholeBodyController::Impl {
   detail::ReducedProblem reduced;
   detail::Cascade cascade;
   Eigen::MatrixXd Jbar;
-  Eigen::VectorXd jbarDotV;
+  Eigen::VectorXd jbar_dot_v;
   ControlOutput output;
-  bool shaped = false;        // rows, level 0 and output match the contacts and tasks
-  int cascadeDimension = -1;  // the dimension of u the cascade's workspaces are for
+  bool shaped = false;         // rows, level 0 and output match the contacts and tasks
+  int cascade_dimension = -1;  // the dimension of u the cascade's workspaces are for
 
   void checkState(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v) const {
     checkConfiguration(model, q, "q");
@@ -72,31 +72,31 @@ class WholeBodyController::Impl {
     const detail::Sizes& sizes = rows.sizes();
     zero.allocate(sizes, model.floating_base);
     Jbar.setZero(sizes.nf, sizes.nv);
-    jbarDotV.setZero(sizes.nf);
+    jbar_dot_v.setZero(sizes.nf);
     output.tau.setZero(sizes.na);
     output.qdd.setZero(sizes.nv);
     output.wrenches.setZero(sizes.nf);
     output.x.setZero(sizes.nx());
     output.levels.clear();
     for (const Level& level : levels) output.levels.push_back({level.name, 0.0, true});
-    cascadeDimension = -1;
+    cascade_dimension = -1;
     shaped = true;
   }
 
   // The tick's rows and level 0 at (q, v).
   void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v) {
     terms.compute(q, v);
-    contacts.update(terms, Jbar, jbarDotV);
+    contacts.update(terms, Jbar, jbar_dot_v);
     rows.fill(levels, detail::TickState{model, terms, contacts, q, v});
-    zero.compute(terms.inertia(), terms.nonlinearEffects(), Jbar, jbarDotV, settings.rank_tolerance);
+    zero.compute(terms.inertia(), terms.nonlinearEffects(), Jbar, jbar_dot_v, settings.rank_tolerance);
   }
 
   void solve() {
     const int d = zero.dimension();
-    if (d != cascadeDimension) {
+    if (d != cascade_dimension) {
       reduced.allocate(rows, d);
       cascade.allocate(reduced, {settings.level_regularization, settings.rank_tolerance, settings.qp});
-      cascadeDimension = d;
+      cascade_dimension = d;
     }
     reduced.fill(rows, zero, settings.force_weight);
     cascade.solve(reduced);
@@ -126,7 +126,7 @@ class WholeBodyController::Impl {
     out.A.bottomLeftCorner(nf, nv) = Jbar;
     out.b.resize(nv + nf);
     out.b.head(nv) = -terms.nonlinearEffects();
-    out.b.tail(nf) = -jbarDotV;
+    out.b.tail(nf) = -jbar_dot_v;
     out.C.setZero(0, sizes.nx());
     out.lower.resize(0);
     out.upper.resize(0);

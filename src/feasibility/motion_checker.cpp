@@ -12,7 +12,7 @@
 #include <cmath>
 #include <vector>
 
-namespace dbm::feasibility_detail {
+namespace dbm::detail {
 
 namespace {
 
@@ -304,12 +304,12 @@ const ComOffset& MotionPrograms::comOffset(const MotionDemand& demand, const Eig
   return out;
 }
 
-}  // namespace dbm::feasibility_detail
+}  // namespace dbm::detail
 
 namespace dbm {
 
 MotionChecker::MotionChecker(const Stance& stance, double tolerance)
-    : programs_(std::make_unique<feasibility_detail::MotionPrograms>(stance, tolerance)) {
+    : programs_(std::make_unique<detail::MotionPrograms>(stance, tolerance)) {
   programs_->buildAll();
 }
 
@@ -340,17 +340,17 @@ const ComOffset& MotionChecker::comOffset(const MotionDemand& demand, const Eige
 
 // The one-shot helpers build only the program they solve (1e-9: the constructor's default tolerance).
 MotionCheck checkMotion(const Stance& stance, const MotionDemand& demand) {
-  feasibility_detail::MotionPrograms programs(stance, 1e-9);
+  detail::MotionPrograms programs(stance, 1e-9);
   return programs.check(demand, -1);
 }
 
 bool canBreak(const Stance& stance, const std::string& name, const MotionDemand& demand) {
-  feasibility_detail::MotionPrograms programs(stance, 1e-9);
+  detail::MotionPrograms programs(stance, 1e-9);
   return programs.check(demand, stance.indexOf(name)).feasible;
 }
 
 ComOffset comOffset(const Stance& stance, const MotionDemand& demand, const Eigen::Vector3d& box) {
-  feasibility_detail::MotionPrograms programs(stance, 1e-9);
+  detail::MotionPrograms programs(stance, 1e-9);
   return programs.comOffset(demand, box);
 }
 

@@ -11,7 +11,7 @@
 #include <memory>
 #include <vector>
 
-namespace dbm::feasibility_detail {
+namespace dbm::detail {
 
 // The margin LP on the contacts other than `broken` (-1: all of them), in the reduced form:
 // over y = (z, t), minimise -t subject to (Zbar N) z - t >= -Zbar P b and t <= t_cap.
@@ -86,4 +86,4 @@ class MotionPrograms {
   ComOffset offsetResult_;
 };
 
-}  // namespace dbm::feasibility_detail
+}  // namespace dbm::detail

@@ -3,7 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 // out = lhs * rhs (out -= lhs * rhs when Subtract) in blocks of at most 64 in every dimension, so that the product's
 // packing buffers stay within Eigen's stack allocation limit (no heap).
@@ -41,4 +41,4 @@ void subtractProductInBlocks(const Lhs& lhs, const Rhs& rhs, Out&& out) {
   productInBlocks<true>(lhs, rhs, out);
 }
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

@@ -5,7 +5,7 @@
 // the parts it is about to read, before it reads them; nothing else guesses what changed.
 #include <dbm/qp/problem.hpp>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 struct CacheState {
   /// Parts of the problem whose copies in the workspace (DenseProblem) hold checked input.
@@ -13,44 +13,45 @@ struct CacheState {
 
   // ---- derived data, each valid for the parts named (GoldfarbIdnani unless said otherwise) ----
   /// The null-space basis Z of A (EqualityBasis): A.
-  bool nullSpace = false;
+  bool null_space = false;
   /// The factorisation of H (or of Z'HZ, with H Z and Z'HZ): H, A. The regularisation and the
   /// verdict it was made with are kept with it.
   bool factor = false;
   /// C Z for the current Z: A, C.
-  bool nullSpaceRows = false;
+  bool null_space_rows = false;
   /// The core's last solve was on the current H, A and C (so C Z pays for itself): H, A, C.
-  bool repeatedMatrices = false;
+  bool repeated_matrices = false;
   /// J and R of the core's own active set for the current H, A and C, so that a warm start
   /// with new g, b and bounds may keep them (a hot start): H, A, C.
-  bool activeSet = false;
+  bool active_set = false;
   /// WarmSetShortcut's elimination of its held rows and reduced Hessian (for the held set it
   /// records): H, A, C.
-  bool shortcutFactor = false;
+  bool shortcut_factor = false;
   /// WarmSetShortcut's definiteness reference, a proven eigenvalue bound of a nearby H that
   /// each use re-checks against the current H: no part invalidates it, new tolerances do.
-  bool definiteReference = false;
+  bool definite_reference = false;
 
   // ---- what the next warm start starts from (kept across changes: that is its purpose) ----
-  bool warmSet = false;       ///< the workspace's warm active set is set
-  bool initialPoint = false;  ///< ... and came with a point (setInitialPoint): the first proximal centre
-  bool lastX = false;         ///< the last optimal x is kept (the first proximal centre otherwise)
+  bool warm_set = false;       ///< the workspace's warm active set is set
+  bool initial_point = false;  ///< ... and came with a point (setInitialPoint): the first proximal centre
+  bool last_x = false;         ///< the last optimal x is kept (the first proximal centre otherwise)
 
   /// Forgets the copies of the parts in `changed` and everything derived from them.
   void invalidate(QPChange changed) {
     stored &= ~changed;
-    if (hasAny(changed, QPChange::A)) nullSpace = false;
+    if (hasAny(changed, QPChange::A)) null_space = false;
     if (hasAny(changed, QPChange::H | QPChange::A)) factor = false;
-    if (hasAny(changed, QPChange::A | QPChange::C)) nullSpaceRows = false;
-    if (hasAny(changed, QPChange::H | QPChange::A | QPChange::C)) repeatedMatrices = activeSet = shortcutFactor = false;
+    if (hasAny(changed, QPChange::A | QPChange::C)) null_space_rows = false;
+    if (hasAny(changed, QPChange::H | QPChange::A | QPChange::C))
+      repeated_matrices = active_set = shortcut_factor = false;
   }
 
   /// New tolerances: every copy and everything derived is re-made with them (the warm start
   /// stays).
   void invalidateTolerances() {
     invalidate(QPChange::All);
-    definiteReference = false;
+    definite_reference = false;
   }
 };
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 // The entries of QPResult::active_set (and of the warm sets), as the ints the workspace stores.
 constexpr int kInactive = toInt(ActiveBound::Inactive);
@@ -18,45 +18,45 @@ struct DenseProblem {
   int n = 0;
   int ne = 0;
   int m = 0;
-  int neCap = 0;
-  int mCap = 0;
+  int ne_cap = 0;
+  int m_cap = 0;
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
   Eigen::MatrixXd At;  ///< n x neCap: column k is row k of A
   Eigen::VectorXd b;
   Eigen::VectorXd lower, upper;  ///< size mCap, +-inf for a missing side
   Eigen::VectorXd lb, ub;        ///< size n, +-inf for a missing bound
-  Eigen::VectorXd eqNorm;        ///< norms of the rows of A (1 for a zero row)
-  Eigen::VectorXd rowNorm;       ///< norms of the rows of C (1 for a zero row)
+  Eigen::VectorXd eq_norm;       ///< norms of the rows of A (1 for a zero row)
+  Eigen::VectorXd row_norm;      ///< norms of the rows of C (1 for a zero row)
   Eigen::MatrixXd C;             ///< mCap x n (copied as given: no transpose)
   // Scan thresholds: a side is violated when its raw violation exceeds
   // tol * (|row| + |bound|), i.e. tol * (1 + |bound| / |row|) per unit row norm.
-  Eigen::VectorXd inverseRowNorm, lowerThreshold, upperThreshold;  // size mCap
-  Eigen::VectorXd lbThreshold, ubThreshold;                        // size n
-  double tolerance = 1e-9;      ///< the feasibility tolerance of the thresholds (set by prepare)
-  double hMinEigenvalue = 0.0;  ///< the caller's lower bound on lambda_min(H) (0: none)
+  Eigen::VectorXd inverse_row_norm, lower_threshold, upper_threshold;  // size mCap
+  Eigen::VectorXd lb_threshold, ub_threshold;                          // size n
+  double tolerance = 1e-9;        ///< the feasibility tolerance of the thresholds (set by prepare)
+  double h_min_eigenvalue = 0.0;  ///< the caller's lower bound on lambda_min(H) (0: none)
 
   void allocate(int variables, int equalityCapacity, int inequalityCapacity) {
     n = variables;
-    neCap = equalityCapacity;
-    mCap = inequalityCapacity;
+    ne_cap = equalityCapacity;
+    m_cap = inequalityCapacity;
     ne = m = 0;
     H.setZero(n, n);
     g.setZero(n);
-    At.setZero(n, neCap);
-    b.setZero(neCap);
-    lower.setZero(mCap);
-    upper.setZero(mCap);
+    At.setZero(n, ne_cap);
+    b.setZero(ne_cap);
+    lower.setZero(m_cap);
+    upper.setZero(m_cap);
     lb.setZero(n);
     ub.setZero(n);
-    eqNorm.setOnes(neCap);
-    rowNorm.setOnes(mCap);
-    C.setZero(mCap, n);
-    inverseRowNorm.setOnes(mCap);
-    lowerThreshold.setZero(mCap);
-    upperThreshold.setZero(mCap);
-    lbThreshold.setZero(n);
-    ubThreshold.setZero(n);
+    eq_norm.setOnes(ne_cap);
+    row_norm.setOnes(m_cap);
+    C.setZero(m_cap, n);
+    inverse_row_norm.setOnes(m_cap);
+    lower_threshold.setZero(m_cap);
+    upper_threshold.setZero(m_cap);
+    lb_threshold.setZero(n);
+    ub_threshold.setZero(n);
   }
 
   /// Recomputes the scan thresholds for the rows in use, and first the row norms unless they
@@ -65,13 +65,13 @@ struct DenseProblem {
     this->tolerance = tolerance;
     if (recomputeNorms) computeRowNorms();
     if (m > 0) {
-      const auto norm = rowNorm.head(m).array();
-      inverseRowNorm.head(m) = norm.inverse().matrix();
-      lowerThreshold.head(m) = (tolerance * (norm + lower.head(m).array().abs())).matrix();  // inf for a missing side
-      upperThreshold.head(m) = (tolerance * (norm + upper.head(m).array().abs())).matrix();
+      const auto norm = row_norm.head(m).array();
+      inverse_row_norm.head(m) = norm.inverse().matrix();
+      lower_threshold.head(m) = (tolerance * (norm + lower.head(m).array().abs())).matrix();  // inf for a missing side
+      upper_threshold.head(m) = (tolerance * (norm + upper.head(m).array().abs())).matrix();
     }
-    lbThreshold = tolerance * (1.0 + lb.array().abs());
-    ubThreshold = tolerance * (1.0 + ub.array().abs());
+    lb_threshold = tolerance * (1.0 + lb.array().abs());
+    ub_threshold = tolerance * (1.0 + ub.array().abs());
   }
 
   /// The final-scan score of constraint `index` (row i of C, or mCap + j for the bound of x_j)
@@ -79,13 +79,13 @@ struct DenseProblem {
   /// worse side, > 0 when violated; lowerSide tells which side that is.
   double sideScore(int index, double v, bool& lowerSide) const {
     double low, up;
-    if (index < mCap) {
-      low = (lower(index) - v - lowerThreshold(index)) * inverseRowNorm(index);
-      up = (v - upper(index) - upperThreshold(index)) * inverseRowNorm(index);
+    if (index < m_cap) {
+      low = (lower(index) - v - lower_threshold(index)) * inverse_row_norm(index);
+      up = (v - upper(index) - upper_threshold(index)) * inverse_row_norm(index);
     } else {
-      const int j = index - mCap;
-      low = lb(j) - v - lbThreshold(j);
-      up = v - ub(j) - ubThreshold(j);
+      const int j = index - m_cap;
+      low = lb(j) - v - lb_threshold(j);
+      up = v - ub(j) - ub_threshold(j);
     }
     lowerSide = low >= up;
     return std::max(low, up);
@@ -95,8 +95,8 @@ struct DenseProblem {
   // norms by computeEqualityNorms, C's squared ones during the copy, both finished as
   // computeRowNorms finishes them). Each returns false when an entry is not finite (or so large
   // that its square overflows: the caller then checks entry by entry).
-  double hScale = 1.0;      ///< max(1, max |H_ij|) of the copy
-  double hAsymmetry = 0.0;  ///< max |H_ij - H_ji| of the copy
+  double h_scale = 1.0;      ///< max(1, max |H_ij|) of the copy
+  double h_asymmetry = 0.0;  ///< max |H_ij - H_ji| of the copy
 
   bool copyH(const Eigen::Ref<const Eigen::MatrixXd>& given) {
     // One pass: the copy, the largest |entry| and the sum of (v - v), which is 0 unless an entry
@@ -125,8 +125,8 @@ struct DenseProblem {
       }
     }
     if (!(predux(bad) + badTail == 0.0)) return false;
-    hScale = std::max({1.0, predux_max(big), bigTail});
-    hAsymmetry = asymmetry();
+    h_scale = std::max({1.0, predux_max(big), bigTail});
+    h_asymmetry = asymmetry();
     return true;
   }
 
@@ -174,7 +174,7 @@ struct DenseProblem {
     using namespace Eigen::internal;
     using Packet = packet_traits<double>::type;
     constexpr int kSize = packet_traits<double>::size;
-    double* n2 = rowNorm.data();
+    double* n2 = row_norm.data();
     for (int i = 0; i < m; ++i) n2[i] = 0.0;
     int j = 0;
     for (; j + 4 <= n; j += 4) {
@@ -229,7 +229,7 @@ struct DenseProblem {
     for (int k = 0; k < ne; ++k) {
       const double v = At.col(k).norm();
       finite = finite && std::isfinite(v);
-      eqNorm(k) = v > 0 ? v : 1.0;
+      eq_norm(k) = v > 0 ? v : 1.0;
     }
     return finite;
   }
@@ -238,7 +238,7 @@ struct DenseProblem {
     if (m == 0) return true;
     // Squared norms four columns at a time: contiguous and vectorised (C is column-major), with
     // the accumulator loaded and stored once per four columns.
-    auto n2 = rowNorm.head(m);
+    auto n2 = row_norm.head(m);
     n2.setZero();
     int j = 0;
     for (; j + 4 <= n; j += 4)
@@ -251,7 +251,7 @@ struct DenseProblem {
   // rowNorm holds squared norms: their square roots (1 for a zero row); false when one is not
   // finite.
   bool finishInequalityNorms() {
-    auto norm = rowNorm.head(m).array();
+    auto norm = row_norm.head(m).array();
     norm = norm.sqrt();  // vectorised: a square root per row in a scalar loop costs its latency
     const bool finite = norm.isFinite().all();
     norm = (norm > 0).select(norm, 1.0);
@@ -259,4 +259,4 @@ struct DenseProblem {
   }
 };
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

@@ -2,7 +2,7 @@
 // The sizes a QPProblem and a QPSolver are built with, checked alike.
 #include "../common/validate.hpp"
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 inline void requireDimensions(int n, int n_eq, int n_ineq) {
   if (n < 1) detail::fail("n (number of variables) must be >= 1, got " + detail::show(n));
@@ -10,4 +10,4 @@ inline void requireDimensions(int n, int n_eq, int n_ineq) {
   if (n_ineq < 0) detail::fail("n_ineq must be >= 0, got " + detail::show(n_ineq));
 }
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <utility>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 namespace {
 // Applies the reflector I - tau v v' (v = [1; essential]) to each column of B from the left:
@@ -435,4 +435,4 @@ void EqualityBasis::solveTransposed(const Eigen::VectorXd& s, Eigen::VectorXd& u
   }
 }
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

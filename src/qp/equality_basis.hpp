@@ -16,7 +16,7 @@
 // compute() and the solves allocate nothing.
 #include <Eigen/Core>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 class EqualityBasis {
  public:
@@ -80,4 +80,4 @@ class EqualityBasis {
   Eigen::MatrixXd Z_, ZtZ_;  // Z_: the QR's orthonormal Z (variable reduction never forms Z)
 };
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   cache_ = &cache;
@@ -78,11 +78,11 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
   if (eliminate) {
     if (!sameMatrices) {
       // Z depends on A only; H Z and Z' H Z on H and A only: a new proximal weight reuses them.
-      if (!cache_->nullSpace) {
+      if (!cache_->null_space) {
         basis_.compute(p.At, p.ne, dependencyTolerance);
         cachedNe_ = p.ne;
-        cache_->nullSpace = true;
-        cache_->nullSpaceRows = false;
+        cache_->null_space = true;
+        cache_->null_space_rows = false;
       }
       dim_ = basis_.nullity();
       basis_.multiplyByZ(p.H, n_, scratch_, HZ_);
@@ -157,8 +157,8 @@ void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
     double rowNorm = 1.0;
     if (isRow(id)) {
       const int i = id - neCap_;
-      rowNorm = p.rowNorm(i);
-      if (cache_->nullSpaceRows) {
+      rowNorm = p.row_norm(i);
+      if (cache_->null_space_rows) {
         znormal_.head(dim) = CZ_.row(i).head(dim).transpose();
       } else {
         rowCopy_ = p.C.row(i).transpose();  // contiguous copy of the row
@@ -317,8 +317,8 @@ bool GoldfarbIdnani::placeEqualities(const DenseProblem& p) {
   basis_.particular(p.b, xp_);
   // Equalities found dependent must hold at xp too.
   for (int k = 0; k < p.ne; ++k) {
-    const double residual = std::abs(p.At.col(k).dot(xp_) - p.b(k)) / p.eqNorm(k);
-    if (residual > feasibilityTolerance_ * (1.0 + std::abs(p.b(k)) / p.eqNorm(k))) return false;
+    const double residual = std::abs(p.At.col(k).dot(xp_) - p.b(k)) / p.eq_norm(k);
+    if (residual > feasibilityTolerance_ * (1.0 + std::abs(p.b(k)) / p.eq_norm(k))) return false;
   }
   hxp_.noalias() = p.H * xp_;
   hxp_ += cachedReg_ * xp_;
@@ -328,24 +328,24 @@ bool GoldfarbIdnani::placeEqualities(const DenseProblem& p) {
 
 void GoldfarbIdnani::startEliminated(const DenseProblem& p, bool warm) {
   J_.topLeftCorner(dim_, dim_) = J0_.topLeftCorner(dim_, dim_);
-  if (cache_->nullSpaceRows || p.m == 0) return;
+  if (cache_->null_space_rows || p.m == 0) return;
   // Forming C Z costs m n dim once; each scan then costs m dim instead of m n (C x), so it pays
   // after n dim / (n - dim) scans. A cold solve of controller-sized problems takes about 1.5 n
   // scans, a warm one a few; matrices that stay the same between solves amortise C Z over all
   // of them.
-  const long expectedScans = cache_->repeatedMatrices ? 1000L * n_ : (warm ? 10 : (3L * n_) / 2);
+  const long expectedScans = cache_->repeated_matrices ? 1000L * n_ : (warm ? 10 : (3L * n_) / 2);
   if (expectedScans * (n_ - dim_) > static_cast<long>(n_) * dim_) formCZ(p);
 }
 
 void GoldfarbIdnani::formCZ(const DenseProblem& p) {
   basis_.multiplyByZ(p.C, p.m, scratch_, CZ_);
-  cache_->nullSpaceRows = true;
+  cache_->null_space_rows = true;
 }
 
 CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g, const Eigen::VectorXi* warm,
                                  const CoreLimits& limits, int& iterations) {
-  feasibilityTolerance_ = limits.feasibilityTolerance;
-  dependencyTolerance_ = limits.dependencyTolerance;
+  feasibilityTolerance_ = limits.feasibility_tolerance;
+  dependencyTolerance_ = limits.dependency_tolerance;
   g_ = &g;
   scanAtX_ = false;
   R_.topLeftCorner(dim_, dim_).setZero();  // only the working block is ever read
@@ -359,7 +359,7 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   } else {
     J_ = J0_;
   }
-  cache_->repeatedMatrices = true;
+  cache_->repeated_matrices = true;
   // Adding the warm set needs only the normals (not the iterate): one iterate afterwards.
   bool added = false;
   if (warm != nullptr) {
@@ -387,8 +387,8 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
 
 CoreStatus GoldfarbIdnani::resolveLinearTerm(const DenseProblem& p, const Eigen::VectorXd& g, const CoreLimits& limits,
                                              int& iterations) {
-  feasibilityTolerance_ = limits.feasibilityTolerance;
-  dependencyTolerance_ = limits.dependencyTolerance;
+  feasibilityTolerance_ = limits.feasibility_tolerance;
+  dependencyTolerance_ = limits.dependency_tolerance;
   g_ = &g;
   scanAtX_ = false;
   shortCount_ = 0;
@@ -423,13 +423,13 @@ double GoldfarbIdnani::score(const DenseProblem& p, int index, double v, int& si
 
 bool GoldfarbIdnani::chooseViolated(const DenseProblem& p, int& id, int& sign, double& slack) {
   // Shortlisted rows are evaluated from C Z and c0 = C xp, so a stale c0 needs the full scan.
-  const bool staleC0 = eliminated_ && cache_->nullSpaceRows && c0Dirty_;
+  const bool staleC0 = eliminated_ && cache_->null_space_rows && c0Dirty_;
   if (shortCount_ > 0 && !staleC0 && fromShortlist(p, id, sign, slack)) return true;
   return fullScan(p, id, sign, slack);
 }
 
 bool GoldfarbIdnani::fromShortlist(const DenseProblem& p, int& id, int& sign, double& slack) {
-  const bool fromCZ = eliminated_ && cache_->nullSpaceRows;
+  const bool fromCZ = eliminated_ && cache_->null_space_rows;
   if (!fromCZ) syncX();
   int bestK = -1;
   double best = 0;
@@ -470,7 +470,7 @@ bool GoldfarbIdnani::fullScan(const DenseProblem& p, int& id, int& sign, double&
   const int m = p.m;
   syncX();
   if (m > 0) {
-    if (eliminated_ && cache_->nullSpaceRows) {
+    if (eliminated_ && cache_->null_space_rows) {
       if (c0Dirty_) {
         c0_.head(m).noalias() = p.C.topRows(m) * xp_;
         c0Dirty_ = false;
@@ -481,15 +481,15 @@ bool GoldfarbIdnani::fullScan(const DenseProblem& p, int& id, int& sign, double&
       cx_.head(m).noalias() = p.C.topRows(m) * x_;
     }
     const auto cx = cx_.head(m).array();
-    const auto inv = p.inverseRowNorm.head(m).array();
-    const auto low = (p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * inv;
-    const auto up = (cx - p.upper.head(m).array() - p.upperThreshold.head(m).array()) * inv;
+    const auto inv = p.inverse_row_norm.head(m).array();
+    const auto low = (p.lower.head(m).array() - cx - p.lower_threshold.head(m).array()) * inv;
+    const auto up = (cx - p.upper.head(m).array() - p.upper_threshold.head(m).array()) * inv;
     score_.head(m) = low.max(up) + mask_.head(m).array();
   }
   {
     const auto x = x_.array();
-    const auto low = p.lb.array() - x - p.lbThreshold.array();
-    const auto up = x - p.ub.array() - p.ubThreshold.array();
+    const auto low = p.lb.array() - x - p.lb_threshold.array();
+    const auto up = x - p.ub.array() - p.ub_threshold.array();
     score_.segment(mCap_, p.n) = low.max(up) + mask_.segment(mCap_, p.n).array();
   }
   // The kShortlist + 1 largest positive scores, in decreasing order (first index on ties).
@@ -563,8 +563,8 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
     computeD(p, id, sign);  // after a removal, dropFromFactorization keeps d current
     bool zCurrent = false;  // after a removal z gains one term (see removeAndUpdateZ)
     for (;;) {
-      if (++iterations > limits.maxIterations) return CoreStatus::MaxIterations;
-      if (limits.hasDeadline && std::chrono::steady_clock::now() > limits.deadline) return CoreStatus::TimeLimit;
+      if (++iterations > limits.max_iterations) return CoreStatus::MaxIterations;
+      if (limits.has_deadline && std::chrono::steady_clock::now() > limits.deadline) return CoreStatus::TimeLimit;
       const int free = dim - q_;
       if (!zCurrent) {
         if (free > 0) {
@@ -656,4 +656,4 @@ void GoldfarbIdnani::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen::
   }
 }
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

@@ -26,7 +26,7 @@
 #include <Eigen/Householder>
 #include <chrono>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 enum class CoreStatus { Optimal, Infeasible, MaxIterations, TimeLimit };
 
@@ -41,10 +41,10 @@ constexpr double kNegligibleMultiplier = 1e-13;
 constexpr double kRatioThreshold = 1e-14;
 
 struct CoreLimits {
-  double feasibilityTolerance = 1e-9;
-  double dependencyTolerance = 1e-10;
-  int maxIterations = 10000;
-  bool hasDeadline = false;
+  double feasibility_tolerance = 1e-9;
+  double dependency_tolerance = 1e-10;
+  int max_iterations = 10000;
+  bool has_deadline = false;
   std::chrono::steady_clock::time_point deadline;
 };
 
@@ -172,4 +172,4 @@ class GoldfarbIdnani {
   int q_ = 0;             // active constraints (inequalities and bounds; equalities are eliminated)
 };
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 namespace {
 // Tolerance of the unboundedness certificate, relative to the scale of the data.
@@ -28,7 +28,7 @@ QPStatus fromCore(CoreStatus s) {
 void Phase::allocate(int n, int neCap, int mCap) {
   problem.allocate(n, neCap, mCap);
   core.allocate(n, neCap, mCap, cache);
-  gProx.setZero(n);
+  g_prox.setZero(n);
   centre.setZero(n);
   step.setZero(n);
   scratch.setZero(n);
@@ -46,11 +46,11 @@ bool Phase::isUnboundedRay(const Eigen::VectorXd& d, double hScale) const {
   for (int i = 0; i < p.n; ++i)
     if (std::abs(p.H.col(i).dot(d)) / dn > kRayTolerance * hScale) return false;
   for (int k = 0; k < p.ne; ++k)
-    if (std::abs(p.At.col(k).dot(d)) / dn > kRayTolerance * p.eqNorm(k)) return false;
+    if (std::abs(p.At.col(k).dot(d)) / dn > kRayTolerance * p.eq_norm(k)) return false;
   for (int i = 0; i < p.m; ++i) {
     const double v = p.C.row(i).dot(d) / dn;
-    if (p.lower(i) > -kInf && v < -kRayTolerance * p.rowNorm(i)) return false;
-    if (p.upper(i) < kInf && v > kRayTolerance * p.rowNorm(i)) return false;
+    if (p.lower(i) > -kInf && v < -kRayTolerance * p.row_norm(i)) return false;
+    if (p.upper(i) < kInf && v > kRayTolerance * p.row_norm(i)) return false;
   }
   for (int j = 0; j < p.n; ++j) {
     const double v = d(j) / dn;
@@ -67,7 +67,7 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   double cachedReg = 0;
   const bool cached = core.holdsFactorOf(problem, cachedReg);
   const bool definite = cached ? cachedReg == 0.0
-                               : (core.factorize(problem, 0.0, limits.dependencyTolerance, pivotRatio) &&
+                               : (core.factorize(problem, 0.0, limits.dependency_tolerance, pivotRatio) &&
                                   pivotRatio >= settings.definiteness_tolerance);
   if (definite) {
     if (hot && cached) return fromCore(core.resolveLinearTerm(problem, problem.g, limits, iterations));
@@ -85,7 +85,7 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   // when they stall (mu << rho), rho is cut tenfold, down to this floor, and H + rho I refactorised.
   const double rhoFloor = rho * 1e-4;
   const bool keepsFactor = hot && cached && cachedReg == rho;
-  if (!core.factorize(problem, rho, limits.dependencyTolerance, pivotRatio))
+  if (!core.factorize(problem, rho, limits.dependency_tolerance, pivotRatio))
     detail::fail("H must be positive semi-definite: H + " + detail::show(rho) +
                  " I (the proximal weight) has no Cholesky factor, so H has an eigenvalue below -" + detail::show(rho));
   if (centre0 != nullptr) {
@@ -96,17 +96,17 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   double previousStep = std::numeric_limits<double>::infinity();
   bool refactorised = false;
   for (int k = 0; k < settings.max_proximal_iterations; ++k) {
-    gProx = problem.g - rho * centre;
+    g_prox = problem.g - rho * centre;
     CoreStatus s;
     if (k == 0 && keepsFactor) {
-      s = core.resolveLinearTerm(problem, gProx, limits, iterations);
+      s = core.resolveLinearTerm(problem, g_prox, limits, iterations);
     } else if (k == 0) {
-      s = core.solve(problem, gProx, useWarm ? &warm : nullptr, limits, iterations);
+      s = core.solve(problem, g_prox, useWarm ? &warm : nullptr, limits, iterations);
     } else if (refactorised) {
       warm = core.activeStatus();
-      s = core.solve(problem, gProx, &warm, limits, iterations);
+      s = core.solve(problem, g_prox, &warm, limits, iterations);
     } else {
-      s = core.resolveLinearTerm(problem, gProx, limits, iterations);
+      s = core.resolveLinearTerm(problem, g_prox, limits, iterations);
     }
     refactorised = false;
     if (s != CoreStatus::Optimal) return fromCore(s);
@@ -117,7 +117,7 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
     centre = core.x();
     if (k > 0 && stepNorm > 0.5 * previousStep && rho > rhoFloor) {
       rho = std::max(rho * 0.1, rhoFloor);
-      if (!core.factorize(problem, rho, limits.dependencyTolerance, pivotRatio))
+      if (!core.factorize(problem, rho, limits.dependency_tolerance, pivotRatio))
         detail::fail("H must be positive semi-definite: H + " + detail::show(rho) + " I has no Cholesky factor");
       refactorised = true;
       previousStep = std::numeric_limits<double>::infinity();
@@ -128,4 +128,4 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   return QPStatus::MaxIterations;
 }
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

@@ -6,7 +6,7 @@
 namespace dbm {
 
 QPProblem::QPProblem(int n, int n_eq, int n_ineq) {
-  qp_detail::requireDimensions(n, n_eq, n_ineq);
+  detail::requireDimensions(n, n_eq, n_ineq);
   H.setZero(n, n);
   g.setZero(n);
   A.setZero(n_eq, n);

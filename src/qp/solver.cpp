@@ -45,7 +45,7 @@ void requireProblemShape(int n, int nEq, int nIneq, const QPProblemView& q) {
 }
 
 // Debug builds: the parts the caller said are unchanged are the workspace's copies.
-void assertUnchanged(const qp_detail::DenseProblem& p, const QPProblemView& q, QPChange kept) {
+void assertUnchanged(const detail::DenseProblem& p, const QPProblemView& q, QPChange kept) {
 #ifdef NDEBUG
   (void)p, (void)q, (void)kept;
 #else
@@ -65,9 +65,9 @@ void assertUnchanged(const qp_detail::DenseProblem& p, const QPProblemView& q, Q
 
 QPSolver::QPSolver(int n, int n_eq, int n_ineq, const QPSettings& settings)
     : n_(n), nEq_(n_eq), nIneq_(n_ineq), settings_(settings) {
-  qp_detail::requireDimensions(n, n_eq, n_ineq);
+  detail::requireDimensions(n, n_eq, n_ineq);
   setSettings(settings);
-  work_ = std::make_unique<qp_detail::Workspace>(n, n_eq, n_ineq, settings.least_violation);
+  work_ = std::make_unique<detail::Workspace>(n, n_eq, n_ineq, settings.least_violation);
   result_.x.setZero(n);
   result_.active_set.setZero(n_ineq + n);
   result_.y.setZero(n_eq);
@@ -93,7 +93,7 @@ void QPSolver::setSettings(const QPSettings& s) {
   if (s.max_iterations < 1) fail("QPSettings::max_iterations must be >= 1, got " + show(s.max_iterations));
   if (s.max_proximal_iterations < 1)
     fail("QPSettings::max_proximal_iterations must be >= 1, got " + show(s.max_proximal_iterations));
-  if (work_ && s.least_violation && !work_->hasElastic && nIneq_ > 0)
+  if (work_ && s.least_violation && !work_->has_elastic && nIneq_ > 0)
     fail("QPSettings::least_violation cannot be switched on after construction");
   settings_ = s;
   if (work_) {  // the copies' checks and the factorisations' verdicts used the old tolerances
@@ -110,11 +110,11 @@ void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) 
       if (activeSet(i) < -1 || activeSet(i) > 1)
         fail("active set entries must be -1, 0 or 1, got " + show(activeSet(i)) + " at " + show(i));
   work_->main.warm = activeSet;
-  qp_detail::CacheState& cache = work_->main.cache;
-  cache.warmSet = true;
-  cache.initialPoint = false;
-  cache.lastX = false;      // an explicit active set comes without a matching point
-  cache.activeSet = false;  // and replaces the core's own
+  detail::CacheState& cache = work_->main.cache;
+  cache.warm_set = true;
+  cache.initial_point = false;
+  cache.last_x = false;      // an explicit active set comes without a matching point
+  cache.active_set = false;  // and replaces the core's own
 }
 
 void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const QPProblem& problem) {
@@ -140,11 +140,11 @@ void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const
     else if (std::isfinite(ub(j)) && std::abs(x(j) - ub(j)) <= tol * (1 + std::abs(ub(j))))
       w(nIneq_ + j) = atUpper;
   }
-  work_->initialPoint = x;
-  qp_detail::CacheState& cache = work_->main.cache;
-  cache.warmSet = true;
-  cache.initialPoint = true;
-  cache.activeSet = false;
+  work_->initial_point = x;
+  detail::CacheState& cache = work_->main.cache;
+  cache.warm_set = true;
+  cache.initial_point = true;
+  cache.active_set = false;
 }
 
 const QPResult& QPSolver::solve(const QPProblem& problem, QPChange changed, QPStart start) {
@@ -154,7 +154,7 @@ const QPResult& QPSolver::solve(const QPProblem& problem, QPChange changed, QPSt
 const QPResult& QPSolver::solve(const QPProblemView& problem, QPChange changed, QPStart start) {
   const auto t0 = std::chrono::steady_clock::now();
   requireProblemShape(n_, nEq_, nIneq_, problem);
-  qp_detail::CacheState& cache = work_->main.cache;
+  detail::CacheState& cache = work_->main.cache;
   // Parts no earlier call holds checked copies of are read whatever the caller says.
   const QPChange read = changed | ~cache.stored;
   try {
@@ -168,9 +168,9 @@ const QPResult& QPSolver::solve(const QPProblemView& problem, QPChange changed, 
 }
 
 void QPSolver::readProblem(const QPProblemView& problem, QPChange read) {
-  qp_detail::Workspace& w = *work_;
-  qp_detail::DenseProblem& p = w.main.problem;
-  qp_detail::CacheState& cache = w.main.cache;
+  detail::Workspace& w = *work_;
+  detail::DenseProblem& p = w.main.problem;
+  detail::CacheState& cache = w.main.cache;
   const int ne = problem.equalities(), m = problem.inequalities();
   // A part with another number of rows has changed, whatever the mask says.
   if (ne != p.ne && !(hasAny(read, QPChange::A) && hasAny(read, QPChange::B)))
@@ -194,15 +194,15 @@ void QPSolver::readProblem(const QPProblemView& problem, QPChange read) {
   const QPProblemView& q = problem;
   if (hasAny(read, QPChange::H)) {
     if (!p.copyH(q.H)) detail::requireFinite(q.H, "H");  // throws, naming the entry
-    if (p.hAsymmetry > settings_.symmetry_tolerance * p.hScale) {
+    if (p.h_asymmetry > settings_.symmetry_tolerance * p.h_scale) {
       for (int j = 0; j < n_; ++j)
         for (int i = j + 1; i < n_; ++i)
-          if (std::abs(q.H(i, j) - q.H(j, i)) > settings_.symmetry_tolerance * p.hScale)
+          if (std::abs(q.H(i, j) - q.H(j, i)) > settings_.symmetry_tolerance * p.h_scale)
             fail("H must be symmetric: H(" + show(i) + ", " + show(j) + ") = " + show(q.H(i, j)) + " but H(" + show(j) +
                  ", " + show(i) + ") = " + show(q.H(j, i)));
     }
     // Symmetric to symmetry_tolerance; the Cholesky factorisation reads one triangle.
-    p.hMinEigenvalue = q.h_min_eigenvalue > 0.0 ? q.h_min_eigenvalue : 0.0;  // NaN: none
+    p.h_min_eigenvalue = q.h_min_eigenvalue > 0.0 ? q.h_min_eigenvalue : 0.0;  // NaN: none
   }
   if (hasAny(read, QPChange::A)) {
     p.ne = ne;
@@ -228,20 +228,20 @@ void QPSolver::readProblem(const QPProblemView& problem, QPChange read) {
 }
 
 void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point t0) {
-  qp_detail::Workspace& w = *work_;
-  qp_detail::DenseProblem& p = w.main.problem;
-  qp_detail::CacheState& cache = w.main.cache;
+  detail::Workspace& w = *work_;
+  detail::DenseProblem& p = w.main.problem;
+  detail::CacheState& cache = w.main.cache;
   const int ne = p.ne, m = p.m;
   // A warm start on the same H, A and C as the previous solve is hot: the core keeps the
   // factorisation of the previous active set instead of rebuilding it.
-  const bool warm = start == QPStart::Warm && cache.warmSet;
-  const bool hot = warm && cache.activeSet;
-  qp_detail::CoreLimits limits;
-  limits.feasibilityTolerance = settings_.feasibility_tolerance;
-  limits.dependencyTolerance = settings_.dependency_tolerance;
-  limits.maxIterations = settings_.max_iterations;
-  limits.hasDeadline = std::isfinite(settings_.time_limit);
-  if (limits.hasDeadline)
+  const bool warm = start == QPStart::Warm && cache.warm_set;
+  const bool hot = warm && cache.active_set;
+  detail::CoreLimits limits;
+  limits.feasibility_tolerance = settings_.feasibility_tolerance;
+  limits.dependency_tolerance = settings_.dependency_tolerance;
+  limits.max_iterations = settings_.max_iterations;
+  limits.has_deadline = std::isfinite(settings_.time_limit);
+  if (limits.has_deadline)
     limits.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(settings_.time_limit));
 
@@ -250,43 +250,43 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
   // when the last warm solve changed at most kMaxChanges entries of the set. After failed tries
   // it waits 1, 3, 7, ... warm solves before the next, so that problems on which it keeps failing
   // (degenerate ones) rarely pay for it.
-  constexpr int kAllowedChanges = qp_detail::WarmSetShortcut::kMaxChanges;
+  constexpr int kAllowedChanges = detail::WarmSetShortcut::kMaxChanges;
   if (warm && !hot) {
-    if (w.shortcutWait > 0) {
-      --w.shortcutWait;
-    } else if (w.lastSetChanges <= kAllowedChanges) {
+    if (w.shortcut_wait > 0) {
+      --w.shortcut_wait;
+    } else if (w.last_set_changes <= kAllowedChanges) {
       if (w.shortcut.tryWarmSet(p, w.main.warm, settings_.dependency_tolerance, settings_.definiteness_tolerance,
                                 settings_.max_iterations)) {
-        w.shortcutFailures = 0;
-        cache.activeSet = false;  // the core's factorisation is of an earlier problem, if any
+        w.shortcut_failures = 0;
+        cache.active_set = false;  // the core's factorisation is of an earlier problem, if any
         QPResult& r = result_;
         r.status = QPStatus::Optimal;
         r.x = w.shortcut.x();
         r.iterations = w.shortcut.steps();
         r.active_set = w.shortcut.activeSet();
-        w.lastSetChanges = static_cast<int>((r.active_set.array() != w.main.warm.array()).count());
+        w.last_set_changes = static_cast<int>((r.active_set.array() != w.main.warm.array()).count());
         w.shortcut.multipliers(r.y, r.z, r.z_box);
-        if (w.zExtent > m) r.z.segment(m, w.zExtent - m).setZero();  // left by a solve with more rows
-        w.zExtent = m;
+        if (w.z_extent > m) r.z.segment(m, w.z_extent - m).setZero();  // left by a solve with more rows
+        w.z_extent = m;
         finishResult(&w.shortcut.rowValues(), &w.shortcut.hx(), t0);
         return;
       }
-      w.shortcutFailures = std::min(w.shortcutFailures + 1, qp_detail::Workspace::kMaxShortcutBackoff);
-      w.shortcutWait = (1 << w.shortcutFailures) - 1;
+      w.shortcut_failures = std::min(w.shortcut_failures + 1, detail::Workspace::kMaxShortcutBackoff);
+      w.shortcut_wait = (1 << w.shortcut_failures) - 1;
     }
   }
 
   const Eigen::VectorXd* centre0 = nullptr;
-  if (warm) centre0 = cache.initialPoint ? &w.initialPoint : (cache.lastX ? &w.lastX : nullptr);
+  if (warm) centre0 = cache.initial_point ? &w.initial_point : (cache.last_x ? &w.last_x : nullptr);
   int iterations = 0;
-  cache.activeSet = false;  // until main.run returns
+  cache.active_set = false;  // until main.run returns
   QPStatus status = w.main.run(settings_, limits, warm, centre0, iterations, hot);
-  cache.activeSet = true;
-  const qp_detail::GoldfarbIdnani* answer = &w.main.core;
+  cache.active_set = true;
+  const detail::GoldfarbIdnani* answer = &w.main.core;
 
-  if (status == QPStatus::Infeasible && w.hasElastic && m > 0) {
+  if (status == QPStatus::Infeasible && w.has_elastic && m > 0) {
     // Phase A: the smallest squared violation of the rows of C (equalities and bounds hard).
-    qp_detail::DenseProblem& e = w.elastic.problem;
+    detail::DenseProblem& e = w.elastic.problem;
     e.ne = ne;
     e.m = 2 * m;
     e.g.setZero();
@@ -318,10 +318,10 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
       // by its minimal violation (plus the feasibility tolerance, so rounding cannot make the
       // widened problem infeasible).
       const auto& s = w.elastic.core.x();
-      w.originalLower.head(m) = p.lower.head(m);
-      w.originalUpper.head(m) = p.upper.head(m);
+      w.original_lower.head(m) = p.lower.head(m);
+      w.original_upper.head(m) = p.upper.head(m);
       for (int i = 0; i < m; ++i) {
-        const double norm = p.rowNorm(i);
+        const double norm = p.row_norm(i);
         if (s(n_ + i) <= settings_.feasibility_tolerance * norm) continue;
         const double slack = s(n_ + i) + 2 * settings_.feasibility_tolerance * norm;
         if (p.lower(i) > -kInf) p.lower(i) -= slack + settings_.feasibility_tolerance * std::abs(p.lower(i));
@@ -329,8 +329,8 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
       }
       p.prepare(settings_.feasibility_tolerance, false);
       const QPStatus bStatus = w.main.run(settings_, limits, false, nullptr, iterations);
-      p.lower.head(m) = w.originalLower.head(m);
-      p.upper.head(m) = w.originalUpper.head(m);
+      p.lower.head(m) = w.original_lower.head(m);
+      p.upper.head(m) = w.original_upper.head(m);
       p.prepare(settings_.feasibility_tolerance, false);
       if (bStatus == QPStatus::Optimal) {
         status = QPStatus::LeastViolation;
@@ -350,18 +350,18 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
   r.active_set = answer->activeStatus();
   // How far the set moved from the warm one: the shortcut's next chance (a cold solve gives no
   // evidence either way).
-  w.lastSetChanges = warm ? static_cast<int>((r.active_set.array() != w.main.warm.array()).count()) : 0;
+  w.last_set_changes = warm ? static_cast<int>((r.active_set.array() != w.main.warm.array()).count()) : 0;
   answer->multipliers(r.y, r.z, r.z_box);
-  w.zExtent = nIneq_;  // (it zeroes all of z first: conservative)
+  w.z_extent = nIneq_;  // (it zeroes all of z first: conservative)
   // An optimal solve's last scan already evaluated C x at the answer.
   finishResult(status == QPStatus::Optimal ? answer->rowValuesAtX() : nullptr, nullptr, t0);
 }
 
 void QPSolver::finishResult(const Eigen::VectorXd* rowValuesAtX, const Eigen::VectorXd* hxAtX,
                             std::chrono::steady_clock::time_point start) {
-  qp_detail::Workspace& w = *work_;
-  const qp_detail::DenseProblem& p = w.main.problem;
-  qp_detail::CacheState& cache = w.main.cache;
+  detail::Workspace& w = *work_;
+  const detail::DenseProblem& p = w.main.problem;
+  detail::CacheState& cache = w.main.cache;
   QPResult& r = result_;
   const int ne = p.ne, m = p.m;
   const Eigen::VectorXd* hx = hxAtX;
@@ -372,15 +372,15 @@ void QPSolver::finishResult(const Eigen::VectorXd* rowValuesAtX, const Eigen::Ve
   r.objective = 0.5 * r.x.dot(*hx) + p.g.dot(r.x);
   if (r.status == QPStatus::Optimal || r.status == QPStatus::LeastViolation || r.status == QPStatus::Infeasible) {
     w.main.warm = r.active_set;
-    cache.warmSet = true;
-    cache.initialPoint = false;
+    cache.warm_set = true;
+    cache.initial_point = false;
   }
   if (r.status == QPStatus::Optimal) {
-    w.lastX = r.x;
-    cache.lastX = true;
+    w.last_x = r.x;
+    cache.last_x = true;
   }
   double violation = 0;
-  for (int k = 0; k < ne; ++k) violation = std::max(violation, std::abs(p.At.col(k).dot(r.x) - p.b(k)) / p.eqNorm(k));
+  for (int k = 0; k < ne; ++k) violation = std::max(violation, std::abs(p.At.col(k).dot(r.x) - p.b(k)) / p.eq_norm(k));
   if (m > 0) {
     if (rowValuesAtX == nullptr) {
       w.cx.head(m).noalias() = p.C.topRows(m) * r.x;
@@ -388,7 +388,7 @@ void QPSolver::finishResult(const Eigen::VectorXd* rowValuesAtX, const Eigen::Ve
     }
     // Per unit row norm (by the stored inverses: a division per row costs more than the rest).
     const auto cx = rowValuesAtX->head(m).array();
-    const auto inv = p.inverseRowNorm.head(m).array();
+    const auto inv = p.inverse_row_norm.head(m).array();
     const double worst = ((p.lower.head(m).array() - cx) * inv).max((cx - p.upper.head(m).array()) * inv).maxCoeff();
     violation = std::max(violation, worst);
   }

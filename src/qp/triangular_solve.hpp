@@ -16,7 +16,7 @@
 
 #include <Eigen/Core>
 
-namespace dbm::qp_detail::triangular {
+namespace dbm::detail::triangular {
 
 /// The four consecutive columns j..j+3 of T.
 struct FourColumns {
@@ -151,4 +151,4 @@ inline void solveLowerTransposed(const double* __restrict L, long ld, int r, con
   }
 }
 
-}  // namespace dbm::qp_detail::triangular
+}  // namespace dbm::detail::triangular

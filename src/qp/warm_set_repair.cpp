@@ -20,7 +20,7 @@
 #include <cmath>
 #include <limits>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 namespace {
 // A new constraint whose curvature n'z is below this times |n|^2 / max|H_ij| lies (nearly) in
@@ -222,16 +222,16 @@ bool WarmSetShortcut::fullScan(const DenseProblem& p) {
   if (m > 0) {
     cx_.head(m).noalias() = p.C.topRows(m) * x_;
     const auto cx = cx_.head(m).array();
-    const auto inv = p.inverseRowNorm.head(m).array();
-    const auto low = (p.lower.head(m).array() - cx - p.lowerThreshold.head(m).array()) * inv;
-    const auto up = (cx - p.upper.head(m).array() - p.upperThreshold.head(m).array()) * inv;
+    const auto inv = p.inverse_row_norm.head(m).array();
+    const auto low = (p.lower.head(m).array() - cx - p.lower_threshold.head(m).array()) * inv;
+    const auto up = (cx - p.upper.head(m).array() - p.upper_threshold.head(m).array()) * inv;
     score_.head(m) = low.max(up);
     for (int i = 0; i < m; ++i) consider(i, score_(i));
   }
   {
     const auto x = x_.array();
     score_.segment(mCap_, n_) =
-        (p.lb.array() - x - p.lbThreshold.array()).max(x - p.ub.array() - p.ubThreshold.array());
+        (p.lb.array() - x - p.lb_threshold.array()).max(x - p.ub.array() - p.ub_threshold.array());
     for (int j = 0; j < n_; ++j) consider(mCap_ + j, score_(mCap_ + j));
   }
   loadCandidateRows(p);
@@ -320,7 +320,7 @@ bool WarmSetShortcut::dropNegativeMultipliers(const DenseProblem& p, int limit, 
 
 bool WarmSetShortcut::repair(const DenseProblem& p, int maxSteps) {
   const int limit = std::min(maxSteps, kMaxSteps);
-  hScale_ = p.hScale;
+  hScale_ = p.h_scale;
   changes_ = 0;
   steps_ = 0;
   // The candidates left by the last full scan (at the previous answer when the last try was
@@ -440,7 +440,7 @@ bool WarmSetShortcut::certify(const DenseProblem& p) {
   // and rows of W by W's elimination, the added ones through the border.
   for (int k = 0; k < ne_; ++k) {
     const double r = std::abs(p.At.col(k).dot(x_) - p.b(k));
-    if (!(r <= p.tolerance * (p.eqNorm(k) + std::abs(p.b(k))))) return false;
+    if (!(r <= p.tolerance * (p.eq_norm(k) + std::abs(p.b(k))))) return false;
   }
   for (int i = 0; i < mCap_ + n_; ++i) {
     const int side = active_(i);
@@ -448,8 +448,8 @@ bool WarmSetShortcut::certify(const DenseProblem& p) {
     const double v = i < mCap_ ? cx_(i) : x_(i - mCap_);
     const double value = i < mCap_ ? (side == kAtLower ? p.lower(i) : p.upper(i))
                                    : (side == kAtLower ? p.lb(i - mCap_) : p.ub(i - mCap_));
-    const double threshold = i < mCap_ ? (side == kAtLower ? p.lowerThreshold(i) : p.upperThreshold(i))
-                                       : (side == kAtLower ? p.lbThreshold(i - mCap_) : p.ubThreshold(i - mCap_));
+    const double threshold = i < mCap_ ? (side == kAtLower ? p.lower_threshold(i) : p.upper_threshold(i))
+                                       : (side == kAtLower ? p.lb_threshold(i - mCap_) : p.ub_threshold(i - mCap_));
     if (!(std::abs(v - value) <= threshold)) return false;
   }
   // Stationarity: H x + g = W' u + N pi.
@@ -466,4 +466,4 @@ bool WarmSetShortcut::certify(const DenseProblem& p) {
   return res_.lpNorm<Eigen::Infinity>() <= kStationarity * scale;
 }
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <limits>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 void WarmSetShortcut::allocate(int n, int mCap, CacheState& cache) {
   cache_ = &cache;
@@ -57,15 +57,15 @@ bool WarmSetShortcut::tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& w
   // factorisations depend on H, A, C and the held set only, so a later call on the same
   // matrices and set (only g, b and the bounds changed) reuses them.
   if (!gatherRows(p, warm)) return false;
-  const bool reuse = cache_->shortcutFactor && sameHeldSet();
+  const bool reuse = cache_->shortcut_factor && sameHeldSet();
   if (!reuse) {
-    cache_->shortcutFactor = false;
+    cache_->shortcut_factor = false;
     if (!hIsDefinite(p, definitenessTolerance)) return false;
     loadRows(p);
     basis_.compute(Wt_, held_, dependencyTolerance);
     if (basis_.rank() < held_) return false;  // dependent rows: the dual method sorts them out
     if (!factorReducedHessian(p)) return false;
-    cache_->shortcutFactor = true;
+    cache_->shortcut_factor = true;
     factoredNe_ = ne_;
     factoredHeld_ = held_;
     factoredIndex_.head(held_ - ne_) = index_.head(held_ - ne_);
@@ -142,8 +142,8 @@ bool WarmSetShortcut::hIsDefinite(const DenseProblem& p, double definitenessTole
   const double maxDiag = p.H.diagonal().maxCoeff();
   if (!(maxDiag > 0)) return false;
   const double required = definitenessTolerance * maxDiag;
-  if (p.hMinEigenvalue >= required) return true;  // the caller's proof
-  bool& referenceValid = cache_->definiteReference;
+  if (p.h_min_eigenvalue >= required) return true;  // the caller's proof
+  bool& referenceValid = cache_->definite_reference;
   if (referenceValid) {
     double distance2 = 0;
     for (int j = 0; j < n; ++j) distance2 += (p.H.col(j) - Href_.col(j)).squaredNorm();
@@ -154,7 +154,7 @@ bool WarmSetShortcut::hIsDefinite(const DenseProblem& p, double definitenessTole
   if (!(shift_ > 0) || !std::isfinite(shift_)) shift_ = 1e-3 * maxDiag;
   if (shift_ > required && choleskySucceeds(p.H, shift_, 0.0)) {
     // Rounding: the factor is exact for H - mu I + E with |E| of order n eps max|H_ij|.
-    referenceMargin_ = shift_ - 4.0 * n * n * std::numeric_limits<double>::epsilon() * p.hScale;
+    referenceMargin_ = shift_ - 4.0 * n * n * std::numeric_limits<double>::epsilon() * p.h_scale;
     referenceValid = referenceMargin_ >= required;
     if (referenceValid) Href_ = p.H;
     shift_ *= 2.0;
@@ -225,4 +225,4 @@ void WarmSetShortcut::multipliers(Eigen::VectorXd& y, Eigen::VectorXd& z, Eigen:
     if (type_(j) == static_cast<int>(Change::Add)) assign(cIndex_(j), -(cSide_(j) == kAtLower ? 1.0 : -1.0) * pi_(j));
 }
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

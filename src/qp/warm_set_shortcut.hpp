@@ -35,7 +35,7 @@
 
 #include <Eigen/Core>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 class WarmSetShortcut {
  public:
@@ -136,4 +136,4 @@ class WarmSetShortcut {
   Eigen::VectorXi factoredIndex_, factoredSide_;
 };
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

@@ -8,7 +8,7 @@
 #include <dbm/qp/result.hpp>
 #include <dbm/qp/settings.hpp>
 
-namespace dbm::qp_detail {
+namespace dbm::detail {
 
 /// One QP solved to the end: pure Goldfarb-Idnani when H is definite, proximal-point iterations
 /// around it otherwise.
@@ -21,7 +21,7 @@ struct Phase {
   /// What of the below (and, for the main phase, of the shortcut and the warm start) is current.
   CacheState cache;
   GoldfarbIdnani core;
-  Eigen::VectorXd gProx, centre, step, scratch;
+  Eigen::VectorXd g_prox, centre, step, scratch;
   Eigen::VectorXi warm;  // starting active set (QPResult::active_set encoding)
 
   void allocate(int n, int neCap, int mCap);
@@ -44,23 +44,23 @@ class Workspace {
   Phase main;
   /// Least violation, phase A: min 1/2|s|^2 over (x, s) with l - s <= Cx <= u + s, s >= 0.
   Phase elastic;
-  bool hasElastic = false;
+  bool has_elastic = false;
   /// A warm start on changed matrices first tries the warm set and its repair; after f failed
   /// tries in a row the next 2^f - 1 warm starts skip it (f at most kMaxShortcutBackoff).
   WarmSetShortcut shortcut;
   static constexpr int kMaxShortcutBackoff = 6;
-  int shortcutFailures = 0;
-  int shortcutWait = 0;
+  int shortcut_failures = 0;
+  int shortcut_wait = 0;
   /// Entries of the active set that changed in the last warm solve (0 after a cold one).
-  int lastSetChanges = 0;
+  int last_set_changes = 0;
   /// Entries of QPResult::z that may be nonzero (the others are): the shortcut's multipliers
   /// write the rows in use only.
-  int zExtent = 0;
-  Eigen::VectorXd originalLower, originalUpper, Hx, cx;
-  Eigen::VectorXd initialPoint;  // valid when main.cache.initialPoint
+  int z_extent = 0;
+  Eigen::VectorXd original_lower, original_upper, Hx, cx;
+  Eigen::VectorXd initial_point;  // valid when main.cache.initialPoint
   // The last optimal x (main.cache.lastX): the first proximal centre of a warm start
   // (consecutive problems are close).
-  Eigen::VectorXd lastX;
+  Eigen::VectorXd last_x;
 };
 
-}  // namespace dbm::qp_detail
+}  // namespace dbm::detail

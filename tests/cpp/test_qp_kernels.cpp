@@ -16,9 +16,9 @@
 #include <random>
 #include <stdexcept>
 
-using dbm::qp_detail::EqualityBasis;
+using dbm::detail::EqualityBasis;
 using dbm::test::randomNormal;
-namespace tri = dbm::qp_detail::triangular;
+namespace tri = dbm::detail::triangular;
 
 namespace {
 

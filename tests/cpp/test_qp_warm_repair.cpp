@@ -16,8 +16,8 @@
 
 using dbm::QPStart;
 using dbm::QPStatus;
-using dbm::qp_detail::DenseProblem;
-using dbm::qp_detail::WarmSetShortcut;
+using dbm::detail::DenseProblem;
+using dbm::detail::WarmSetShortcut;
 using dbm::test::definiteProblem;
 using dbm::test::nudge;
 using dbm::test::QPData;
@@ -28,7 +28,7 @@ namespace {
 constexpr double kTolerance = 1e-9;
 
 // p copied into d as QPSolver::solve does (d allocated for p's sizes).
-void load(DenseProblem& d, dbm::qp_detail::CacheState& cache, const QPData& p) {
+void load(DenseProblem& d, dbm::detail::CacheState& cache, const QPData& p) {
   const int ne = static_cast<int>(p.A.rows()), m = static_cast<int>(p.C.rows());
   d.ne = ne;
   d.m = m;
@@ -49,7 +49,7 @@ void load(DenseProblem& d, dbm::qp_detail::CacheState& cache, const QPData& p) {
 
 struct Repairer {
   DenseProblem problem;
-  dbm::qp_detail::CacheState cache;
+  dbm::detail::CacheState cache;
   WarmSetShortcut shortcut;
   Repairer(int n, int ne, int m) {
     problem.allocate(n, ne, m);

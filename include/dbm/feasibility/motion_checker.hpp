@@ -12,7 +12,7 @@
 
 namespace dbm {
 
-namespace feasibility_detail {
+namespace detail {
 class MotionPrograms;
 }
 
@@ -59,7 +59,7 @@ class MotionChecker {
   MotionChecker& operator=(MotionChecker&&) noexcept;
 
  private:
-  std::unique_ptr<feasibility_detail::MotionPrograms> programs_;  // the stance, the programs and their solvers
+  std::unique_ptr<detail::MotionPrograms> programs_;  // the stance, the programs and their solvers
 };
 
 /// One-shot helpers (each builds only the program it solves, not all of a MotionChecker's).

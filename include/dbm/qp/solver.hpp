@@ -11,7 +11,7 @@
 
 namespace dbm {
 
-namespace qp_detail {
+namespace detail {
 class Workspace;
 }
 
@@ -119,7 +119,7 @@ class QPSolver {
 
   int n_, nEq_, nIneq_;
   QPSettings settings_;
-  std::unique_ptr<qp_detail::Workspace> work_;
+  std::unique_ptr<detail::Workspace> work_;
   QPResult result_;
 };
 
