@@ -352,7 +352,8 @@ def cmd_scenario(args):
     if args.scene_steps is not None and args.scene_steps < 1:
         raise UsageError(f"--scene-steps must be at least 1, got {args.scene_steps}")
     scn = scenario.Scenario(args.scenario, control_period=args.control_period,
-                            patch_mu=0.2 if args.patch_mu is None else args.patch_mu, scene_steps=args.scene_steps)
+                            patch_mu=0.2 if args.patch_mu is None else args.patch_mu, scene_steps=args.scene_steps,
+                            stability=args.stability)
     total = len(scn.plan.steps) if args.steps is None else min(args.steps, len(scn.plan.steps))
     if not args.quiet:
         say = scenario.progress_bar(total)
@@ -365,7 +366,7 @@ def cmd_scenario(args):
 
     tmp = tempfile.mkdtemp(prefix=".partial-", dir=out)
     try:
-        scenario.write_outputs(scn, summary, tmp, render=not args.no_render)
+        scenario.write_outputs(scn, summary, tmp, render=not args.no_render, animation=not args.no_animation)
         for name in os.listdir(tmp):
             os.replace(os.path.join(tmp, name), os.path.join(out, name))
     finally:
@@ -387,7 +388,9 @@ def cmd_scenario(args):
     tick = summary["tick_ms"]
     print(f"controller tick: median {tick['median']:.2f} ms, p99 {tick['p99']:.2f} ms, max {tick['max']:.2f} ms; "
           f"{summary['rendering']}")
-    print(f"wrote summary.json, model.xml, log.npz, com_cop.png, torques.png, report.html in {out}")
+    written = ["summary.json", "model.xml", "log.npz", "com_cop.png", "torques.png", "frames.png", "animation.gif",
+               "report.html"]
+    print(f"wrote {', '.join(f for f in written if os.path.exists(os.path.join(out, f)))} in {out}")
     return 0 if summary["completed"] else 1
 
 
@@ -492,7 +495,13 @@ def build_parser():
     p.add_argument("--patch-mu", type=float, help="slope: friction of the patch (default 0.2)")
     p.add_argument("--scene-steps", type=int, metavar="N",
                    help="slope: limb moves to plan (default the scene's, 14; 30 walk about 1.1 m)")
-    p.add_argument("--no-render", action="store_true", help="skip frames.png")
+    p.add_argument("--stability", choices=["dbm", "dbm8", "dbm4-outer", "zmp"], default="dbm",
+                   help="the controller's contact stability (the ablation): dbm, the plan's DBMs (4-faced pyramids "
+                        "inscribed in the friction cones; default); dbm8, 8-faced; dbm4-outer, 4-faced pyramids "
+                        "circumscribed about the cones; zmp, friction ignored (unilateral contacts, CoP in the "
+                        "sole polygons: the flat-ground ZMP check)")
+    p.add_argument("--no-render", action="store_true", help="skip frames.png and animation.gif")
+    p.add_argument("--no-animation", action="store_true", help="skip animation.gif")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_scenario)
     return parser

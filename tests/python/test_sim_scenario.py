@@ -66,3 +66,55 @@ def test_scene_steps_bad_input():
         scenario.Scenario("ramp", scene_steps=3)
     with pytest.raises(ValueError, match="got -1"):
         scenario.Scenario("slope", scene_steps=-1)
+
+
+def test_zmp_ablation_slides_and_pelvis_final_is_the_last_valid_state():
+    # the flat-ground ZMP check (friction ignored) on the 45-degree slope: the soles slide off within the first
+    # shift (the DBM's soles creep < 1 mm there, test_soles_hold_and_torques_within_limits) and MuJoCo blows up
+    scn = scenario.Scenario("slope", stability="zmp")
+    contact, _ = scn.loop.contacts["left_sole"]
+    assert contact.cone.mu == scenario.ZMP_MU and contact.cone.faces == 4
+    assert not scn.run(max_steps=1)
+    summary = scn.summary(requested_steps=1)
+    assert summary["stability"] == "zmp" and "friction ignored" in summary["stability_description"]
+    assert summary["max_sole_slide_m"] > 0.05
+    assert "unstable" in summary["error"] and summary["fell_at_s"] is not None
+    # MuJoCo reset its state to the model's reference; pelvis_final is where the robot was before that
+    log = scn.loop.recorder.arrays()
+    reset = scn.loop.data.qpos[:3]
+    assert np.allclose(reset, scn.loop.mj.qpos0[:3])
+    assert not np.allclose(summary["pelvis_final"], reset, atol=0.05)
+    assert summary["pelvis_final_time_s"] >= log["time"][-1]
+    assert summary["pelvis_final_time_s"] < log["time"][-1] + 0.0025
+
+
+def test_stability_variants_build_their_cones():
+    cone = scenario.core.FrictionCone(mu=0.8, faces=4)
+    assert scenario.stability_cone(cone, "dbm") is cone
+    eight = scenario.stability_cone(cone, "dbm8")
+    assert eight.faces == 8 and eight.mu == 0.8
+    outer = scenario.stability_cone(cone, "dbm4-outer")
+    # circumscribed: its faces' inward normals lie at the cone's half-angle (the worst-direction force is mu)
+    assert outer.faces == 4 and outer.mu * np.cos(np.pi / 4) == pytest.approx(0.8)
+    with pytest.raises(ValueError, match="unknown stability variant 'cop'"):
+        scenario.stability_cone(cone, "cop")
+    with pytest.raises(ValueError, match="unknown stability variant 'flat'"):
+        scenario.Scenario("slope", stability="flat")
+
+
+def test_cli_writes_an_animation(tmp_path):
+    out = tmp_path / "anim"
+    code = cli.main(["scenario", "slope", "--steps", "0", "--stability", "dbm8", "-q", "-o", str(out)])
+    assert code == 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["stability"] == "dbm8"
+    if "animation.gif" not in summary["rendering"]:
+        pytest.skip(f"no headless rendering here: {summary['rendering']}")
+    from PIL import Image
+
+    with Image.open(out / "animation.gif") as gif:
+        # 1 s simulated (0.5 s start + 0.5 s end), a frame every ANIMATION_STEP s
+        assert gif.n_frames == int(summary["simulated_time_s"] // scenario.ANIMATION_STEP) + 1
+        assert gif.size == (320, 240)
+        assert gif.info["duration"] == round(1000 * scenario.ANIMATION_STEP / scenario.ANIMATION_SPEEDUP)
+    assert 'src="animation.gif"' in (out / "report.html").read_text()

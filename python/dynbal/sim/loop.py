@@ -135,6 +135,7 @@ class ClosedLoop:
         self.data = mujoco.MjData(self.mj)
         self.sim.to_mujoco(q0, np.zeros(model.nv), self.data)
         mujoco.mj_forward(self.mj, self.data)
+        self.valid = (self.data.qpos.copy(), self.data.qvel.copy(), float(self.data.time))
         self.substeps = max(1, int(round(control_period / self.mj.opt.timestep)))
         self.faces = faces
         self.ctrl = core.WholeBodyController(model, settings)
@@ -212,6 +213,15 @@ class ClosedLoop:
     def state(self):
         return self.sim.from_mujoco(self.data)
 
+    def last_valid_state(self):
+        """(q, v, t) of the last MuJoCo step before any instability (MuJoCo resets its state to the model's
+        reference when its accelerations blow up: ``state()`` is then that reset, not where the robot was)."""
+        qpos, qvel, t = self.valid
+        scratch = mujoco.MjData(self.mj)
+        scratch.qpos[:], scratch.qvel[:] = qpos, qvel
+        q, v = self.sim.from_mujoco(scratch)
+        return q, v, t
+
     def site_placement(self, site):
         sid = mujoco.mj_name2id(self.mj, mujoco.mjtObj.mjOBJ_SITE, site)
         T = np.eye(4)
@@ -252,11 +262,13 @@ class ClosedLoop:
             raise FloatingPointError(f"the controller returned non-finite torques at t = {self.t:.3f} s")
         self.sim.apply_torques(self.data, tau)
         self.recorder.record(self.t, out, elapsed)
+        d = self.data
         for _ in range(self.substeps):
-            mujoco.mj_step(self.mj, self.data)
-            if self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:  # MuJoCo reset the state
+            mujoco.mj_step(self.mj, d)
+            if d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:  # MuJoCo reset the state
                 raise FloatingPointError(f"MuJoCo's simulation became unstable at t = {self.t:.3f} s")
-        self.t = float(self.data.time)
+            self.valid = (d.qpos.copy(), d.qvel.copy(), float(d.time))
+        self.t = float(d.time)
         return out
 
     def run(self, duration, update=None, until=None):

@@ -10,8 +10,8 @@ contact is added when MuJoCo reports touch (a hand's after HAND_DWELL). A planne
 single supports) removes the contact and holds the limb 5 cm off its surface. Phases are logged with
 their contacts; a phase that fails (no touch, a fall, a non-finite torque) ends the run with ``completed: false``.
 
-Outputs (``write_outputs``): summary.json, model.xml, log.npz, com_cop.png, torques.png,
-report.html (see LOG_KEYS for log.npz's keys).
+Outputs (``write_outputs``): summary.json, model.xml, log.npz, com_cop.png, torques.png, frames.png and
+animation.gif (headless rendering), report.html (see LOG_KEYS for log.npz's keys).
 """
 
 import base64
@@ -44,6 +44,9 @@ HAND_DWELL = 0.1
 SWING_TIME, HAND_SWING_TIME = 1.2, 1.2
 #: How far (m) a hand's and a foot's swing lifts it off its surface (along the normal) before it moves.
 HAND_HEIGHT, FOOT_HEIGHT = 0.03, 0.05
+#: A run stops (after a step) with "the robot fell" when the pelvis is below this height (m); summary's fell_at_s
+#: is the first time the pelvis is FALLEN_DROP (m) below its start height.
+FALLEN_HEIGHT, FALLEN_DROP = 0.3, 0.25
 #: Keys of log.npz.
 LOG_KEYS = {
     "time": "(T,) simulated time of each control tick, s",
@@ -67,14 +70,48 @@ LOG_KEYS = {
 }
 
 
-def _controller_contact(target):
-    """The controller's contact for a planned target: soles shrunk (dynbal.sim.loop.SOLE_MARGIN)."""
+#: The stability level's variants (``Scenario(stability=...)``, ``dynbal scenario --stability``): how the
+#: controller's contacts (its ContactStability level, and the CoM shift before each step) are built from the
+#: plan's. The plan (the order of the moves) is the same for all; MuJoCo's friction is the scene's.
+STABILITY = {
+    "dbm": "the DBMs of the plan's contacts: 4-faced type-A pyramids inscribed in the friction cones (scenes.cpp)",
+    "dbm8": "DBMs of 8-faced type-A pyramids inscribed in the friction cones (the paper's Table 1 recommendation)",
+    "dbm4-outer": "DBMs of 4-faced pyramids circumscribed about the friction cones (mu / cos(pi/4): up to 41% more "
+    "tangential force than friction gives, in the diagonal directions)",
+    "zmp": "friction ignored (mu = 1e3): unilateral contacts with the CoP inside each sole polygon, the flat-ground "
+    "ZMP / support-polygon check",
+}
+#: The friction coefficient that stands for "unlimited" in the "zmp" variant.
+ZMP_MU = 1e3
+
+
+def stability_cone(cone, stability):
+    """The friction pyramid of a variant of STABILITY for a contact whose planned pyramid is `cone`."""
+    if stability not in STABILITY:
+        raise ValueError(f"unknown stability variant {stability!r} (choose from {', '.join(STABILITY)})")
+    if stability == "dbm":
+        return cone
+    if stability == "dbm8":
+        return core.FrictionCone(mu=cone.mu, faces=8, orientation="A")
+    if stability == "dbm4-outer":  # the faces of an inscribed pyramid with 1/cos(pi/4) the edge radius touch the cone
+        return core.FrictionCone(mu=cone.mu / np.cos(np.pi / 4), faces=4, phase=cone.phase)
+    return core.FrictionCone(mu=ZMP_MU, faces=4, phase=cone.phase)
+
+
+def _controller_contact(target, stability="dbm"):
+    """The controller's contact for a planned target: soles shrunk (dynbal.sim.loop.SOLE_MARGIN), the friction
+    pyramid that of the variant `stability` (STABILITY)."""
     from .loop import SOLE_MARGIN
 
     c = target.contact
+    cone = stability_cone(c.cone, stability)
     if c.kind == "surface":
-        return core.SurfaceContact(vertices=shrink_polygon(c.vertices, SOLE_MARGIN), cone=c.cone, reference=c.reference)
-    return c
+        return core.SurfaceContact(vertices=shrink_polygon(c.vertices, SOLE_MARGIN), cone=cone, reference=c.reference)
+    if stability == "dbm":
+        return c
+    if c.kind == "line":
+        return core.LineContact(points=c.vertices, cone=cone, reference=c.reference)
+    return core.PointContact(cone=cone, location=np.asarray(c.vertices)[0], reference=c.reference)
 
 
 def _placement(target):
@@ -87,11 +124,16 @@ def _placement(target):
 class Scenario:
     """One scenario run: scene, plan, closed loop, phases, measurements."""
 
-    def __init__(self, name, control_period=0.002, faces=8, progress=None, patch_mu=0.2, scene_steps=None):
+    def __init__(
+        self, name, control_period=0.002, faces=8, progress=None, patch_mu=0.2, scene_steps=None, stability="dbm"
+    ):
         """scene_steps: the slope's number of planned steps (the scene's steps; None: its default, 14, some
-        0.5 m sideways; 30 steps go some 1.05 m)."""
+        0.5 m sideways; 30 steps go some 1.05 m). stability: a variant of STABILITY (the ablation)."""
         if name not in SCENARIOS:
             raise ValueError(f"unknown scenario {name!r} (choose from {', '.join(SCENARIOS)})")
+        if stability not in STABILITY:
+            raise ValueError(f"unknown stability variant {stability!r} (choose from {', '.join(STABILITY)})")
+        self.stability = stability
         self.name = name
         self.model = core.Model.humanoid()
         self.scene = (
@@ -119,7 +161,7 @@ class Scenario:
         self.wall = 0.0
 
     def _add(self, target):
-        contact = _controller_contact(target)
+        contact = _controller_contact(target, self.stability)
         rotation = self._surface_rotation(target) if contact.kind == "point" else None
         self.loop.add_contact(target.site, contact, rotation=rotation)
         self.targets[target.site] = target
@@ -135,7 +177,7 @@ class Scenario:
 
     def _stance_without(self, limb):
         targets = [
-            core.ContactTarget(t.site, _controller_contact(t), t.rotation, t.position)
+            core.ContactTarget(t.site, _controller_contact(t, self.stability), t.rotation, t.position)
             for site, t in self.targets.items()
             if site != limb
         ]
@@ -188,7 +230,7 @@ class Scenario:
                     loop.start_swing(limb, lambda t, h=hold: (h[:3, :3], h[:3, 3], np.zeros(6), np.zeros(6)))
                     continue
                 hand = step.target.contact.kind == "point"
-                contact = _controller_contact(step.target)
+                contact = _controller_contact(step.target, self.stability)
                 rotation = self._surface_rotation(step.target, step.surface) if hand else None
                 self.targets.pop(limb, None)
                 phase = mo.step(
@@ -219,7 +261,15 @@ class Scenario:
 
     def _fallen(self):
         q, _ = self.loop.state()
-        return q[2] < 0.3 or not np.all(np.isfinite(q))
+        return q[2] < FALLEN_HEIGHT or not np.all(np.isfinite(q))
+
+    def _fall_time(self, a):
+        """The first recorded time at which the pelvis is FALLEN_DROP below its start height (None: never)."""
+        z = a["qpos"][:, 2]
+        if not len(z):
+            return None
+        low = np.flatnonzero(z < z[0] - FALLEN_DROP)
+        return float(a["time"][low[0]]) if len(low) else None
 
     # -- measurements
     def summary(self, requested_steps=None):
@@ -281,7 +331,7 @@ class Scenario:
             for s in self.plan.steps
         ]
         sim_time = float(loop.t)
-        q, _ = loop.state()
+        q, _, valid_t = loop.last_valid_state()  # where the robot was, also after MuJoCo's reset
         out = {
             "scenario": self.name,
             "completed": not self.error and (requested_steps is None or requested_steps >= len(self.plan.steps)),
@@ -326,6 +376,10 @@ class Scenario:
                 "max": float(np.max(ticks_ms)),
             },
             "pelvis_final": [float(x) for x in q[:3]],
+            "pelvis_final_time_s": valid_t,
+            "stability": self.stability,
+            "stability_description": STABILITY[self.stability],
+            "fell_at_s": self._fall_time(a),
             "landing_window_s": LANDING,
         }
         if self.name == "slope":
@@ -442,26 +496,58 @@ for ax, ph in zip(axes.ravel(), phases):
     ax.set_title(ph["name"][:40], fontsize=6)
 fig.tight_layout()
 fig.savefig(os.path.join(out, "frames.png"), dpi=110)
+if sys.argv[2] == "1":  # animation.gif: a frame every ANIMATION_STEP s of simulated time, played at SPEEDUP
+    from PIL import Image, ImageDraw
+    step, speedup, cap, (h, w) = float(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5]), (240, 320)
+    small = mujoco.Renderer(m, h, w)
+    t = log["time"]
+    times = np.arange(t[0], t[-1] + 1e-9, step)
+    if len(times) > cap:
+        times = np.linspace(t[0], t[-1], cap)
+    images = []
+    for tk in times:
+        i = min(int(np.searchsorted(t, tk)), len(t) - 1)
+        d.qpos[:] = log["qpos"][i]
+        mujoco.mj_forward(m, d)
+        cam.lookat[:] = d.qpos[:3]
+        small.update_scene(d, cam)
+        im = Image.fromarray(small.render())
+        ImageDraw.Draw(im).text((6, 4), f"t = {t[i]:5.1f} s", fill=(255, 255, 255))
+        images.append(im.quantize(colors=128))
+    gap = (times[1] - times[0]) if len(times) > 1 else step
+    images[0].save(os.path.join(out, "animation.gif"), save_all=True, append_images=images[1:],
+                   duration=int(round(1000 * gap / speedup)), loop=0, optimize=True)
 """
+#: animation.gif: a frame every ANIMATION_STEP seconds of simulated time (at most ANIMATION_MAX_FRAMES, spread
+#: over the run), 320 x 240, played ANIMATION_SPEEDUP times faster than real time.
+ANIMATION_STEP, ANIMATION_SPEEDUP, ANIMATION_MAX_FRAMES = 0.4, 4.0, 300
 
 
-def render_frames(out_dir):
-    """frames.png (a snapshot at the end of each phase) by MuJoCo's offscreen renderer in a child process
-    (MUJOCO_GL must be set before mujoco is imported): MUJOCO_GL=egl, then osmesa. Returns a message."""
+def render_frames(out_dir, animation=True):
+    """frames.png (a snapshot at the end of each phase) and, if asked, animation.gif (needs Pillow) by MuJoCo's
+    offscreen renderer in a child process (MUJOCO_GL must be set before mujoco is imported): MUJOCO_GL=egl,
+    then osmesa. Returns a message."""
     import subprocess
 
+    if animation:
+        try:
+            import PIL  # noqa: F401
+        except ImportError:
+            animation = False
+    args = [out_dir, "1" if animation else "0", str(ANIMATION_STEP), str(ANIMATION_SPEEDUP), str(ANIMATION_MAX_FRAMES)]
     tried = []
     for backend in ("egl", "osmesa"):
         env = dict(os.environ, MUJOCO_GL=backend)
         try:
             res = subprocess.run(
-                [sys.executable, "-c", _RENDER, out_dir], env=env, capture_output=True, text=True, timeout=300
+                [sys.executable, "-c", _RENDER, *args], env=env, capture_output=True, text=True, timeout=600
             )
         except subprocess.TimeoutExpired:
             tried.append(f"{backend}: timed out")
             continue
         if res.returncode == 0 and os.path.exists(os.path.join(out_dir, "frames.png")):
-            return f"frames.png rendered with MUJOCO_GL={backend}"
+            gif = animation and os.path.exists(os.path.join(out_dir, "animation.gif"))
+            return f"frames.png{' and animation.gif' if gif else ''} rendered with MUJOCO_GL={backend}"
         last = (res.stderr.strip().splitlines() or [f"exit code {res.returncode}"])[-1]
         tried.append(f"{backend}: {last[:200]}")
     return "no headless rendering, frames.png skipped (" + "; ".join(tried) + ")"
@@ -472,8 +558,8 @@ def _img(path):
         return "data:image/png;base64," + base64.b64encode(fh.read()).decode()
 
 
-def write_outputs(scn, summary, out_dir, render=True):
-    """Writes the run's files into out_dir (which must exist)."""
+def write_outputs(scn, summary, out_dir, render=True, animation=True):
+    """Writes the run's files into out_dir (which must exist); animation.gif only if render and animation."""
     log = scn.log()
     with open(os.path.join(out_dir, "model.xml"), "w") as fh:
         fh.write(scn.loop.sim.xml())
@@ -481,13 +567,18 @@ def write_outputs(scn, summary, out_dir, render=True):
     with open(os.path.join(out_dir, "phases.json"), "w") as fh:
         json.dump(scn.motions.phases, fh, indent=1)
     _figures(scn, log, out_dir)
-    summary["rendering"] = render_frames(out_dir) if render else "rendering not asked for (--no-render)"
+    summary["rendering"] = render_frames(out_dir, animation) if render else "rendering not asked for (--no-render)"
     summary["log_keys"] = LOG_KEYS
     with open(os.path.join(out_dir, "summary.json"), "w") as fh:
         json.dump(summary, fh, indent=1)
         fh.write("\n")
     images = [f for f in ("frames.png", "com_cop.png", "torques.png") if os.path.exists(os.path.join(out_dir, f))]
     body = "".join(f'<h2>{f}</h2><img src="{_img(os.path.join(out_dir, f))}" style="max-width:100%">' for f in images)
+    if os.path.exists(os.path.join(out_dir, "animation.gif")):  # next to the report (not inlined: its size)
+        body = (
+            f"<h2>animation.gif</h2><p>{ANIMATION_SPEEDUP:g}x real time, a frame every {ANIMATION_STEP:g} s "
+            f'(the file next to this report)</p><img src="animation.gif" alt="animation.gif">' + body
+        )
     text = json.dumps({k: v for k, v in summary.items() if k != "log_keys"}, indent=1)
     with open(os.path.join(out_dir, "report.html"), "w") as fh:
         fh.write(
