@@ -6,15 +6,15 @@ the same MuJoCo scene and friction; only the controller's contacts, and the CoM 
 - dbm         the plan's DBMs: 4-faced type-A pyramids inscribed in the friction cones (what `dynbal scenario` runs)
 - dbm8        DBMs of 8-faced inscribed pyramids
 - dbm4-outer  DBMs of 4-faced pyramids circumscribed about the cones (wider than friction allows)
-- zmp         friction ignored (mu = 1e3): unilateral contacts with the CoP inside the soles, the flat-ground
+- zmp         friction ignored (mu = 10): unilateral contacts with the CoP inside the soles, the flat-ground
               ZMP / support-polygon check
 
 and draws, per scenario, each sole's slide (its tangential displacement since its stance began, measured in
 MuJoCo) against time, with where the run stopped and why; and writes the numbers as JSON.
 
-    PYTHONPATH=python python benchmarks/scenario_ablation.py [--slope-steps 5] [--ramp-steps 4]
+    PYTHONPATH=python python benchmarks/scenario_ablation.py [--slope-steps 5] [--ramp-steps 3]
         [--variants dbm,dbm8,dbm4-outer,zmp] [--scenarios slope,ramp] [-o docs/scenario_ablation.png]
-        [--json scenario_ablation.json]
+        [--json docs/scenario_ablation.json]
 
 One core, sequential runs (the machine is shared); some 1-2 minutes of wall time with the defaults.
 """
@@ -131,11 +131,11 @@ def figure(results, series, path):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--slope-steps", type=int, default=5)
-    p.add_argument("--ramp-steps", type=int, default=4)
+    p.add_argument("--ramp-steps", type=int, default=3)
     p.add_argument("--variants", default=",".join(scenario.STABILITY))
     p.add_argument("--scenarios", default="slope,ramp")
     p.add_argument("-o", "--output", default="docs/scenario_ablation.png")
-    p.add_argument("--json", default="scenario_ablation.json")
+    p.add_argument("--json", default="docs/scenario_ablation.json")
     args = p.parse_args(argv)
     variants = args.variants.split(",")
     for v in variants:

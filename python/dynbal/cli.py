@@ -498,8 +498,8 @@ def build_parser():
     p.add_argument("--stability", choices=["dbm", "dbm8", "dbm4-outer", "zmp"], default="dbm",
                    help="the controller's contact stability (the ablation): dbm, the plan's DBMs (4-faced pyramids "
                         "inscribed in the friction cones; default); dbm8, 8-faced; dbm4-outer, 4-faced pyramids "
-                        "circumscribed about the cones; zmp, friction ignored (unilateral contacts, CoP in the "
-                        "sole polygons: the flat-ground ZMP check)")
+                        "circumscribed about the cones; zmp, friction ignored (mu = 10: unilateral contacts, CoP "
+                        "in the sole polygons, the flat-ground ZMP check)")
     p.add_argument("--no-render", action="store_true", help="skip frames.png and animation.gif")
     p.add_argument("--no-animation", action="store_true", help="skip animation.gif")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")

@@ -78,11 +78,15 @@ STABILITY = {
     "dbm8": "DBMs of 8-faced type-A pyramids inscribed in the friction cones (the paper's Table 1 recommendation)",
     "dbm4-outer": "DBMs of 4-faced pyramids circumscribed about the friction cones (mu / cos(pi/4): up to 41% more "
     "tangential force than friction gives, in the diagonal directions)",
-    "zmp": "friction ignored (mu = 1e3): unilateral contacts with the CoP inside each sole polygon, the flat-ground "
-    "ZMP / support-polygon check",
+    "zmp": "friction ignored (mu = 10, ten times what the scenes' surfaces give): unilateral contacts with the CoP "
+    "inside each sole polygon, the flat-ground ZMP / support-polygon check",
 }
-#: The friction coefficient that stands for "unlimited" in the "zmp" variant.
-ZMP_MU = 1e3
+#: The friction coefficient that stands for "unlimited" in the "zmp" variant: the tangential force never binds in
+#: these scenes (the 45-degree slope needs |F_t| / F_n = 1 without the hands). Not larger: with mu = 1e3 the
+#: controller loses the ramp's first single support on flat ground (a sole slides 1 m at t = 1.2 s; with mu = 10 and
+#: mu = 3 it lifts the foot and fails at the next step, placing it on the ramp), so the nearly horizontal face
+#: normals of such a pyramid are a numerical problem of their own.
+ZMP_MU = 10.0
 
 
 def stability_cone(cone, stability):
