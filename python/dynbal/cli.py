@@ -373,7 +373,8 @@ def cmd_scenario(args):
         for name in os.listdir(tmp):
             os.remove(os.path.join(tmp, name))
         os.rmdir(tmp)
-    print(f"{scn.scene.description}")
+    variant = "" if scn.stability == "dbm" else f"; stability: {summary['stability_description']}"
+    print(f"{scn.scene.description}{variant}")
     print(f"{'completed' if summary['completed'] else 'NOT completed'}: {summary['steps_run']} of "
           f"{summary['steps_planned']} planned steps, {summary['simulated_time_s']:.2f} s simulated, realtime factor "
           f"{summary['realtime_factor']:.2f}" + (f"; stopped: {summary['error']}" if summary["error"] else ""))
@@ -484,8 +485,9 @@ def build_parser():
                                    "with a low-friction patch; ramp: 5.1, climbing with handlebars), the "
                                    "WholeBodyController closing the loop on MuJoCo's state and following the contact "
                                    "planner's steps; writes DIR/summary.json, model.xml, log.npz, com_cop.png, "
-                                   "torques.png, frames.png (if headless rendering works) and report.html. Needs "
-                                   "the sim extra (mujoco). Exit code 1 when the scenario does not complete.")
+                                   "torques.png, frames.png and animation.gif (if headless rendering works) and "
+                                   "report.html. Needs the sim extra (mujoco). Exit code 1 when the scenario does not "
+                                   "complete.")
     p.add_argument("scenario", choices=["slope", "ramp"])
     p.add_argument("-o", "--output", default="scenario-out", metavar="DIR",
                    help="output folder (created if missing; default scenario-out)")
