@@ -352,7 +352,8 @@ def cmd_scenario(args):
     if args.scene_steps is not None and args.scene_steps < 1:
         raise UsageError(f"--scene-steps must be at least 1, got {args.scene_steps}")
     scn = scenario.Scenario(args.scenario, control_period=args.control_period,
-                            patch_mu=0.2 if args.patch_mu is None else args.patch_mu, scene_steps=args.scene_steps)
+                            patch_mu=0.2 if args.patch_mu is None else args.patch_mu, scene_steps=args.scene_steps,
+                            stability=args.stability)
     total = len(scn.plan.steps) if args.steps is None else min(args.steps, len(scn.plan.steps))
     if not args.quiet:
         say = scenario.progress_bar(total)
@@ -365,14 +366,15 @@ def cmd_scenario(args):
 
     tmp = tempfile.mkdtemp(prefix=".partial-", dir=out)
     try:
-        scenario.write_outputs(scn, summary, tmp, render=not args.no_render)
+        scenario.write_outputs(scn, summary, tmp, render=not args.no_render, animation=not args.no_animation)
         for name in os.listdir(tmp):
             os.replace(os.path.join(tmp, name), os.path.join(out, name))
     finally:
         for name in os.listdir(tmp):
             os.remove(os.path.join(tmp, name))
         os.rmdir(tmp)
-    print(f"{scn.scene.description}")
+    variant = "" if scn.stability == "dbm" else f"; stability: {summary['stability_description']}"
+    print(f"{scn.scene.description}{variant}")
     print(f"{'completed' if summary['completed'] else 'NOT completed'}: {summary['steps_run']} of "
           f"{summary['steps_planned']} planned steps, {summary['simulated_time_s']:.2f} s simulated, realtime factor "
           f"{summary['realtime_factor']:.2f}" + (f"; stopped: {summary['error']}" if summary["error"] else ""))
@@ -387,7 +389,9 @@ def cmd_scenario(args):
     tick = summary["tick_ms"]
     print(f"controller tick: median {tick['median']:.2f} ms, p99 {tick['p99']:.2f} ms, max {tick['max']:.2f} ms; "
           f"{summary['rendering']}")
-    print(f"wrote summary.json, model.xml, log.npz, com_cop.png, torques.png, report.html in {out}")
+    written = ["summary.json", "model.xml", "log.npz", "com_cop.png", "torques.png", "frames.png", "animation.gif",
+               "report.html"]
+    print(f"wrote {', '.join(f for f in written if os.path.exists(os.path.join(out, f)))} in {out}")
     return 0 if summary["completed"] else 1
 
 
@@ -481,8 +485,9 @@ def build_parser():
                                    "with a low-friction patch; ramp: 5.1, climbing with handlebars), the "
                                    "WholeBodyController closing the loop on MuJoCo's state and following the contact "
                                    "planner's steps; writes DIR/summary.json, model.xml, log.npz, com_cop.png, "
-                                   "torques.png, frames.png (if headless rendering works) and report.html. Needs "
-                                   "the sim extra (mujoco). Exit code 1 when the scenario does not complete.")
+                                   "torques.png, frames.png and animation.gif (if headless rendering works) and "
+                                   "report.html. Needs the sim extra (mujoco). Exit code 1 when the scenario does not "
+                                   "complete.")
     p.add_argument("scenario", choices=["slope", "ramp"])
     p.add_argument("-o", "--output", default="scenario-out", metavar="DIR",
                    help="output folder (created if missing; default scenario-out)")
@@ -492,7 +497,13 @@ def build_parser():
     p.add_argument("--patch-mu", type=float, help="slope: friction of the patch (default 0.2)")
     p.add_argument("--scene-steps", type=int, metavar="N",
                    help="slope: limb moves to plan (default the scene's, 14; 30 walk about 1.1 m)")
-    p.add_argument("--no-render", action="store_true", help="skip frames.png")
+    p.add_argument("--stability", choices=["dbm", "dbm8", "dbm4-outer", "zmp"], default="dbm",
+                   help="the controller's contact stability (the ablation): dbm, the plan's DBMs (4-faced pyramids "
+                        "inscribed in the friction cones; default); dbm8, 8-faced; dbm4-outer, 4-faced pyramids "
+                        "circumscribed about the cones; zmp, friction ignored (mu = 10: unilateral contacts, CoP "
+                        "in the sole polygons, the flat-ground ZMP check)")
+    p.add_argument("--no-render", action="store_true", help="skip frames.png and animation.gif")
+    p.add_argument("--no-animation", action="store_true", help="skip animation.gif")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_scenario)
     return parser
