@@ -166,12 +166,12 @@ class PyController {
     throw py::value_error("task '" + name + "' is not one of set_tasks' tasks");  // unreachable in practice
   }
 
-  ctl::ControlOutput compute(const Vector& q, const Vector& v) {
+  ctl::ControlOutput compute(const Vector& q, const Vector& v, std::optional<double> time_budget) {
     const auto guard = lock();
     syncTasks();
     ctl::ControlOutput out;
     py::gil_scoped_release release;
-    out = ctrl_.compute(q, v);
+    out = time_budget ? ctrl_.compute(q, v, *time_budget) : ctrl_.compute(q, v);
     return out;
   }
   ctl::ControlOutput output() {
@@ -411,9 +411,11 @@ void bindResults(py::module_& m) {
       .def_readonly("residual", &ctl::LevelReport::residual,
                     "|A x - b|^2 + |max(0, C x - upper)|^2 + |max(0, lower - C x)|^2 on hierarchy()'s matrices")
       .def_readonly("satisfied", &ctl::LevelReport::satisfied, "residual <= settings.satisfied_tolerance")
+      .def_readonly("solved", &ctl::LevelReport::solved,
+                    "the tick solved this level (False only below where a time_budget stopped it)")
       .def("__repr__", [](const ctl::LevelReport& r) {
         return "LevelReport('" + r.name + "', residual=" + py::str(py::float_(r.residual)).cast<std::string>() +
-               ", satisfied=" + (r.satisfied ? "True" : "False") + ")";
+               ", satisfied=" + (r.satisfied ? "True" : "False") + (r.solved ? "" : ", solved=False") + ")";
       });
 
   py::class_<ctl::ControlOutput>(m, "ControlOutput",
@@ -423,6 +425,8 @@ void bindResults(py::module_& m) {
       .def_readonly("wrenches", &ctl::ControlOutput::wrenches, "F_ext in add_contact order (see layout)")
       .def_readonly("x", &ctl::ControlOutput::x, "[qdd; tau; F_ext]")
       .def_readonly("levels", &ctl::ControlOutput::levels, "one LevelReport per task level (level 0 not listed)")
+      .def_readonly("levels_solved", &ctl::ControlOutput::levels_solved,
+                    "task levels solved, from the first: all unless a time_budget stopped the tick")
       .def_readonly("solve_time", &ctl::ControlOutput::solve_time, "seconds for the whole tick (C++)")
       .def("__repr__", [](const ctl::ControlOutput& o) {
         return "ControlOutput(levels=" + std::to_string(o.levels.size()) +
@@ -514,10 +518,13 @@ void bindControl(py::module_& m) {
       .def("task", &PyController::task, py::arg("name"),
            "The controller's own task of that name: change its targets or gains in place between\n"
            "ticks (name, frame and mask are fixed); compute() reads it. ValueError for an unknown name.")
-      .def("compute", &PyController::compute, py::arg("q"), py::arg("v"),
+      .def("compute", &PyController::compute, py::arg("q"), py::arg("v"), py::arg("time_budget") = py::none(),
            "One tick at state (q, v): the lexicographically optimal x = [qdd; tau; F_ext] and every\n"
            "level's residual (a ControlOutput). Runs without the GIL. ValueError (nothing changed) for\n"
-           "q or v of the wrong size or not finite, no task list, or tasks made invalid in place.")
+           "q or v of the wrong size or not finite, no task list, or tasks made invalid in place.\n"
+           "time_budget (seconds, > 0): an anytime tick. Once it is spent no further level starts and the\n"
+           "answer holds the levels solved so far (out.levels_solved); the dynamics, torque limits and\n"
+           "contact stability above the first equality level always hold. ValueError for <= 0 or NaN.")
       .def_property_readonly("output", &PyController::output, "the last tick's answer (a copy)")
       .def("hierarchy", &PyController::hierarchy, py::arg("q"), py::arg("v"),
            "The problem compute(q, v) solves, as a list of HierarchyLevel (level 0, the dynamics, then\n"

@@ -67,7 +67,7 @@ void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings)
   empty_.resize(0);
 }
 
-void Cascade::solve(const ReducedProblem& p) {
+void Cascade::solve(const ReducedProblem& p, Clock::time_point deadline) {
   stats_ = {};
   fixed_ = 0;
   pending_.clear();
@@ -75,16 +75,29 @@ void Cascade::solve(const ReducedProblem& p) {
   heldUpper_.setConstant(kInf);
   trialLower_.setConstant(-kInf);
   trialUpper_.setConstant(kInf);
+  const int levels = static_cast<int>(p.levels().size());
+  solvedLevels_ = levels;
   if (d_ == 0) return;  // level 0 alone decides x
   working_.newMatrix(p.C());
   u_.setZero();  // the first level's proximal centre (any point would do): x0
-  for (int k = 0; k < static_cast<int>(p.levels().size()); ++k) {
+  const bool timed = deadline != Clock::time_point::max();
+  int solved = 0;  // levels the answer so far holds
+  for (int k = 0; k < levels; ++k) {
     if (!p.levels()[static_cast<std::size_t>(k)].equality) {
       pending_.push_back(k);
       enableRows(p, k, trialLower_, trialUpper_);
       continue;
     }
+    if (timed && stats_.qp_solves > 0 && Clock::now() > deadline) {
+      solvedLevels_ = solved;
+      return;
+    }
     solveEqualityLevel(p, k);
+    solved = k + 1;
+  }
+  if (timed && stats_.qp_solves > 0 && Clock::now() > deadline) {
+    solvedLevels_ = solved;
+    return;
   }
   solveTieBreak(p);
 }

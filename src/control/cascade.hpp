@@ -21,7 +21,13 @@
 // is retried warm and then cold (it can misjudge degenerate problems, with many rows tight at
 // once, from one start and not from another); a QP that still fails leaves its level out (the
 // answer so far stands) and is counted in CascadeStats::failures.
+// A deadline stops the cascade between levels (anytime): the first QP always runs (it holds the
+// inequality levels above the first equality level, e.g. torque limits and contact stability),
+// later levels start only before the deadline, and the answer is the last QP's, which holds
+// every level solved so far (solvedLevels()).
 #include <dbm/qp/settings.hpp>
+
+#include <chrono>
 
 #include <Eigen/Core>
 #include <Eigen/QR>
@@ -56,10 +62,15 @@ class Cascade {
   /// Workspaces for this problem's shapes (its dimension and levels). Slack problems get theirs
   /// the first time they are needed.
   void allocate(const ReducedProblem& problem, const CascadeSettings& settings);
-  /// Solves; the answer is u(). No heap allocation (except a level's first slack problem).
-  void solve(const ReducedProblem& problem);
+  using Clock = std::chrono::steady_clock;
+  /// Solves; the answer is u(). No heap allocation (except a level's first slack problem). No
+  /// level after the first QP starts once `deadline` has passed.
+  void solve(const ReducedProblem& problem, Clock::time_point deadline = Clock::time_point::max());
 
   const Eigen::VectorXd& u() const { return u_; }
+  /// How many levels, from the first, the last solve's answer holds (all unless a deadline
+  /// stopped it).
+  int solvedLevels() const { return solvedLevels_; }
   const CascadeStats& stats() const { return stats_; }
 
  private:
@@ -117,6 +128,7 @@ class Cascade {
   Eigen::VectorXd empty_;
   Eigen::MatrixXd emptyMatrix_;
   CascadeStats stats_;
+  int solvedLevels_ = 0;
   bool refactor_ = false;  // the next proximal step has a new H
 };
 

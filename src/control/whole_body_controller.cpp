@@ -78,7 +78,7 @@ class WholeBodyController::Impl {
     output.wrenches.setZero(sizes.nf);
     output.x.setZero(sizes.nx());
     output.levels.clear();
-    for (const Level& level : levels) output.levels.push_back({level.name, 0.0, true});
+    for (const Level& level : levels) output.levels.push_back({level.name, 0.0, true, true});
     cascade_dimension = -1;
     shaped = true;
   }
@@ -91,7 +91,7 @@ class WholeBodyController::Impl {
     zero.compute(terms.inertia(), terms.nonlinearEffects(), Jbar, jbar_dot_v, settings.rank_tolerance);
   }
 
-  void solve() {
+  void solve(detail::Cascade::Clock::time_point deadline) {
     const int d = zero.dimension();
     if (d != cascade_dimension) {
       reduced.allocate(rows, d);
@@ -99,7 +99,8 @@ class WholeBodyController::Impl {
       cascade_dimension = d;
     }
     reduced.fill(rows, zero, settings.force_weight);
-    cascade.solve(reduced);
+    cascade.solve(reduced, deadline);
+    output.levels_solved = cascade.solvedLevels();
     const detail::Sizes& sizes = rows.sizes();
     output.x = zero.x0();
     if (d > 0) output.x.noalias() += reduced.phi() * cascade.u();
@@ -110,6 +111,7 @@ class WholeBodyController::Impl {
       LevelReport& report = output.levels[k];
       report.residual = rows.residual(static_cast<int>(k), output.x);
       report.satisfied = report.residual <= settings.satisfied_tolerance;
+      report.solved = static_cast<int>(k) < output.levels_solved;
     }
   }
 
@@ -186,12 +188,22 @@ void WholeBodyController::throwWrongTaskType(const std::string& name) {
 
 const ControlOutput& WholeBodyController::compute(const Eigen::Ref<const Eigen::VectorXd>& q,
                                                   const Eigen::Ref<const Eigen::VectorXd>& v) {
-  const auto start = std::chrono::steady_clock::now();
+  return compute(q, v, kInf);
+}
+
+const ControlOutput& WholeBodyController::compute(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& v, double time_budget) {
+  using Clock = detail::Cascade::Clock;
+  const auto start = Clock::now();
+  if (!(time_budget > 0.0)) fail("time_budget must be > 0 (seconds; infinity: none), got " + show(time_budget));
   Impl& s = *impl_;
   s.checkState(q, v);
   s.shape();
   s.evaluate(q, v);
-  s.solve();
+  // A budget beyond a day is no budget (and would overflow the clock's duration).
+  const bool timed = time_budget < 86400.0;
+  s.solve(timed ? start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_budget))
+                : Clock::time_point::max());
   s.output.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s.output;
 }

@@ -168,6 +168,27 @@ def test_threads(model, q0):
             np.testing.assert_allclose(r, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
 
 
+def test_time_budget(model, q0):
+    """An anytime tick: with its budget spent before the first QP, compute() still solves the
+    first equality level (the CoM) with the torque limits and stability above it, and stops;
+    the dynamics and the torque limits hold (checked on hierarchy()'s matrices)."""
+    ctrl = standing_controller(model, q0)
+    v = np.zeros(model.nv)
+    full = ctrl.compute(q0, v)
+    assert full.levels_solved == 6 and all(level.solved for level in full.levels)
+    out = ctrl.compute(q0, v, time_budget=1e-9)
+    assert out.levels_solved == 3
+    assert [level.solved for level in out.levels] == [True, True, True, False, False, False]
+    assert out.levels[0].satisfied and out.levels[1].satisfied
+    level0 = ctrl.hierarchy(q0, v)[0]
+    np.testing.assert_allclose(level0.A @ out.x, level0.b, atol=1e-8 * max(1.0, np.abs(level0.b).max()))
+    assert np.all(np.abs(out.tau) <= model.effort_limit[6:] + 1e-7)
+    assert ctrl.compute(q0, v, time_budget=10.0).levels_solved == 6
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match="time_budget"):
+            ctrl.compute(q0, v, time_budget=bad)
+
+
 def unchanged_by(make, bad_call, error, match=None):
     """bad_call(ctrl) raises `error` and leaves the controller as it was: its next tick is bit
     for bit that of a twin that never made the call."""

@@ -13,6 +13,9 @@ struct LevelReport {
   /// |A x - b|^2 + |max(0, C x - upper)|^2 + |max(0, lower - C x)|^2 on hierarchy()'s matrices.
   double residual = 0.0;
   bool satisfied = true;  ///< residual <= ControllerSettings::satisfied_tolerance
+  /// The tick solved this level. False only below the level where a time budget stopped the
+  /// tick (compute(q, v, time_budget)); such a level's residual is that of the answer kept.
+  bool solved = true;
 };
 
 /// The answer of one tick. x = [qdd; tau; F_ext].
@@ -22,7 +25,11 @@ struct ControlOutput {
   Eigen::VectorXd wrenches;         ///< F_ext in contact order (WholeBodyController::layout())
   Eigen::VectorXd x;                ///< [qdd; tau; F_ext]
   std::vector<LevelReport> levels;  ///< one per task level (level 0, the dynamics, not listed)
-  double solve_time = 0.0;          ///< seconds for the whole tick
+  /// How many task levels, from the first, this tick solved: all of them unless a time budget
+  /// stopped it. The answer holds level 0 and every solved level; the torque limits and contact
+  /// stability above the first equality level are always solved.
+  int levels_solved = 0;
+  double solve_time = 0.0;  ///< seconds for the whole tick
 };
 
 /// One level of a tick's problem on x = [qdd; tau; F_ext]: equalities A x = b and inequalities

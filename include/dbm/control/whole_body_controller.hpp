@@ -127,6 +127,14 @@ class WholeBodyController {
   /// result stays valid until the next call. Throws std::invalid_argument (nothing changed) for
   /// q or v of the wrong size or not finite, an empty task list, or tasks made invalid in place.
   const ControlOutput& compute(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v);
+  /// The same tick within a time budget (seconds from the call, > 0; infinity: none), an anytime
+  /// hierarchy: once the budget is spent, no further level starts, and the answer is the one that
+  /// holds the levels solved so far (ControlOutput::levels_solved, LevelReport::solved). The
+  /// tick's dynamics and its first QP always run, so level 0 and the inequality levels above the
+  /// first equality level (torque limits, contact stability) hold whatever the budget; a level
+  /// that has started runs to its end, so a tick can overrun the budget by one level's solve.
+  const ControlOutput& compute(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
+                               double time_budget);
   /// The last tick's answer.
   const ControlOutput& output() const;
   /// The problem compute(q, v) solves, as plain matrices on x = [qdd; tau; F_ext]: level 0 (eq. 22
