@@ -238,7 +238,7 @@ void bindTasks(py::module_& m) {
   TaskClass<ctl::TorqueLimits> torque(m, "TorqueLimits",
                                       "|tau| <= limit for every actuated joint (an inequality on tau, eq. 24).\n"
                                       "limit: None (the model's effort limits), one number for every joint, or one\n"
-                                      "entry per actuated joint; entries > 0 (inf = no limit).");
+                                      "entry per actuated joint; entries >= 0 (0: a joint not driven; inf: no limit).");
   torque
       .def(py::init([](const py::object& limit, std::optional<std::string> name) {
              ctl::TorqueLimits t;

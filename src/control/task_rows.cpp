@@ -73,8 +73,8 @@ void checkTask(const Task& task, const Model& model) {
                      fail(taskLabel(name) + ": limit must have 1 or " + show(na) + " entries (or none), got " +
                           show(t.limit.size()));
                    for (Eigen::Index i = 0; i < t.limit.size(); ++i)
-                     if (!(t.limit[i] > 0.0))
-                       fail(taskLabel(name) + ": limit[" + show(i) + "] must be > 0, got " + show(t.limit[i]));
+                     if (!(t.limit[i] >= 0.0))
+                       fail(taskLabel(name) + ": limit[" + show(i) + "] must be >= 0, got " + show(t.limit[i]));
                  },
                  [&](const ContactStability&) {},
                  [&](const ComTask& t) {

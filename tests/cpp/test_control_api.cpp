@@ -97,7 +97,7 @@ TEST_CASE("bad task lists are refused and leave the previous one", "[control][ap
   CHECK_THROWS_WITH(ctrl.setTasks(wideAcceleration), Contains("acceleration must have 3 entries"));
   auto badLimit = tasks();
   std::get<control::TorqueLimits>(badLimit[0].tasks[0]).limit = Eigen::VectorXd::Constant(27, -3.0);
-  CHECK_THROWS_WITH(ctrl.setTasks(badLimit), Contains("limit[0] must be > 0, got -3"));
+  CHECK_THROWS_WITH(ctrl.setTasks(badLimit), Contains("limit[0] must be >= 0, got -3"));
   auto unknownFrame = tasks();
   std::get<control::OrientationTask>(unknownFrame[4].tasks[0]).frame = "torso";
   CHECK_THROWS_WITH(ctrl.setTasks(unknownFrame), Contains("unknown frame 'torso'"));

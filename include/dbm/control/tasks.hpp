@@ -23,7 +23,8 @@ namespace dbm::control {
 struct TorqueLimits {
   std::string name = "torque_limits";
   /// Empty: the model's effort limits of the actuated joints; one entry: the same limit for every
-  /// joint; otherwise one entry per actuated joint. Entries must be > 0 (infinity = no limit).
+  /// joint; otherwise one entry per actuated joint. Entries must be >= 0 (0: a joint that must
+  /// not be driven, e.g. a failed motor; infinity: no limit).
   Eigen::VectorXd limit;
 };
 
