@@ -10,7 +10,9 @@ MuJoCo's contact forces at the contact points) and its signed distance to the so
 (positive inside); the composite DBM's violation by MuJoCo's wrenches; the controller's tick time.
 """
 
+import hashlib
 import math
+import os
 import time
 
 import mujoco
@@ -392,6 +394,34 @@ class Recorder:
         a["active"] = np.array([[name in act for name in self.names] for act in self.active], dtype=bool)
         a["contact_names"] = np.array(self.names)
         return a
+
+
+def library_identity():
+    """{file: sha256 (16 hex digits)} of the compiled code the controller runs: the loaded ``_dynbal``
+    extension and (Linux) every libdbm shared library mapped into this process.
+
+    A closed loop is bit-for-bit repeatable for one build (``tests/python/test_sim_determinism.py``), but the
+    extension loads ``libdbm.so.0`` from its build tree at run time (its RUNPATH): rebuilding that tree changes
+    the controller of every later run that uses it, with the extension's own file unchanged. Two runs are
+    comparable only when this identity is the same; ``dynbal scenario`` writes it into summary.json."""
+    files = [core.__file__]
+    try:
+        with open("/proc/self/maps") as fh:
+            for line in fh:
+                parts = line.split(maxsplit=5)
+                path = parts[5].strip() if len(parts) == 6 else ""
+                if os.path.basename(path).startswith("libdbm.so") and path not in files:
+                    files.append(path)  # "... (deleted)": the file loaded was replaced since
+    except OSError:  # not Linux: the extension only
+        pass
+    out = {}
+    for path in files:
+        try:
+            with open(path, "rb") as fh:
+                out[path] = hashlib.sha256(fh.read()).hexdigest()[:16]
+        except OSError as exc:  # replaced or removed since it was loaded
+            out[path] = f"unreadable ({exc.strerror})"
+    return out
 
 
 def standing_loop(model=None, *, control_period=0.002, faces=8, joint_limits=0.0):

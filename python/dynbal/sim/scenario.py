@@ -25,7 +25,7 @@ import numpy as np
 
 from .. import _dynbal as core
 from .. import scenes
-from .loop import ClosedLoop, Motions, shrink_polygon
+from .loop import ClosedLoop, Motions, library_identity, shrink_polygon
 
 SCENARIOS = ("slope", "ramp")
 #: Ticks right after a limb touches down or a contact is added (the landing impact: a sole bounces for some
@@ -147,6 +147,7 @@ class Scenario:
             if name != "slope" or int(scene_steps) < 0:
                 raise ValueError(f"scene_steps applies to the slope only and must be >= 0, got {scene_steps!r}")
             self.scene.steps = int(scene_steps)
+        self.library = library_identity()  # the build this run uses (see library_identity)
         t = time.perf_counter()
         self.plan = self.scene.plan(self.model)
         self.plan_time = time.perf_counter() - t
@@ -352,6 +353,8 @@ class Scenario:
             "phases": self.motions.phases,
             "plan_steps": steps,
             "plan_time_s": self.plan_time,
+            "library": self.library,
+            "library_changed_during_run": library_identity() != self.library,
             "slides": slides,
             "max_slide_m": max((s["slide_m"] for s in slides), default=0.0),
             "max_sole_slide_m": max((s["slide_m"] for s in slides if s["site"].endswith("sole")), default=0.0),
