@@ -69,7 +69,7 @@ def main(argv):
             a, extra = run_ramp(steps)
         else:
             a, extra = run_standing()
-        ident = simloop.library_identity()
+        ident = getattr(simloop, "library_identity", dict)()  # an older dynbal has none
         log = {k: a[k] for k in ("time", "qpos", "qvel", "tau")}
         log["library"] = np.array([f"{k} {v}" for k, v in sorted(ident.items())])
         np.savez(argv[-1], **log, **extra)
