@@ -3,7 +3,8 @@
 // on it (a run of `dynbal scenario` is repeatable); an uninitialised read, an unordered container
 // iterated or a wall-clock limit in the tick would break it. The humanoid stands with both soles
 // and the left hand on a wall, tracks a lateral CoM sinusoid, lets go of the hand at tick 15 and
-// puts it back at tick 30 (the controller's rows, levels and cascade are reshaped twice).
+// puts it back at tick 30 (the controller's rows, levels and cascade are reshaped twice); the
+// levels are the benchmark's with a JointLimits level under the contact stability, as in dynbal.sim.
 #include <catch2/catch.hpp>
 
 #include <dbm/control.hpp>
@@ -27,16 +28,22 @@ struct Tick {
 };
 
 // The states come from `states` when given (a replay), else from integrating the controller's own
-// accelerations (recorded into `record`).
-std::vector<Tick> run(const std::vector<Eigen::VectorXd>* states, std::vector<Eigen::VectorXd>* record) {
+// accelerations (recorded into `record`); `nudge`: the base starts one ulp higher.
+std::vector<Tick> run(const std::vector<Eigen::VectorXd>* states, std::vector<Eigen::VectorXd>* record,
+                      bool nudge = false) {
   const Model& model = test::humanoidModel();
   WholeBodyController ctrl(model);
   test::addStandardContacts(ctrl, 3);
-  ctrl.setTasks(test::benchmarkTasks(model));
+  std::vector<control::Level> levels = test::benchmarkTasks(model);
+  control::JointLimits limits;  // the closed loops' level under the contact stability (dynbal.sim.loop)
+  limits.horizon = 0.2;
+  levels.insert(levels.begin() + 2, limits);
+  ctrl.setTasks(levels);
   const double dt = 1e-3, amplitude = 0.02, omega = 2 * M_PI * 0.5;
   Eigen::VectorXd q = test::standingConfiguration(model), v = Eigen::VectorXd::Zero(model.nv);
   Data data(model);
   const Eigen::Vector3d c0 = computeCenterOfMass(model, data, q);
+  if (nudge) q[2] = std::nextafter(q[2], 1.0);
   std::vector<Tick> out;
   for (int k = 0; k < kTicks; ++k) {
     if (k == kRelease) ctrl.removeContact("left_hand_contact");
@@ -87,4 +94,9 @@ TEST_CASE("two fresh controllers given the same ticks answer bit for bit alike",
     CHECK(bitwiseEqual(first[k].tau, replay[k].tau));
     CHECK(bitwiseEqual(first[k].wrenches, replay[k].wrenches));
   }
+  // the comparison sees rounding: one ulp in the start state changes the torques' bits
+  const std::vector<Tick> nudged = run(nullptr, nullptr, true);
+  int differing = 0;
+  for (int k = 0; k < kTicks; ++k) differing += bitwiseEqual(first[k].tau, nudged[k].tau) ? 0 : 1;
+  CHECK(differing > 0);
 }
