@@ -32,3 +32,4 @@ echo "## Whole-body controller tick (C++)";                  bench bench_control
 echo "## Controller tick vs daqp's hierarchical mode";       $py benchmarks/compare_control.py | tee "$out/compare_control.md"
 echo "## Posture generator and planner (C++)";               bench bench_planning | tee "$out/bench_planning.txt"
 echo "## Posture generator vs scipy SLSQP";                  $py benchmarks/compare_planning.py --repeats 3 | tee "$out/compare_planning.md"
+echo "## Controller worst case (100k randomised ticks)";     $py benchmarks/control_worst_case.py --out "$out/control_worst_case" | tail -12 | tee "$out/control_worst_case.json"
