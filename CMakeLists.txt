@@ -29,6 +29,8 @@ find_package(urdfdom REQUIRED)
 # Ipopt (Debian: coinor-libipopt-dev) for the posture generator of dbm::planning; it ships a
 # pkg-config file, no CMake package.
 find_package(PkgConfig REQUIRED)
+# std::thread for the batch calls (checkMotionBatch, balanceMatrices).
+find_package(Threads REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # One library; every source under src/ belongs to it (each module keeps its own folder).
@@ -43,7 +45,8 @@ target_include_directories(dbm PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # urdfdom through its imported target (not its urdfdom_LIBRARIES paths), so that a static libdbm's
 # export names it and dbmConfig.cmake can find it for the consumer's link.
-target_link_libraries(dbm PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r CGAL::CGAL urdfdom::urdfdom_model PkgConfig::IPOPT)
+target_link_libraries(dbm PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r CGAL::CGAL urdfdom::urdfdom_model PkgConfig::IPOPT
+  Threads::Threads)
 target_include_directories(dbm SYSTEM PRIVATE ${IPOPT_INCLUDE_DIRS})
 
 # Where the built-in robot description lives: in the source tree for builds, under share/ once installed.

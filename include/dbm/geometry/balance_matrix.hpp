@@ -4,6 +4,7 @@
 #include <dbm/spatial/types.hpp>
 
 #include <string>
+#include <vector>
 
 namespace dbm {
 
@@ -47,6 +48,12 @@ struct BalanceMatrix {
 
 /// Computes the DBM of a contact with the chosen hull backend.
 BalanceMatrix balanceMatrix(const Contact& contact, HullBackend backend = HullBackend::Qhull);
+
+/// balanceMatrix of each contact, in order, computed on worker threads (threads: 0 for all
+/// cores; never more than contacts.size()). Entry i equals balanceMatrix(contacts[i], backend).
+/// Throws std::invalid_argument for threads < 0, and rethrows the first contact's error.
+std::vector<BalanceMatrix> balanceMatrices(const std::vector<Contact>& contacts,
+                                           HullBackend backend = HullBackend::Qhull, int threads = 0);
 
 /// The generators of the contact wrench cone, one 6-vector [u; r x u] per (point, pyramid edge)
 /// pair, point-major; their 5-D images (eq. 12) are the columns of P in eq. 10-11.
