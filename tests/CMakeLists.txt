@@ -8,11 +8,15 @@ target_link_libraries(dbm_tests PRIVATE dbm::dbm Catch2::Catch2)
 target_include_directories(dbm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_compile_definitions(dbm_tests PRIVATE DBM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(dbm_tests)
+# The [threads] cases alone, for the ThreadSanitizer build of scripts/tsan.sh (a small link).
+add_executable(dbm_thread_tests EXCLUDE_FROM_ALL cpp/main.cpp cpp/test_threads.cpp)
+target_link_libraries(dbm_thread_tests PRIVATE dbm::dbm Catch2::Catch2)
+target_include_directories(dbm_thread_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 
 # A downstream project that does find_package(dbm) against an install of dbm, once with a shared
 # and once with a static libdbm (whose private dependencies the consumer must then link itself).
 # The variant this build already is installs this build; the other builds the library alone.
-if(NOT DBM_SANITIZE)
+if(NOT DBM_SANITIZE AND NOT DBM_SANITIZE_THREAD)
   foreach(shared ON OFF)
     if(shared)
       set(kind shared)
@@ -51,7 +55,7 @@ endif()
 
 # The Python suite, against the dynbal installed in the interpreter given by DBM_PYTHON.
 set(DBM_PYTHON "" CACHE FILEPATH "Python interpreter with dynbal and the test dependencies installed")
-if(DBM_PYTHON AND NOT DBM_SANITIZE)
+if(DBM_PYTHON AND NOT DBM_SANITIZE AND NOT DBM_SANITIZE_THREAD)
   add_test(NAME pytest COMMAND ${DBM_PYTHON} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
 endif()

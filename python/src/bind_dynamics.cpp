@@ -19,6 +19,7 @@
 #include <variant>
 
 #include "bindings.hpp"
+#include "gil.hpp"
 
 namespace py = pybind11;
 
@@ -137,7 +138,7 @@ void bindDynamics(py::module_& m) {
       .def_static(
           "from_urdf",
           [](const std::string& path, bool floating_base) {
-            return dbm::Model::fromUrdf(path, dbm::UrdfOptions{floating_base});
+            return withoutGil([&] { return dbm::Model::fromUrdf(path, dbm::UrdfOptions{floating_base}); });
           },
           py::arg("path"), py::arg("floating_base") = true,
           "Load a URDF file; floating_base adds a 6-DoF free joint 'root_joint' above the root link. "
@@ -145,7 +146,7 @@ void bindDynamics(py::module_& m) {
       .def_static(
           "from_urdf_string",
           [](const std::string& xml, bool floating_base) {
-            return dbm::Model::fromUrdfString(xml, dbm::UrdfOptions{floating_base});
+            return withoutGil([&] { return dbm::Model::fromUrdfString(xml, dbm::UrdfOptions{floating_base}); });
           },
           py::arg("xml"), py::arg("floating_base") = true, "Load a URDF given as text.")
       .def_static("humanoid", &humanoidModel, "The built-in 33-DoF humanoid (75 kg, 1.75 m, Winter's tables).")
@@ -188,40 +189,57 @@ void bindDynamics(py::module_& m) {
       });
 
   // ---- passes over the whole model: they take q (and v) and write data ----
-  m.def("forward_kinematics", py::overload_cast<const dbm::Model&, dbm::Data&, const Vector&>(&dbm::forwardKinematics),
-        py::arg("model"), py::arg("data"), py::arg("q"),
-        "Joint placements and motion subspaces at q, for get_frame_placement / get_frame_jacobian.");
-  m.def("forward_kinematics",
-        py::overload_cast<const dbm::Model&, dbm::Data&, const Vector&, const Vector&>(&dbm::forwardKinematics),
-        py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
-        "As forward_kinematics(model, data, q), plus velocities and q̈ = 0 accelerations, for get_frame_velocity "
-        "and get_frame_acceleration_bias.");
-  m.def("compute_all_terms", &dbm::computeAllTerms, py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
-        "One tick: forward_kinematics(q, v), then data.H, data.nle, data.com*, data.centroidal_* from it; the "
-        "get_* functions read any frame afterwards.");
   m.def(
-      "crba", [](const dbm::Model& mo, dbm::Data& d, const Vector& q) { return Eigen::MatrixXd(dbm::crba(mo, d, q)); },
+      "forward_kinematics",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
+        exclusively(&d, [&] { dbm::forwardKinematics(mo, d, q); });
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"),
+      "Joint placements and motion subspaces at q, for get_frame_placement / get_frame_jacobian.");
+  m.def(
+      "forward_kinematics",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
+        exclusively(&d, [&] { dbm::forwardKinematics(mo, d, q, v); });
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
+      "As forward_kinematics(model, data, q), plus velocities and q̈ = 0 accelerations, for get_frame_velocity "
+      "and get_frame_acceleration_bias.");
+  m.def(
+      "compute_all_terms",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
+        exclusively(&d, [&] { dbm::computeAllTerms(mo, d, q, v); });
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
+      "One tick: forward_kinematics(q, v), then data.H, data.nle, data.com*, data.centroidal_* from it; the "
+      "get_* functions read any frame afterwards.");
+  m.def(
+      "crba",
+      [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
+        return exclusively(&d, [&] { return Eigen::MatrixXd(dbm::crba(mo, d, q)); });
+      },
       py::arg("model"), py::arg("data"), py::arg("q"), "Joint-space inertia H(q), full and symmetric.");
   m.def(
       "compute_inertia_matrix",
-      [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeInertiaMatrix(mo, d)); },
+      [](const dbm::Model& mo, dbm::Data& d) {
+        return exclusively(&d, [&] { return Eigen::MatrixXd(dbm::computeInertiaMatrix(mo, d)); });
+      },
       py::arg("model"), py::arg("data"), "H from the last forward_kinematics pass (crba without the pass).");
   m.def(
       "nonlinear_effects",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-        return Eigen::VectorXd(dbm::nonlinearEffects(mo, d, q, v));
+        return exclusively(&d, [&] { return Eigen::VectorXd(dbm::nonlinearEffects(mo, d, q, v)); });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "h0(q, v) = C(q, v) v + g(q).");
   m.def(
       "rnea",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v, const Vector& a) {
-        return Eigen::VectorXd(dbm::rnea(mo, d, q, v, a));
+        return exclusively(&d, [&] { return Eigen::VectorXd(dbm::rnea(mo, d, q, v, a)); });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"), "Inverse dynamics H a + h0.");
   m.def(
       "gravity_torques",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
-        return Eigen::VectorXd(dbm::gravityTorques(mo, d, q));
+        return exclusively(&d, [&] { return Eigen::VectorXd(dbm::gravityTorques(mo, d, q)); });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), "g(q).");
 
@@ -255,8 +273,10 @@ void bindDynamics(py::module_& m) {
   m.def(
       "compute_frame_placement",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const FrameArg& frame) {
-        dbm::forwardKinematics(mo, d, q);
-        return placement(mo, d, frame);
+        return exclusively(&d, [&] {
+          dbm::forwardKinematics(mo, d, q);
+          return placement(mo, d, frame);
+        });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"),
       "forward_kinematics(q), then get_frame_placement.");
@@ -265,8 +285,10 @@ void bindDynamics(py::module_& m) {
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v, const FrameArg& frame,
          const std::string& reference) {
         const dbm::Reference ref = parseReference(reference);  // before the pass: bad input leaves data alone
-        dbm::forwardKinematics(mo, d, q, v);
-        return velocity(mo, d, frame, ref);
+        return exclusively(&d, [&] {
+          dbm::forwardKinematics(mo, d, q, v);
+          return velocity(mo, d, frame, ref);
+        });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("frame"),
       py::arg("reference") = "world_aligned", "forward_kinematics(q, v), then get_frame_velocity.");
@@ -274,8 +296,10 @@ void bindDynamics(py::module_& m) {
       "compute_frame_jacobian",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const FrameArg& frame, const std::string& reference) {
         const dbm::Reference ref = parseReference(reference);
-        dbm::forwardKinematics(mo, d, q);
-        return jacobian(mo, d, frame, ref);
+        return exclusively(&d, [&] {
+          dbm::forwardKinematics(mo, d, q);
+          return jacobian(mo, d, frame, ref);
+        });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"), py::arg("reference") = "world_aligned",
       "forward_kinematics(q), then get_frame_jacobian: one pass per call, so for several frames run one pass "
@@ -285,8 +309,10 @@ void bindDynamics(py::module_& m) {
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v, const FrameArg& frame,
          const std::string& reference) {
         const dbm::Reference ref = parseReference(reference);
-        dbm::forwardKinematics(mo, d, q, v);
-        return accelerationBias(mo, d, frame, ref);
+        return exclusively(&d, [&] {
+          dbm::forwardKinematics(mo, d, q, v);
+          return accelerationBias(mo, d, frame, ref);
+        });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("frame"),
       py::arg("reference") = "world_aligned", "forward_kinematics(q, v), then get_frame_acceleration_bias.");
@@ -296,62 +322,70 @@ void bindDynamics(py::module_& m) {
   m.def("total_mass", &dbm::totalMass, py::arg("model"));
   m.def(
       "compute_center_of_mass",
-      [](const dbm::Model& mo, dbm::Data& d) { return Eigen::Vector3d(dbm::computeCenterOfMass(mo, d)); },
+      [](const dbm::Model& mo, dbm::Data& d) {
+        return exclusively(&d, [&] { return Eigen::Vector3d(dbm::computeCenterOfMass(mo, d)); });
+      },
       py::arg("model"), py::arg("data"),
       "Centre of mass in the world from the last pass (with v, also data.com_velocity).");
   m.def(
       "compute_center_of_mass",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
-        return Eigen::Vector3d(dbm::computeCenterOfMass(mo, d, q));
+        return exclusively(&d, [&] { return Eigen::Vector3d(dbm::computeCenterOfMass(mo, d, q)); });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), "Centre of mass in the world.");
   m.def(
       "compute_center_of_mass_velocity",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-        return Eigen::Vector3d(dbm::computeCenterOfMassVelocity(mo, d, q, v));
+        return exclusively(&d, [&] { return Eigen::Vector3d(dbm::computeCenterOfMassVelocity(mo, d, q, v)); });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "Velocity of the centre of mass.");
   m.def(
       "compute_center_of_mass_jacobian",
-      [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeCenterOfMassJacobian(mo, d)); },
+      [](const dbm::Model& mo, dbm::Data& d) {
+        return exclusively(&d, [&] { return Eigen::MatrixXd(dbm::computeCenterOfMassJacobian(mo, d)); });
+      },
       py::arg("model"), py::arg("data"), "3 x nv Jacobian of the centre of mass, from the last pass.");
   m.def(
       "compute_center_of_mass_jacobian",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
-        return Eigen::MatrixXd(dbm::computeCenterOfMassJacobian(mo, d, q));
+        return exclusively(&d, [&] { return Eigen::MatrixXd(dbm::computeCenterOfMassJacobian(mo, d, q)); });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), "3 x nv Jacobian of the centre of mass.");
   m.def(
       "compute_center_of_mass_acceleration_bias",
       [](const dbm::Model& mo, dbm::Data& d) {
-        return Eigen::Vector3d(dbm::computeCenterOfMassAccelerationBias(mo, d));
+        return exclusively(&d, [&] { return Eigen::Vector3d(dbm::computeCenterOfMassAccelerationBias(mo, d)); });
       },
       py::arg("model"), py::arg("data"), "J̇_C v from the last pass with v.");
   m.def(
       "compute_center_of_mass_acceleration_bias",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-        return Eigen::Vector3d(dbm::computeCenterOfMassAccelerationBias(mo, d, q, v));
+        return exclusively(&d, [&] { return Eigen::Vector3d(dbm::computeCenterOfMassAccelerationBias(mo, d, q, v)); });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "J̇_C v: CoM acceleration when q̈ = 0.");
   m.def(
       "compute_centroidal_momentum",
-      [](const dbm::Model& mo, dbm::Data& d) { return dbm::Vector6d(dbm::computeCentroidalMomentum(mo, d)); },
+      [](const dbm::Model& mo, dbm::Data& d) {
+        return exclusively(&d, [&] { return dbm::Vector6d(dbm::computeCentroidalMomentum(mo, d)); });
+      },
       py::arg("model"), py::arg("data"), "Centroidal momentum from the last pass with v.");
   m.def(
       "compute_centroidal_momentum",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q, const Vector& v) {
-        return dbm::Vector6d(dbm::computeCentroidalMomentum(mo, d, q, v));
+        return exclusively(&d, [&] { return dbm::Vector6d(dbm::computeCentroidalMomentum(mo, d, q, v)); });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
       "[linear; angular about the CoM] momentum in world axes.");
   m.def(
       "compute_centroidal_momentum_matrix",
-      [](const dbm::Model& mo, dbm::Data& d) { return Eigen::MatrixXd(dbm::computeCentroidalMomentumMatrix(mo, d)); },
+      [](const dbm::Model& mo, dbm::Data& d) {
+        return exclusively(&d, [&] { return Eigen::MatrixXd(dbm::computeCentroidalMomentumMatrix(mo, d)); });
+      },
       py::arg("model"), py::arg("data"), "6 x nv A_G from the last pass.");
   m.def(
       "compute_centroidal_momentum_matrix",
       [](const dbm::Model& mo, dbm::Data& d, const Vector& q) {
-        return Eigen::MatrixXd(dbm::computeCentroidalMomentumMatrix(mo, d, q));
+        return exclusively(&d, [&] { return Eigen::MatrixXd(dbm::computeCentroidalMomentumMatrix(mo, d, q)); });
       },
       py::arg("model"), py::arg("data"), py::arg("q"), "6 x nv A_G with centroidal momentum = A_G v.");
 

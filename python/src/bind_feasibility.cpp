@@ -1,9 +1,12 @@
 // dynbal.check_motion, can_break, com_offset and MotionChecker: paper section 3 (eq. 19-21).
 #include "bindings.hpp"
+#include "gil.hpp"
 
+#include <dbm/feasibility/motion_batch.hpp>
 #include <dbm/feasibility/motion_checker.hpp>
 
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include <cstring>
@@ -11,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace py = pybind11;
 
@@ -79,6 +83,7 @@ using Vec3 = Eigen::Vector3d;
 
 // A C++ message with MotionDemand's field names turned into this module's argument names.
 std::string withArgumentNames(std::string message) {
+  // (the batch's plurals follow: com_accelerations -> com_accs, angular_momentum_rates -> angmom_rates)
   const std::pair<const char*, const char*> names[] = {{"com_acceleration", "com_acc"},
                                                        {"angular_momentum_rate", "angmom_rate"}};
   for (const auto& [field, argument] : names)
@@ -145,48 +150,125 @@ void bindFeasibility(py::module_& m) {
   py::class_<dbm::MotionChecker>(m, "MotionChecker",
                                  "Feasibility programs on one stance with preallocated LP/QP workspaces\n"
                                  "(no heap allocation per call in C++; consecutive calls warm-start).")
-      .def(py::init<const dbm::Stance&, double>(), py::arg("stance"), py::arg("tolerance") = 1e-9)
+      .def(py::init([](const dbm::Stance& stance, double tolerance) {
+             const dbm::Stance copy = stance;  // taken with the GIL: the programs are built without it
+             return withoutGil([&] { return dbm::MotionChecker(copy, tolerance); });
+           }),
+           py::arg("stance"), py::arg("tolerance") = 1e-9)
       .def(
           "check",
           [](dbm::MotionChecker& c, double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
-             const Vec3Arg& g) { return c.check(demandFrom(mass, com, acc, ldot, g)); },
+             const Vec3Arg& g) {
+            const dbm::MotionDemand d = demandFrom(mass, com, acc, ldot, g);
+            return exclusively(&c, [&] { return c.check(d); });
+          },
           DYNBAL_DEMAND_ARGS, DYNBAL_GRAVITY_ARG)
       .def(
           "can_break",
           [](dbm::MotionChecker& c, const std::string& name, double mass, const Vec3Arg& com, const Vec3Arg& acc,
-             const Vec3Arg& ldot, const Vec3Arg& g) { return c.canBreak(name, demandFrom(mass, com, acc, ldot, g)); },
+             const Vec3Arg& ldot, const Vec3Arg& g) {
+            const dbm::MotionDemand d = demandFrom(mass, com, acc, ldot, g);
+            return exclusively(&c, [&] { return c.canBreak(name, d); });
+          },
           py::arg("name"), DYNBAL_DEMAND_ARGS, DYNBAL_GRAVITY_ARG)
       .def(
           "check_without",
           [](dbm::MotionChecker& c, const std::string& name, double mass, const Vec3Arg& com, const Vec3Arg& acc,
              const Vec3Arg& ldot, const Vec3Arg& g) {
-            return c.checkWithout(c.stance().indexOf(name), demandFrom(mass, com, acc, ldot, g));
+            const dbm::MotionDemand d = demandFrom(mass, com, acc, ldot, g);
+            return exclusively(&c, [&] { return c.checkWithout(c.stance().indexOf(name), d); });
           },
           py::arg("name"), DYNBAL_DEMAND_ARGS, DYNBAL_GRAVITY_ARG)
       .def(
           "com_offset",
           [](dbm::MotionChecker& c, double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
-             const py::object& bound,
-             const Vec3Arg& g) { return c.comOffset(demandFrom(mass, com, acc, ldot, g), boxFrom(bound)); },
+             const py::object& bound, const Vec3Arg& g) {
+            const dbm::MotionDemand d = demandFrom(mass, com, acc, ldot, g);
+            const Vec3 box = boxFrom(bound);
+            return exclusively(&c, [&] { return c.comOffset(d, box); });
+          },
           DYNBAL_DEMAND_ARGS, py::arg("bound") = py::none(), DYNBAL_GRAVITY_ARG);
 
   m.def(
       "check_motion",
       [](const dbm::Stance& s, double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
-         const Vec3Arg& g) { return dbm::checkMotion(s, demandFrom(mass, com, acc, ldot, g)); },
+         const Vec3Arg& g) {
+        const dbm::MotionDemand d = demandFrom(mass, com, acc, ldot, g);
+        const dbm::Stance copy = s;
+        return withoutGil([&] { return dbm::checkMotion(copy, d); });
+      },
       py::arg("stance"), DYNBAL_DEMAND_ARGS, DYNBAL_GRAVITY_ARG,
       "Is the CoM motion feasible on the stance (LP 19)? Returns feasible, margin and one F_ext.");
+  py::class_<dbm::MotionCheckBatch>(m, "MotionCheckBatch",
+                                    "Outcomes of check_motion_batch: numpy arrays with one entry (row) per demand.")
+      .def_property_readonly(
+          "feasible", [](const dbm::MotionCheckBatch& b) { return Eigen::Array<bool, Eigen::Dynamic, 1>(b.feasible); },
+          "(N,) bool: MotionCheck.feasible of each demand")
+      .def_property_readonly(
+          "margin", [](const dbm::MotionCheckBatch& b) { return Eigen::VectorXd(b.margin); },
+          "(N,): MotionCheck.margin of each demand (-inf when the equalities cannot hold)")
+      .def_property_readonly(
+          "wrenches", [](const dbm::MotionCheckBatch& b) { return Eigen::MatrixXd(b.wrenches); },
+          "(N, len(F_ext)): MotionCheck.wrenches of each demand")
+      .def_property_readonly(
+          "status",
+          [](const dbm::MotionCheckBatch& b) {
+            std::vector<std::string> out;
+            out.reserve(b.status.size());
+            for (const dbm::QPStatus st : b.status) out.emplace_back(dbm::toString(st));
+            return out;
+          },
+          "MotionCheck.status of each demand")
+      .def("__len__", [](const dbm::MotionCheckBatch& b) { return b.margin.size(); })
+      .def("__repr__", [](const dbm::MotionCheckBatch& b) {
+        return "MotionCheckBatch(" + std::to_string(b.margin.size()) + " demands, " +
+               std::to_string(b.feasible.count()) + " feasible)";
+      });
+
+  m.def(
+      "check_motion_batch",
+      [](const dbm::Stance& s, double mass, const Eigen::MatrixXd& coms, const std::optional<Eigen::MatrixXd>& accs,
+         const std::optional<Eigen::MatrixXd>& ldots, std::optional<int> threads, const Vec3Arg& g, double tolerance) {
+        const Eigen::MatrixXd zeros = Eigen::MatrixXd::Zero(coms.rows(), 3);
+        const dbm::Stance copy = s;
+        try {
+          return withoutGil([&] {
+            return dbm::checkMotionBatch(copy, mass, coms, accs ? *accs : zeros, ldots ? *ldots : zeros, g.v,
+                                         threads ? *threads : 0, tolerance);
+          });
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(withArgumentNames(e.what()));
+        }
+      },
+      py::arg("stance"), py::arg("mass"), py::arg("coms"), py::arg("com_accs") = py::none(),
+      py::arg("angmom_rates") = py::none(), py::kw_only(), py::arg("threads") = py::none(), DYNBAL_GRAVITY_ARG,
+      py::arg("tolerance") = 1e-9,
+      "check_motion for N demands on one stance: row i of coms, com_accs and angmom_rates ((N, 3) arrays;\n"
+      "None: zeros) with the shared mass and gravity. Entry i equals MotionChecker(stance, tolerance).check\n"
+      "of demand i on a fresh checker (each demand starts cold, so the answer does not depend on threads).\n"
+      "Runs on C++ worker threads (threads: their number, None or 0 for all cores), without the GIL.\n"
+      "Returns a MotionCheckBatch of numpy arrays. ValueError naming the argument (and row) for a shape\n"
+      "other than (N, 3), NaN or inf, mass <= 0 or threads < 0.");
+
   m.def(
       "can_break",
       [](const dbm::Stance& s, const std::string& name, double mass, const Vec3Arg& com, const Vec3Arg& acc,
-         const Vec3Arg& ldot, const Vec3Arg& g) { return dbm::canBreak(s, name, demandFrom(mass, com, acc, ldot, g)); },
+         const Vec3Arg& ldot, const Vec3Arg& g) {
+        const dbm::MotionDemand d = demandFrom(mass, com, acc, ldot, g);
+        const dbm::Stance copy = s;
+        return withoutGil([&] { return dbm::canBreak(copy, name, d); });
+      },
       py::arg("stance"), py::arg("name"), DYNBAL_DEMAND_ARGS, DYNBAL_GRAVITY_ARG,
       "Does the motion stay feasible without the named contact?");
   m.def(
       "com_offset",
       [](const dbm::Stance& s, double mass, const Vec3Arg& com, const Vec3Arg& acc, const Vec3Arg& ldot,
-         const py::object& bound,
-         const Vec3Arg& g) { return dbm::comOffset(s, demandFrom(mass, com, acc, ldot, g), boxFrom(bound)); },
+         const py::object& bound, const Vec3Arg& g) {
+        const dbm::MotionDemand d = demandFrom(mass, com, acc, ldot, g);
+        const Vec3 box = boxFrom(bound);
+        const dbm::Stance copy = s;
+        return withoutGil([&] { return dbm::comOffset(copy, d, box); });
+      },
       py::arg("stance"), DYNBAL_DEMAND_ARGS, py::arg("bound") = py::none(), DYNBAL_GRAVITY_ARG,
       "The smallest CoM shift making the motion feasible (eq. 21); bound: None, a number or 3 numbers\n"
       "(|delta_i| <= bound_i).");

@@ -10,8 +10,10 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "bindings.hpp"
+#include "gil.hpp"
 
 namespace py = pybind11;
 
@@ -121,11 +123,21 @@ void bindGeometry(py::module_& m) {
       "balance_matrix",
       [](const dbm::Contact& contact, const std::string& backend) {
         const dbm::HullBackend b = backendFrom(backend);
-        py::gil_scoped_release release;
-        return dbm::balanceMatrix(contact, b);
+        const dbm::Contact copy = contact;  // what runs without the GIL is this call's own
+        return withoutGil([&] { return dbm::balanceMatrix(copy, b); });
       },
       py::arg("contact"), py::arg("backend") = "qhull",
-      "The Dynamic Balance Matrix of a contact; backend 'qhull' (default) or 'cgal' (exact predicates).");
+      "The Dynamic Balance Matrix of a contact; backend 'qhull' (default) or 'cgal' (exact predicates).\n"
+      "Runs without the GIL.");
+  m.def(
+      "balance_matrices",
+      [](const std::vector<dbm::Contact>& contacts, const std::string& backend, std::optional<int> threads) {
+        const dbm::HullBackend b = backendFrom(backend);
+        return withoutGil([&] { return dbm::balanceMatrices(contacts, b, threads ? *threads : 0); });
+      },
+      py::arg("contacts"), py::arg("backend") = "qhull", py::kw_only(), py::arg("threads") = py::none(),
+      "balance_matrix of each contact, in order, computed on C++ worker threads (threads: their number,\n"
+      "None or 0 for all cores). Runs without the GIL.");
   m.def("wrench_generators", &dbm::wrenchGenerators, py::arg("contact"),
         "(6, n*m) generators [u; r x u] of the contact wrench cone, point-major.");
 
@@ -161,7 +173,13 @@ void bindGeometry(py::module_& m) {
             const std::string n = name ? *name : "contact" + std::to_string(s.contactCount());
             const Eigen::Matrix3d R = rotation ? *rotation : Eigen::Matrix3d::Identity();
             const Eigen::Vector3d p = orZero(position);
-            return dbm ? s.add(n, contact, *dbm, R, p) : s.add(n, contact, R, p);
+            if (dbm) return s.add(n, contact, *dbm, R, p);
+            // The hull without the GIL, on a copy of the contact; the stance itself only ever
+            // changes with the GIL held, so calls that copy it under the GIL see it whole.
+            const dbm::Contact copy = contact;
+            const dbm::HullBackend backend = s.backend();
+            const dbm::BalanceMatrix computed = withoutGil([&] { return dbm::balanceMatrix(copy, backend); });
+            return s.add(n, contact, computed, R, p);
           },
           py::arg("contact"), py::arg("rotation") = py::none(), py::arg("position") = py::none(),
           py::arg("name") = py::none(), py::arg("dbm") = py::none(),

@@ -1,6 +1,7 @@
 // dynbal.ContactTarget, PostureGenerator and the contact planner: postures and contact
 // sequences (paper sections 3 and 5), C++ namespace dbm::planning.
 #include "bindings.hpp"
+#include "gil.hpp"
 
 #include <dbm/planning.hpp>
 
@@ -233,7 +234,8 @@ void bindPlanning(py::module_& m) {
   m.def(
       "make_stance",
       [](const std::vector<ContactTarget>& targets, const std::string& backend) {
-        return dbm::planning::makeStance(targets, dbm::parseHullBackend(backend));
+        const dbm::HullBackend b = dbm::parseHullBackend(backend);
+        return withoutGil([&] { return dbm::planning::makeStance(targets, b); });
       },
       py::arg("targets"), py::arg("backend") = "qhull",
       "The stance the targets make: one contact per target, named by its site, placed on its target.");
@@ -303,8 +305,7 @@ void bindPlanning(py::module_& m) {
             if (reference) request.reference = *reference;
             if (q_init) request.q_init = *q_init;
             setCom(request, com);
-            py::gil_scoped_release release;
-            return g.solve(request);
+            return exclusively(&g, [&] { return g.solve(request); });
           },
           py::arg("contacts"), py::arg("reference") = py::none(), py::arg("com") = py::none(),
           py::arg("q_init") = py::none(),
@@ -312,7 +313,9 @@ void bindPlanning(py::module_& m) {
           "target (3,) or a box [lower, upper] (2, 3); q_init: starting posture (warm start from the\n"
           "previous one along a sequence). Raises ValueError for bad input; an unreachable or\n"
           "unbalanceable request returns success=False with the reason.")
-      .def_property("options", &PostureGenerator::options, &PostureGenerator::setOptions)
+      .def_property(
+          "options", [](PostureGenerator& g) { return exclusively(&g, [&] { return g.options(); }); },
+          [](PostureGenerator& g, const PostureOptions& o) { exclusively(&g, [&] { g.setOptions(o); }); })
       .def_property_readonly("model", &PostureGenerator::model, py::return_value_policy::reference_internal);
 
   bindContactPlanning(m);

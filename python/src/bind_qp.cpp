@@ -1,5 +1,6 @@
 // dynbal.QPSolver, QPProblem, QPSettings and QPResult: the dense active-set solver of dbm/qp.
 #include "bindings.hpp"
+#include "gil.hpp"
 
 #include <dbm/qp/problem.hpp>
 #include <dbm/qp/solver.hpp>
@@ -171,17 +172,20 @@ void bindQp(py::module_& m) {
       .def_property_readonly("n", &dbm::QPSolver::variables)
       .def_property_readonly("n_eq", &dbm::QPSolver::maxEqualities)
       .def_property_readonly("n_ineq", &dbm::QPSolver::maxInequalities)
-      .def_property("settings", &dbm::QPSolver::settings, &dbm::QPSolver::setSettings)
+      .def_property(
+          "settings", [](dbm::QPSolver& s) { return exclusively(&s, [&] { return s.settings(); }); },
+          [](dbm::QPSolver& s, const dbm::QPSettings& settings) { exclusively(&s, [&] { s.setSettings(settings); }); })
       .def_property_readonly(
-          "result", [](const dbm::QPSolver& s) { return copyResult(s.result()); },
+          "result", [](dbm::QPSolver& s) { return exclusively(&s, [&] { return copyResult(s.result()); }); },
           "a copy of the last solve's result (status 'not_run' before the first)")
-      // The GIL stays held in both forms: a solve takes microseconds, and the solver's workspace
-      // must not be entered by two Python threads at once.
+      // Both forms solve without the GIL; exclusively() keeps a second Python thread out of the
+      // solver's workspace until the first is done (gil.hpp).
       .def(
           "solve",
           [](dbm::QPSolver& s, const dbm::QPProblem& problem, const py::object& changed, bool warm_start) {
-            return copyResult(
-                s.solve(problem, changeFrom(changed), warm_start ? dbm::QPStart::Warm : dbm::QPStart::Cold));
+            const dbm::QPChange change = changeFrom(changed);
+            const dbm::QPStart start = warm_start ? dbm::QPStart::Warm : dbm::QPStart::Cold;
+            return exclusively(&s, [&] { return copyResult(s.solve(problem, change, start)); });
           },
           py::arg("problem"), py::arg("changed") = "all", py::kw_only(), py::arg("warm_start") = false,
           "Solves a QPProblem; changed names the parts that differ from the previous solve's ('all', 'none'\n"
@@ -195,16 +199,18 @@ void bindQp(py::module_& m) {
              const OptVector& ub, bool warm_start, const std::optional<Eigen::VectorXi>& active_set,
              const OptVector& x0) {
             const dbm::QPProblem problem = problemFrom(s.variables(), H, g, A, b, C, lower, upper, lb, ub);
-            bool warm = warm_start;
-            if (active_set) {
-              s.setActiveSet(*active_set);
-              warm = true;
-            }
-            if (x0) {
-              s.setInitialPoint(*x0, problem);
-              warm = true;
-            }
-            return copyResult(s.solve(problem, dbm::QPChange::All, warm ? dbm::QPStart::Warm : dbm::QPStart::Cold));
+            return exclusively(&s, [&] {
+              bool warm = warm_start;
+              if (active_set) {
+                s.setActiveSet(*active_set);
+                warm = true;
+              }
+              if (x0) {
+                s.setInitialPoint(*x0, problem);
+                warm = true;
+              }
+              return copyResult(s.solve(problem, dbm::QPChange::All, warm ? dbm::QPStart::Warm : dbm::QPStart::Cold));
+            });
           },
           py::arg("H") = py::none(), py::arg("g") = py::none(), py::kw_only(), py::arg("A") = py::none(),
           py::arg("b") = py::none(), py::arg("C") = py::none(), py::arg("lower") = py::none(),
