@@ -65,6 +65,10 @@ TEST_CASE("friction cones reject bad parameters", "[cone][bad-input]") {
   CHECK_THROWS_AS(FrictionCone(-0.5, 4, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(FrictionCone(nan, 4, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(FrictionCone(inf, 4, 0.0), std::invalid_argument);
+  CHECK_THROWS_WITH(FrictionCone(5e153, 3, 0.0), Catch::Matchers::Contains("mu must be in [0.0001, 10000]"));
+  CHECK_THROWS_WITH(FrictionCone(1e-10, 3, 0.0), Catch::Matchers::Contains("mu must be in [0.0001, 10000]"));
+  CHECK_NOTHROW(FrictionCone(1e4, 4, 0.0));
+  CHECK_NOTHROW(FrictionCone(1e-4, 4, 0.0));
   CHECK_THROWS_AS(FrictionCone(0.5, 2, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(FrictionCone(0.5, -7, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(FrictionCone(0.5, 1000000, 0.0), std::invalid_argument);

@@ -1,0 +1,214 @@
+"""Property-based tests (hypothesis) of the public functions: random shapes, NaN, inf, huge and
+tiny values. Every call returns or raises ValueError/TypeError, never crashes or raises anything
+else, and what it returns holds its documented invariants (unit DBM rows, finite torques)."""
+import os
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+import dynbal
+from dynbal.standing import standing_configuration, standing_controller
+
+# Small example counts and no example database: the whole file runs in a few seconds in CI
+# (derandomised: the same examples every run; DBM_HYPOTHESIS_EXAMPLES=2000 for a longer, random search).
+EXAMPLES = int(os.environ.get("DBM_HYPOTHESIS_EXAMPLES", "60"))
+fast = settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize=EXAMPLES <= 60, suppress_health_check=[HealthCheck.too_slow])
+
+# Every kind of double: NaN, +-inf, huge (1e308), subnormal (5e-324), zeros and ordinary values.
+weird = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from([0.0, -0.0, 1e-300, 5e-324, 1e300, -1e300, 1e-9, 1.0, -1.0]),
+    st.floats(min_value=-10.0, max_value=10.0),
+)
+small_shapes = hnp.array_shapes(min_dims=0, max_dims=3, min_side=0, max_side=7)
+
+
+# A contact point far from the reference point (|r| / size above ~1e3, e.g. a point contact at
+# 7e8 m) gives wrong DBM rows or Qhull's RuntimeError: test_far_reference_point records that bug,
+# and test_contacts_and_balance_matrix computes DBMs only of contacts within 10 m of their frame.
+NEAR = 10.0
+
+
+def arrays(shape=small_shapes, elements=weird):
+    return hnp.arrays(np.float64, shape, elements=elements)
+
+
+def outcome(f, *args, **kwargs):
+    """f's result, or None when it rejected the input as documented (ValueError or TypeError)."""
+    try:
+        return f(*args, **kwargs)
+    except (ValueError, TypeError):
+        return None
+
+
+def shaped(shape, extra=None, elements=weird):
+    """Arrays of the given shape (mostly weird entries), or of a random shape now and then."""
+    exact = arrays(shape, elements)
+    return st.one_of(exact, exact, arrays(elements=elements), extra if extra is not None else st.none())
+
+
+cones = st.builds(
+    lambda mu, faces, orientation: outcome(dynbal.FrictionCone, mu, faces, orientation),
+    weird,
+    st.one_of(st.integers(-3, 40), st.sampled_from([2**31 + 1, -(2**40), 5000])),
+    st.sampled_from(["A", "B", "C"]),
+)
+good_cone = dynbal.FrictionCone(0.7, 6)
+
+
+@fast
+@given(mu=weird, faces=st.integers(-10, 5000), phase=st.one_of(st.none(), weird))
+def test_friction_cone(mu, faces, phase):
+    cone = outcome(dynbal.FrictionCone, mu, faces, phase=phase)
+    if cone is not None:
+        assert np.isfinite(cone.face_form()).all()
+        assert cone.faces == faces
+
+
+@fast
+@given(
+    vertices=shaped((5, 2)),
+    points=shaped((2, 2)),
+    location=shaped((2,)),
+    reference=shaped((3,)),
+    cone=cones,
+)
+def test_contacts_and_balance_matrix(vertices, points, location, reference, cone):
+    cone = cone or good_cone
+    for make in (
+        lambda: dynbal.SurfaceContact(vertices=vertices, cone=cone, reference=reference),
+        lambda: dynbal.LineContact(points=points, cone=cone, reference=reference),
+        lambda: dynbal.PointContact(cone=cone, location=location, reference=reference),
+    ):
+        contact = outcome(make)
+        if contact is None or max(np.abs(contact.vertices).max(), np.abs(contact.reference).max()) > NEAR:
+            continue
+        for backend in ("qhull", "cgal"):
+            dbm = outcome(dynbal.balance_matrix, contact, backend=backend)
+            if dbm is not None:
+                assert np.isfinite(dbm.Z).all() and dbm.Z.shape[1] == 6
+                np.testing.assert_allclose(np.linalg.norm(dbm.Z, axis=1), 1.0, atol=1e-9)
+        outcome(dynbal.balance_matrices, [contact, contact], threads=2)
+
+
+@pytest.mark.xfail(strict=True, reason="DBM of a contact whose reference point is far from it (|r| / size > ~1e3): "
+                   "Qhull's RuntimeError or wrong rows, found by test_contacts_and_balance_matrix; to fix in balance_matrix")
+def test_far_reference_point():
+    sole = [[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05]]
+    for r in (1e3, 1e154):
+        for contact, rows in (
+            (dynbal.SurfaceContact(vertices=sole, cone=good_cone, reference=[r, r, r]), 54),
+            (dynbal.PointContact(cone=good_cone, reference=[r, r, r]), 6),
+            (dynbal.PointContact(cone=good_cone, location=[7e8, 7e8]), 6),
+        ):
+            try:
+                dbm = dynbal.balance_matrix(contact)
+            except ValueError:
+                continue
+            assert dbm.Z.shape[0] == rows  # the rows of the same contact about a near reference point
+
+
+FOOT = dynbal.SurfaceContact(vertices=[[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05]], cone=good_cone)
+FOOT_DBM = dynbal.balance_matrix(FOOT)
+
+
+def flat_stance():
+    s = dynbal.Stance()
+    s.add(FOOT, position=[0, 0.1, 0], name="left", dbm=FOOT_DBM)
+    s.add(FOOT, position=[0, -0.1, 0], name="right", dbm=FOOT_DBM)
+    return s
+
+
+@fast
+@given(rotation=shaped((3, 3)), position=shaped((3,)), name=st.one_of(st.none(), st.text(max_size=5)))
+def test_stance_add(rotation, position, name):
+    s = flat_stance()
+    before = len(s)
+    index = outcome(s.add, dynbal.PointContact(cone=good_cone), rotation=rotation, position=position, name=name)
+    assert len(s) == before + (index is not None)  # a rejected add leaves the stance as it was
+    if index is not None:
+        Z, E = s.composite_matrix()
+        assert np.isfinite(Z).all() and np.isfinite(s.contact_matrix([0, 0, 1])).all()
+
+
+@fast
+@given(mass=weird, com=shaped((3,)), acc=shaped((3,)), ldot=shaped((3,)), gravity=shaped((3,)), bound=weird)
+def test_motion_checker(mass, com, acc, ldot, gravity, bound):
+    checker = dynbal.MotionChecker(flat_stance())
+    kwargs = {"mass": mass, "com": com, "com_acc": acc, "angmom_rate": ldot}
+    g = {} if gravity is None else {"gravity": gravity}
+    check = outcome(checker.check, **kwargs, **g)
+    if check is not None:
+        assert not np.isnan(check.margin)
+        force = mass * (np.asarray(acc, dtype=float) - np.asarray([0, 0, -9.81] if gravity is None else gravity))
+        assert check.feasible == (check.margin >= -1e-9 * max(1.0, np.linalg.norm(force)))
+    outcome(checker.can_break, "left", **kwargs, **g)
+    outcome(checker.com_offset, **kwargs, bound=bound, **g)
+    outcome(dynbal.check_motion, flat_stance(), **kwargs, **g)
+
+
+@fast
+@given(mass=weird, coms=shaped((4, 3)), accs=shaped((4, 3), st.none()), threads=st.one_of(st.none(), st.integers(-2, 3)))
+def test_check_motion_batch(mass, coms, accs, threads):
+    batch = outcome(dynbal.check_motion_batch, flat_stance(), mass, coms, accs, threads=threads)
+    if batch is not None:
+        assert batch.margin.shape == (len(batch),) and not np.isnan(batch.margin).any()
+
+
+qp_entries = weird.filter(lambda x: not 0 < abs(x) < 1e-150)
+
+
+@pytest.mark.xfail(strict=True, reason="QPSolver: equality rows of 1e-300 entries give status 'optimal' with x = NaN "
+                   "(found by test_qp_solver; src/qp)")
+def test_qp_tiny_rows():
+    result = dynbal.QPSolver(2, 2, 0).solve(np.zeros((2, 2)), np.zeros(2), A=np.full((2, 2), 1e-300), b=np.zeros(2),
+                                            lb=np.zeros(2), ub=np.zeros(2))
+    assert result.status != "optimal" or np.isfinite(result.x).all()
+
+
+@fast
+@given(
+    n=st.integers(-1, 6),
+    n_eq=st.integers(-1, 3),
+    n_ineq=st.integers(-1, 4),
+    data=st.data(),
+)
+def test_qp_solver(n, n_eq, n_ineq, data):
+    solver = outcome(dynbal.QPSolver, n, n_eq, n_ineq)
+    if solver is None:
+        return
+    part = {
+        "H": (n, n), "g": (n,), "A": (n_eq, n), "b": (n_eq,), "C": (n_ineq, n),
+        "lower": (n_ineq,), "upper": (n_ineq,), "lb": (n,), "ub": (n,),
+    }
+    # Entries of 0 < |x| < 1e-150 are left to test_qp_tiny_rows (a known bug: NaN x, status optimal).
+    kwargs = {k: data.draw(shaped(shape, st.none(), qp_entries), label=k) for k, shape in part.items()}
+    H, g = kwargs.pop("H"), kwargs.pop("g")
+    result = outcome(solver.solve, H, g, **kwargs, warm_start=data.draw(st.booleans()))
+    if result is not None and result.status == "optimal":
+        assert np.isfinite(result.x).all()
+
+
+@pytest.fixture(scope="module")
+def controller():
+    model = dynbal.Model.humanoid()
+    q0 = standing_configuration(model)
+    return model, q0, standing_controller(model, q0)
+
+
+@settings(fast, max_examples=max(1, EXAMPLES * 2 // 3))
+@given(data=st.data())
+def test_controller_compute(controller, data):
+    model, q0, ctrl = controller
+    q = data.draw(st.one_of(shaped((model.nq,)), st.just(q0 + 0.0)), label="q")
+    if isinstance(q, np.ndarray) and q.shape == (model.nq,) and data.draw(st.booleans()):
+        q[3:7] = q0[3:7]  # a unit quaternion, so that the rest of q gets a chance
+    v = data.draw(shaped((model.nv,)), label="v")
+    out = outcome(ctrl.compute, q, v)
+    if out is not None:
+        assert np.isfinite(out.tau).all() and np.isfinite(out.wrenches).all()
+    # Whatever came before, a good tick still gives a finite answer.
+    assert np.isfinite(ctrl.compute(q0, np.zeros(model.nv)).tau).all()
