@@ -228,13 +228,14 @@ void bindFeasibility(py::module_& m) {
   m.def(
       "check_motion_batch",
       [](const dbm::Stance& s, double mass, const Eigen::MatrixXd& coms, const std::optional<Eigen::MatrixXd>& accs,
-         const std::optional<Eigen::MatrixXd>& ldots, std::optional<int> threads, const Vec3Arg& g, double tolerance) {
+         const std::optional<Eigen::MatrixXd>& ldots, std::optional<int> threads, const Vec3Arg& g, double tolerance,
+         bool warm_start) {
         const Eigen::MatrixXd zeros = Eigen::MatrixXd::Zero(coms.rows(), 3);
         const dbm::Stance copy = s;
         try {
           return withoutGil([&] {
             return dbm::checkMotionBatch(copy, mass, coms, accs ? *accs : zeros, ldots ? *ldots : zeros, g.v,
-                                         threads ? *threads : 0, tolerance);
+                                         threads ? *threads : 0, tolerance, warm_start);
           });
         } catch (const std::invalid_argument& e) {
           throw py::value_error(withArgumentNames(e.what()));
@@ -242,10 +243,12 @@ void bindFeasibility(py::module_& m) {
       },
       py::arg("stance"), py::arg("mass"), py::arg("coms"), py::arg("com_accs") = py::none(),
       py::arg("angmom_rates") = py::none(), py::kw_only(), py::arg("threads") = py::none(), DYNBAL_GRAVITY_ARG,
-      py::arg("tolerance") = 1e-9,
+      py::arg("tolerance") = 1e-9, py::arg("warm_start") = false,
       "check_motion for N demands on one stance: row i of coms, com_accs and angmom_rates ((N, 3) arrays;\n"
       "None: zeros) with the shared mass and gravity. Entry i equals MotionChecker(stance, tolerance).check\n"
-      "of demand i on a fresh checker (each demand starts cold, so the answer does not depend on threads).\n"
+      "of demand i on a fresh checker (each demand starts cold, so the answer does not depend on threads;\n"
+      "warm_start=True starts each LP from the previous demand's active set on its worker: faster along a\n"
+      "trajectory, the same margins up to rounding, possibly other optimal wrenches).\n"
       "Runs on C++ worker threads (threads: their number, None or 0 for all cores), without the GIL.\n"
       "Returns a MotionCheckBatch of numpy arrays. ValueError naming the argument (and row) for a shape\n"
       "other than (N, 3), NaN or inf, mass <= 0 or threads < 0.");

@@ -25,7 +25,7 @@ void requireDemandRows(const Eigen::MatrixXd& rows, Eigen::Index count, const ch
 MotionCheckBatch checkMotionBatch(const Stance& stance, double mass, const Eigen::MatrixXd& coms,
                                   const Eigen::MatrixXd& com_accelerations,
                                   const Eigen::MatrixXd& angular_momentum_rates, const Eigen::Vector3d& gravity,
-                                  int threads, double tolerance) {
+                                  int threads, double tolerance, bool warm_start) {
   // Every input is checked before any work starts (a demand's own checks repeat them per row).
   if (!(mass > 0) || !std::isfinite(mass)) detail::fail("mass must be finite and > 0, got " + detail::show(mass));
   if (coms.cols() != 3)
@@ -53,7 +53,7 @@ MotionCheckBatch checkMotionBatch(const Stance& stance, double mass, const Eigen
       demand.com = coms.row(i).transpose();
       demand.com_acceleration = com_accelerations.row(i).transpose();
       demand.angular_momentum_rate = angular_momentum_rates.row(i).transpose();
-      programs.resetWarmStart();  // cold, as a fresh checker's first call: independent of the chunking
+      if (!warm_start) programs.resetWarmStart();  // cold, as a fresh checker's first call
       const MotionCheck& check = programs.check(demand, -1);
       out.feasible(i) = check.feasible;
       out.margin(i) = check.margin;

@@ -29,6 +29,10 @@ def test_batch_equals_single_checks(rng):
                 assert b.feasible[i] == single.feasible
                 assert b.status[i] == single.status
                 np.testing.assert_array_equal(b.wrenches[i], single.wrenches)
+        warm = dynbal.check_motion_batch(st, mass, coms, accs, ldots, threads=2, warm_start=True)
+        np.testing.assert_array_equal(warm.feasible, batches[0].feasible)
+        finite = np.isfinite(batches[0].margin)
+        np.testing.assert_allclose(warm.margin[finite], batches[0].margin[finite], rtol=1e-9, atol=1e-9 * mass * 10)
         b = batches[0]
         assert len(b) == 25 and b.feasible.dtype == bool and b.margin.shape == (25,)
         assert b.wrenches.shape == (25, st.wrench_size)

@@ -19,8 +19,11 @@ struct MotionCheckBatch {
 
 /// The margin LP of MotionChecker::check for N demands on one stance: row i of coms,
 /// com_accelerations and angular_momentum_rates (each N x 3) with the shared mass and gravity.
-/// Entry i equals MotionChecker(stance, tolerance).check(demand i) on a fresh checker: every
-/// demand starts cold, so the results depend neither on the order nor on the thread count.
+/// By default entry i equals MotionChecker(stance, tolerance).check(demand i) on a fresh checker,
+/// bit for bit: every demand starts cold, so the results depend neither on the order nor on the
+/// thread count. warm_start: each worker starts every LP from the previous demand's active set in
+/// its chunk (faster when consecutive demands are alike, as along a trajectory); the margins and
+/// verdicts are the same up to the LP's rounding, the wrenches may be another optimal F_ext.
 /// threads: worker threads (0: all cores; never more than N). Throws std::invalid_argument naming
 /// the argument (and the row) for a shape other than N x 3, a NaN or infinite entry, mass <= 0, a
 /// stance without contacts, a bad tolerance or threads < 0; nothing runs then.
@@ -29,6 +32,6 @@ MotionCheckBatch checkMotionBatch(const Stance& stance, double mass, const Eigen
                                   const Eigen::MatrixXd& com_accelerations,
                                   const Eigen::MatrixXd& angular_momentum_rates,
                                   const Eigen::Vector3d& gravity = Eigen::Vector3d(0.0, 0.0, -9.81), int threads = 0,
-                                  double tolerance = 1e-9);
+                                  double tolerance = 1e-9, bool warm_start = false);
 
 }  // namespace dbm
