@@ -70,8 +70,9 @@ def main(argv=None):
     cores = os.cpu_count()
     print(f"{cores} cores; throughput in demands per second, best of {args.repeats}\n")
     print("| stance | feasible | batch, 1 worker | batch, all cores | warm batch, all cores "
-          "| Python loop of MotionChecker.check | cdd GIWC per demand | batch (all) / loop | batch (all) / cdd |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "| Python loop of MotionChecker.check | cdd GIWC per demand | cold (all) / loop | warm (all) / loop "
+          "| cold (all) / cdd |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for label, build in (("2 feet (flat)", two_feet), ("2 feet (30/45 deg slopes)", sloped_feet),
                          ("2 feet + 2 hands", feet_and_hands)):
         st, placed, com = build()
@@ -100,7 +101,8 @@ def main(argv=None):
             print(f"warning: {label}: {disagree} of {k} verdicts differ from cdd's", file=sys.stderr)
         rate = [n / t1, n / tall, n / twarm, n / tloop, 1 / tcdd]
         print(f"| {label} | {batch.feasible.mean():.0%} | {rate[0]:,.0f} | {rate[1]:,.0f} | {rate[2]:,.0f} "
-              f"| {rate[3]:,.0f} | {rate[4]:,.0f} | {rate[1] / rate[3]:.1f}x | {rate[1] / rate[4]:,.0f}x |", flush=True)
+              f"| {rate[3]:,.0f} | {rate[4]:,.0f} | {rate[1] / rate[3]:.1f}x | {rate[2] / rate[3]:.1f}x "
+              f"| {rate[1] / rate[4]:,.0f}x |", flush=True)
 
     contacts = random_surfaces(rng, args.contacts)
     dbms = dynbal.balance_matrices(contacts)

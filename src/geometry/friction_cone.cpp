@@ -15,14 +15,14 @@ constexpr double kPi = 3.14159265358979323846;
 // rows are NaN and below 1e-10 the hull fails (found by tests/python/test_properties.py).
 // [1e-4, 1e4] is far wider than any physical contact.
 constexpr double kMinFriction = 1e-4, kMaxFriction = 1e4;
-}
+}  // namespace
 
 FrictionCone::FrictionCone(double mu, int faces, double phase) : mu_(mu), faces_(faces), phase_(phase) {
   detail::requireFinite(mu, "friction coefficient mu");
   if (!(mu > 0.0)) detail::fail("friction coefficient mu must be > 0, got " + detail::show(mu));
   if (mu < kMinFriction || mu > kMaxFriction)
-    detail::fail("friction coefficient mu must be in [" + detail::show(kMinFriction) + ", " + detail::show(kMaxFriction) +
-                 "], got " + detail::show(mu));
+    detail::fail("friction coefficient mu must be in [" + detail::show(kMinFriction) + ", " +
+                 detail::show(kMaxFriction) + "], got " + detail::show(mu));
   if (faces < 3) detail::fail("a friction pyramid needs at least 3 faces, got " + detail::show(faces));
   // Past a few thousand faces the pyramid is the cone to machine precision and the hull
   // sizes explode; refuse rather than run for hours.

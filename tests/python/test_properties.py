@@ -15,7 +15,8 @@ from dynbal.standing import standing_configuration, standing_controller
 # Small example counts and no example database: the whole file runs in a few seconds in CI
 # (derandomised: the same examples every run; DBM_HYPOTHESIS_EXAMPLES=2000 for a longer, random search).
 EXAMPLES = int(os.environ.get("DBM_HYPOTHESIS_EXAMPLES", "60"))
-fast = settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize=EXAMPLES <= 60, suppress_health_check=[HealthCheck.too_slow])
+fast = settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize=EXAMPLES <= 60,
+                suppress_health_check=[HealthCheck.too_slow])
 
 # Every kind of double: NaN, +-inf, huge (1e308), subnormal (5e-324), zeros and ordinary values.
 weird = st.one_of(
@@ -95,7 +96,8 @@ def test_contacts_and_balance_matrix(vertices, points, location, reference, cone
 
 
 @pytest.mark.xfail(strict=True, reason="DBM of a contact whose reference point is far from it (|r| / size > ~1e3): "
-                   "Qhull's RuntimeError or wrong rows, found by test_contacts_and_balance_matrix; to fix in balance_matrix")
+                   "Qhull's RuntimeError or wrong rows, found by test_contacts_and_balance_matrix; to fix in "
+                   "balance_matrix")
 def test_far_reference_point():
     sole = [[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05]]
     for r in (1e3, 1e154):
@@ -151,7 +153,8 @@ def test_motion_checker(mass, com, acc, ldot, gravity, bound):
 
 
 @fast
-@given(mass=weird, coms=shaped((4, 3)), accs=shaped((4, 3), st.none()), threads=st.one_of(st.none(), st.integers(-2, 3)))
+@given(mass=weird, coms=shaped((4, 3)), accs=shaped((4, 3), st.none()),
+       threads=st.one_of(st.none(), st.integers(-2, 3)))
 def test_check_motion_batch(mass, coms, accs, threads):
     batch = outcome(dynbal.check_motion_batch, flat_stance(), mass, coms, accs, threads=threads)
     if batch is not None:

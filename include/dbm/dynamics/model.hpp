@@ -53,6 +53,8 @@ struct UrdfOptions {
   bool floating_base = true;  ///< put a 6-DoF free joint ("root_joint") above the root link
 };
 
+/// Thread safety: read-only once built, so any number of threads may share one Model, each with
+/// its own Data; addFrame must not run while another thread uses the model.
 class Model {
  public:
   // ---- construction -------------------------------------------------------------------

@@ -16,6 +16,7 @@ namespace feasibility_detail {
 class MotionPrograms;
 }
 
+/// Not thread-safe: one checker per thread (the stance it was built from may be shared).
 /// Feasibility programs on one stance, with their LP/QP workspaces built once: after
 /// construction, check(), canBreak() and comOffset() allocate no heap memory. Consecutive calls
 /// warm-start from the previous active set.

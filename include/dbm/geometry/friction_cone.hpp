@@ -10,7 +10,8 @@ namespace dbm {
 /// is phase = pi/m; orientation "B" (edges in the x-z and y-z planes) is phase = 0.
 class FrictionCone {
  public:
-  /// Throws std::invalid_argument unless mu is finite and > 0, faces >= 3 and phase is finite.
+  /// Throws std::invalid_argument unless 1e-4 <= mu <= 1e4 (outside it the hulls lose facets),
+  /// 3 <= faces <= 4096 and phase is finite.
   FrictionCone(double mu, int faces, double phase);
   static FrictionCone typeA(double mu, int faces);
   static FrictionCone typeB(double mu, int faces);
