@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs everything, lints (scripts/lint.sh: formatting, naming, ruff, stubtest), then runs every
 # test: the C++ Catch2 suite, the find_package consumers (shared and static libdbm), the pytest
-# suite, the colcon build, and the C++ suite again under ASan + UBSan.
+# suite, the colcon build, and the C++ suite again under ASan + UBSan. ThreadSanitizer on the
+# [threads] cases is opt-in: scripts/tsan.sh (a third full library build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install.sh
