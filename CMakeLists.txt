@@ -13,10 +13,15 @@ option(DBM_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(DBM_BUILD_PYTHON "Build the dynbal Python extension" OFF)
 option(BUILD_SHARED_LIBS "Build libdbm as a shared library" ON)
 option(DBM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DBM_SANITIZE_THREAD "Build with ThreadSanitizer (scripts/tsan.sh)" OFF)
 
 if(DBM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(DBM_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 include(GNUInstallDirs)
@@ -29,6 +34,8 @@ find_package(urdfdom REQUIRED)
 # Ipopt (Debian: coinor-libipopt-dev) for the posture generator of dbm::planning; it ships a
 # pkg-config file, no CMake package.
 find_package(PkgConfig REQUIRED)
+# std::thread for the batch calls (checkMotionBatch, balanceMatrices).
+find_package(Threads REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # One library; every source under src/ belongs to it (each module keeps its own folder).
@@ -43,7 +50,8 @@ target_include_directories(dbm PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # urdfdom through its imported target (not its urdfdom_LIBRARIES paths), so that a static libdbm's
 # export names it and dbmConfig.cmake can find it for the consumer's link.
-target_link_libraries(dbm PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r CGAL::CGAL urdfdom::urdfdom_model PkgConfig::IPOPT)
+target_link_libraries(dbm PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r CGAL::CGAL urdfdom::urdfdom_model PkgConfig::IPOPT
+  Threads::Threads)
 target_include_directories(dbm SYSTEM PRIVATE ${IPOPT_INCLUDE_DIRS})
 
 # Where the built-in robot description lives: in the source tree for builds, under share/ once installed.
