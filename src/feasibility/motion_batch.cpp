@@ -44,7 +44,7 @@ MotionCheckBatch checkMotionBatch(const Stance& stance, double mass, const Eigen
   out.wrenches.setZero(n, stance.wrenchSize());
   out.status.assign(static_cast<std::size_t>(n), QPStatus::NotRun);
   detail::parallelChunks(static_cast<std::size_t>(n), workers, [&](std::size_t begin, std::size_t end) {
-    feasibility_detail::MotionPrograms programs(stance, tolerance);  // checks the stance and the tolerance
+    detail::MotionPrograms programs(stance, tolerance);  // checks the stance and the tolerance
     MotionDemand demand;
     demand.mass = mass;
     demand.gravity = gravity;
