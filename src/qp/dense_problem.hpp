@@ -223,13 +223,21 @@ struct DenseProblem {
     computeInequalityNorms();
   }
 
+  /// Rows whose norm is below this yet not zero have lost their scale to underflow (their squared
+  /// norm is below the smallest normal double): every tolerance relative to them would be wrong.
+  static constexpr double kTinyNorm = 1e-150;
+  int tiny_equality = -1;    ///< a row of A with 0 < |row| < kTinyNorm (-1: none), set with the norms
+  int tiny_inequality = -1;  ///< the same for C
+
   // The norms of the rows of A and of C in use (1 for a zero row); false when one is not finite.
   bool computeEqualityNorms() {
     bool finite = true;
+    tiny_equality = -1;
     for (int k = 0; k < ne; ++k) {
       const double v = At.col(k).norm();
       finite = finite && std::isfinite(v);
       eq_norm(k) = v > 0 ? v : 1.0;
+      if (v < kTinyNorm && tiny_equality < 0 && At.col(k).cwiseAbs().maxCoeff() > 0.0) tiny_equality = k;
     }
     return finite;
   }
@@ -254,6 +262,10 @@ struct DenseProblem {
     auto norm = row_norm.head(m).array();
     norm = norm.sqrt();  // vectorised: a square root per row in a scalar loop costs its latency
     const bool finite = norm.isFinite().all();
+    tiny_inequality = -1;
+    if ((norm < kTinyNorm).any())  // zero rows, or rows that underflowed: only those are scanned
+      for (int i = 0; i < m && tiny_inequality < 0; ++i)
+        if (norm[i] < kTinyNorm && C.row(i).head(n).cwiseAbs().maxCoeff() > 0.0) tiny_inequality = i;
     norm = (norm > 0).select(norm, 1.0);
     return finite;
   }

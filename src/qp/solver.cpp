@@ -45,6 +45,12 @@ void requireProblemShape(int n, int nEq, int nIneq, const QPProblemView& q) {
 }
 
 // Debug builds: the parts the caller said are unchanged are the workspace's copies.
+[[noreturn]] void failTinyRow(const char* name, int row, const Eigen::Ref<const Eigen::MatrixXd>& M) {
+  fail(std::string(name) + "'s row " + show(row) + " is not zero but its largest entry, " +
+       show(M.row(row).cwiseAbs().maxCoeff()) + ", is below " + show(detail::DenseProblem::kTinyNorm) +
+       ": its squared norm underflows, so no tolerance can be relative to it. Scale the row (or set it to zero)");
+}
+
 void assertUnchanged(const detail::DenseProblem& p, const QPProblemView& q, QPChange kept) {
 #ifdef NDEBUG
   (void)p, (void)q, (void)kept;
@@ -207,10 +213,12 @@ void QPSolver::readProblem(const QPProblemView& problem, QPChange read) {
   if (hasAny(read, QPChange::A)) {
     p.ne = ne;
     if (!p.copyA(q.A)) detail::requireFinite(q.A, "A");
+    if (p.tiny_equality >= 0) failTinyRow("A", p.tiny_equality, q.A);
   }
   if (hasAny(read, QPChange::C)) {
     p.m = m;
     if (!p.copyC(q.C)) detail::requireFinite(q.C, "C");
+    if (p.tiny_inequality >= 0) failTinyRow("C", p.tiny_inequality, q.C);
   }
   if (hasAny(read, QPChange::G)) p.g = q.g;
   if (hasAny(read, QPChange::B) && ne > 0) p.b.head(ne) = q.b;

@@ -161,15 +161,22 @@ def test_check_motion_batch(mass, coms, accs, threads):
         assert batch.margin.shape == (len(batch),) and not np.isnan(batch.margin).any()
 
 
-qp_entries = weird.filter(lambda x: not 0 < abs(x) < 1e-150)
+qp_entries = weird
 
 
-@pytest.mark.xfail(strict=True, reason="QPSolver: equality rows of 1e-300 entries give status 'optimal' with x = NaN "
-                   "(found by test_qp_solver; src/qp)")
 def test_qp_tiny_rows():
-    result = dynbal.QPSolver(2, 2, 0).solve(np.zeros((2, 2)), np.zeros(2), A=np.full((2, 2), 1e-300), b=np.zeros(2),
-                                            lb=np.zeros(2), ub=np.zeros(2))
-    assert result.status != "optimal" or np.isfinite(result.x).all()
+    """Rows whose squared norm underflows (found by test_qp_solver: status 'optimal' with x = NaN)
+    are refused, naming the row; rows of 1e-150 and zero rows are solved."""
+    solver = dynbal.QPSolver(2, 2, 1)
+    for name in ("A", "C"):
+        parts = {"A": np.eye(2), "b": np.zeros(2), "C": np.ones((1, 2)), "upper": np.ones(1)}
+        parts[name] = np.full_like(parts[name], 1e-300)
+        with pytest.raises(ValueError, match=f"{name}'s row 0 is not zero"):
+            solver.solve(np.eye(2), np.zeros(2), **parts)
+    result = solver.solve(np.eye(2), -np.ones(2), A=np.array([[1e-150, 0.0], [0.0, 0.0]]), b=np.zeros(2),
+                          C=np.zeros((1, 2)), upper=np.ones(1))
+    assert result.status == "optimal"
+    np.testing.assert_allclose(result.x, [0.0, 1.0], atol=1e-9)
 
 
 @fast
@@ -187,7 +194,6 @@ def test_qp_solver(n, n_eq, n_ineq, data):
         "H": (n, n), "g": (n,), "A": (n_eq, n), "b": (n_eq,), "C": (n_ineq, n),
         "lower": (n_ineq,), "upper": (n_ineq,), "lb": (n,), "ub": (n,),
     }
-    # Entries of 0 < |x| < 1e-150 are left to test_qp_tiny_rows (a known bug: NaN x, status optimal).
     kwargs = {k: data.draw(shaped(shape, st.none(), qp_entries), label=k) for k, shape in part.items()}
     H, g = kwargs.pop("H"), kwargs.pop("g")
     result = outcome(solver.solve, H, g, **kwargs, warm_start=data.draw(st.booleans()))
