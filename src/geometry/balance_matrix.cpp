@@ -21,13 +21,16 @@ HullBackend parseHullBackend(const std::string& name) {
 
 const char* toString(HullBackend backend) { return backend == HullBackend::Cgal ? "cgal" : "qhull"; }
 
-Eigen::Matrix<double, 6, Eigen::Dynamic> wrenchGenerators(const Contact& contact) {
+namespace {
+
+// The generators of eq. 11 with moments about `point` (contact frame).
+Eigen::Matrix<double, 6, Eigen::Dynamic> generatorsAbout(const Contact& contact, const Eigen::Vector3d& point) {
   const auto U = contact.cone().spanForm();
   const MatrixX2d& v = contact.vertices();
   const Eigen::Index m = U.cols();
   Eigen::Matrix<double, 6, Eigen::Dynamic> G(6, v.rows() * m);
   for (Eigen::Index i = 0; i < v.rows(); ++i) {
-    const Eigen::Vector3d r = Eigen::Vector3d(v(i, 0), v(i, 1), 0.0) - contact.reference();
+    const Eigen::Vector3d r = Eigen::Vector3d(v(i, 0), v(i, 1), 0.0) - point;
     for (Eigen::Index j = 0; j < m; ++j) {
       const Eigen::Vector3d u = U.col(j);
       G.col(i * m + j) << u, r.cross(u);
@@ -36,7 +39,31 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> wrenchGenerators(const Contact& contact
   return G;
 }
 
+}  // namespace
+
+Eigen::Matrix<double, 6, Eigen::Dynamic> wrenchGenerators(const Contact& contact) {
+  return generatorsAbout(contact, contact.reference());
+}
+
 namespace {
+
+// A reference point further than kFarReference times the contact's extent (at least
+// kMinExtent) from the contact's centre would put generator coordinates of very different
+// sizes in one hull, which Qhull misjudges (flat simplices, lost facets): the rows are computed
+// about the centre and moved. Beyond kMaxReference times the extent, the moved rows' entries
+// would dwarf the friction terms below double precision: refused.
+constexpr double kFarReference = 100.0;
+constexpr double kMaxReference = 1e12;
+constexpr double kMinExtent = 0.01;  // m: the extent a point contact is given
+
+// Rows of wrenches [F; M_a] (moments about a) rewritten for [F; M_b], d = b - a: since
+// M_a = M_b + d x F, z_F . F + z_M . M_a = (z_F - d x z_M) . F + z_M . M_b.
+void moveRows(MatrixX6d& rows, const Eigen::Vector3d& d) {
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+    const Eigen::Vector3d zm = rows.row(i).tail<3>().transpose();
+    rows.row(i).head<3>() -= d.cross(zm).transpose();
+  }
+}
 
 // Eq. 12: every generator has F_z = 1, so dropping that coordinate gives its 5-D point.
 Eigen::MatrixXd fiveDimensionalPoints(const Eigen::Matrix<double, 6, Eigen::Dynamic>& G) {
@@ -137,8 +164,38 @@ bool facetRows(const detail::Hyperplanes& planes, const AffineSpan& span, const 
 
 }  // namespace
 
+namespace {
+BalanceMatrix hullRows(const Contact& contact, const Eigen::Vector3d& point, HullBackend backend);
+}  // namespace
+
 BalanceMatrix balanceMatrix(const Contact& contact, HullBackend backend) {
-  const Eigen::Matrix<double, 6, Eigen::Dynamic> G = wrenchGenerators(contact);
+  const MatrixX2d& v = contact.vertices();
+  const Eigen::Vector3d centre(v.col(0).mean(), v.col(1).mean(), 0.0);
+  double extent = kMinExtent;
+  for (Eigen::Index i = 0; i < v.rows(); ++i)
+    extent = std::max(extent, (v.row(i).transpose() - centre.head<2>()).norm());
+  const Eigen::Vector3d d = contact.reference() - centre;
+  if (d.norm() <= kFarReference * extent) return hullRows(contact, contact.reference(), backend);
+  if (!(d.norm() <= kMaxReference * extent))
+    detail::fail("the contact's reference point is " + detail::show(d.norm()) + " m from the contact's centre, over " +
+                 detail::show(kMaxReference) + " times its extent (" + detail::show(extent) +
+                 " m): too far for DBM rows in double precision");
+  BalanceMatrix out = hullRows(contact, centre, backend);
+  moveRows(out.Z, d);
+  out.Z.rowwise().normalize();
+  if (out.E.rows() > 0) {
+    moveRows(out.E, d);
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(out.E.transpose());
+    out.E = (qr.householderQ() * Eigen::MatrixXd::Identity(6, out.E.rows())).transpose();
+  }
+  out.reference = contact.reference();
+  return out;
+}
+
+namespace {
+
+BalanceMatrix hullRows(const Contact& contact, const Eigen::Vector3d& point, HullBackend backend) {
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> G = generatorsAbout(contact, point);
   const Eigen::MatrixXd P = fiveDimensionalPoints(G);
 
   // The generator points span a 5-D hull for a surface contact, less for a line or a point:
@@ -155,7 +212,7 @@ BalanceMatrix balanceMatrix(const Contact& contact, HullBackend backend) {
   span.basis = svd.matrixU().leftCols(span.dim);
 
   BalanceMatrix out;
-  out.reference = contact.reference();
+  out.reference = point;
   out.E.resize(5 - span.dim, 6);
   for (int e = 0; e < 5 - span.dim; ++e) {
     const Eigen::Matrix<double, 5, 1> n = svd.matrixU().col(span.dim + e);
@@ -184,6 +241,8 @@ BalanceMatrix balanceMatrix(const Contact& contact, HullBackend backend) {
     throw std::runtime_error("Qhull returned a hyperplane that cuts the contact's generators");
   return out;
 }
+
+}  // namespace
 
 bool BalanceMatrix::contains(const Vector6d& w, double tol) const {
   detail::requireFinite(w, "wrench");

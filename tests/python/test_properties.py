@@ -27,9 +27,8 @@ weird = st.one_of(
 small_shapes = hnp.array_shapes(min_dims=0, max_dims=3, min_side=0, max_side=7)
 
 
-# A contact point far from the reference point (|r| / size above ~1e3, e.g. a point contact at
-# 7e8 m) gives wrong DBM rows or Qhull's RuntimeError: test_far_reference_point records that bug,
-# and test_contacts_and_balance_matrix computes DBMs only of contacts within 10 m of their frame.
+# Contacts far from their frame's origin or reference point are test_far_reference_point's: here
+# the DBMs are computed only of contacts within 10 m, where every drawn shape is a fair hull.
 NEAR = 10.0
 
 
@@ -95,22 +94,36 @@ def test_contacts_and_balance_matrix(vertices, points, location, reference, cone
         outcome(dynbal.balance_matrices, [contact, contact], threads=2)
 
 
-@pytest.mark.xfail(strict=True, reason="DBM of a contact whose reference point is far from it (|r| / size > ~1e3): "
-                   "Qhull's RuntimeError or wrong rows, found by test_contacts_and_balance_matrix; to fix in "
-                   "balance_matrix")
 def test_far_reference_point():
+    """A reference point far from the contact (found by test_contacts_and_balance_matrix: Qhull's
+    RuntimeError, or lost rows): the DBM has the near reference's rows, and it holds exactly the
+    wrenches that are positive combinations of the contact's generators (eq. 11, about that far
+    point). Beyond 1e12 times the contact's extent it is refused with ValueError."""
+    rng = np.random.default_rng(3)
     sole = [[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05]]
-    for r in (1e3, 1e154):
+    for r in (1e3, 1e6):
         for contact, rows in (
-            (dynbal.SurfaceContact(vertices=sole, cone=good_cone, reference=[r, r, r]), 54),
-            (dynbal.PointContact(cone=good_cone, reference=[r, r, r]), 6),
-            (dynbal.PointContact(cone=good_cone, location=[7e8, 7e8]), 6),
+            (dynbal.SurfaceContact(vertices=sole, cone=good_cone, reference=[r, -r, r]), 54),
+            (dynbal.PointContact(cone=good_cone, reference=[r, r, -r]), 6),
+            (dynbal.PointContact(cone=good_cone, location=[7e8 * r / 1e6, 7e8]), 6),
         ):
-            try:
-                dbm = dynbal.balance_matrix(contact)
-            except ValueError:
-                continue
-            assert dbm.Z.shape[0] == rows  # the rows of the same contact about a near reference point
+            dbm = dynbal.balance_matrix(contact)
+            assert dbm.Z.shape[0] == rows
+            np.testing.assert_allclose(dbm.reference, contact.reference)
+            G = dynbal.wrench_generators(contact)
+            inside = G @ rng.uniform(0.1, 1.0, (G.shape[1], 20))
+            # Margins, not contains(): its tolerance is relative to |w|, which the far moments
+            # dominate. The rows are unit, so margins shrink like 1 / |reference|, but keep their sign.
+            for w in inside.T:  # strictly inside: every generator weighted
+                assert dbm.margin(w) > 0.0
+                if dbm.E.shape[0]:
+                    assert np.abs(dbm.E @ w).max() <= 1e-12 * np.abs(w).max()
+            pulled = inside.copy()
+            pulled[:3] *= -1.0  # a pull: negative normal force with the same moments
+            for w in pulled.T:
+                assert dbm.margin(w) < 0.0 or (dbm.E.shape[0] and np.abs(dbm.E @ w).max() > 1e-6)
+    with pytest.raises(ValueError, match="too far"):
+        dynbal.balance_matrix(dynbal.SurfaceContact(vertices=sole, cone=good_cone, reference=[1e154] * 3))
 
 
 FOOT = dynbal.SurfaceContact(vertices=[[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05]], cone=good_cone)
