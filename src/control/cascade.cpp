@@ -1,7 +1,5 @@
 #include "cascade.hpp"
 
-#include "householder.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -48,12 +46,10 @@ void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings)
   tieBreakSlot_ = fresh;
   slack_.clear();
   slack_.resize(levels);
-  directionQr_.clear();
   projected_.clear();
   int maxRows = 1;
   for (const ReducedLevel& level : p.levels()) {
     const int rows = level.equality ? level.rows : 0;
-    directionQr_.emplace_back(d_, rows);
     projected_.emplace_back(Eigen::MatrixXd::Zero(d_, rows));
     maxRows = std::max(maxRows, rows);
   }
@@ -219,7 +215,7 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
     heldUpper_ = trialUpper_;
     pending_.clear();
   }
-  addDirections(k, count);
+  addDirections(count);
 }
 
 void Cascade::solveTieBreak(const ReducedProblem& p) {
@@ -342,19 +338,38 @@ int Cascade::newDirections(const ReducedProblem& p, int k) {
   // Directions whose pivot is below rank_tolerance times G's scale are already (nearly) fixed.
   const double threshold = settings_.rank_tolerance * p.levels()[static_cast<std::size_t>(k)].scale;
   if (!(threshold > 0.0)) return 0;
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr = directionQr_[static_cast<std::size_t>(k)];
-  qr.compute(P);
-  const int size = std::min(d_ - fixed_, static_cast<int>(std::min(P.rows(), P.cols())));
+  // Gram-Schmidt with column pivoting: the column of P with the largest norm left joins the
+  // basis, and the others lose their component along it, until the largest left is below the
+  // threshold. The pivots are those of a column-pivoted QR of P (|R_ii|), at a cost that follows
+  // the directions found (a level of 27 rows adding 12 directions pays 12 sweeps, not 27).
+  const int size = std::min(d_ - fixed_, std::min(d_, rows));
+  auto norms = rowScratch_.head(rows);
+  norms = P.colwise().squaredNorm().transpose();
   int count = 0;
-  while (count < size && std::abs(qr.matrixQR()(count, count)) > threshold) ++count;
+  while (count < size) {
+    Eigen::Index pivot = 0;
+    const double largest = norms.maxCoeff(&pivot);
+    if (!(std::sqrt(largest) > threshold)) break;
+    auto q = basis_.col(count);
+    q = P.col(pivot);
+    // Once more off the basis so far: P's columns lost it once already, this removes what
+    // rounding left ("twice is enough").
+    for (int j = 0; j < count; ++j) q -= basis_.col(j).dot(q) * basis_.col(j);
+    q /= q.norm();
+    norms[pivot] = 0.0;
+    P.col(pivot).setZero();
+    for (int c = 0; c < rows; ++c) {
+      if (norms[c] == 0.0) continue;
+      P.col(c) -= q.dot(P.col(c)) * q;
+      norms[c] = P.col(c).squaredNorm();
+    }
+    ++count;
+  }
   return count;
 }
 
-void Cascade::addDirections(int k, int count) {
-  auto basis = basis_.leftCols(count);
-  basis.setZero();
-  basis.topRows(count).setIdentity();
-  applyQ(directionQr_[static_cast<std::size_t>(k)], basis, work_);
+void Cascade::addDirections(int count) {
+  auto basis = basis_.leftCols(count);  // newDirections' orthonormal directions
   if (fixed_ > 0) {  // once more off the fixed directions, against rounding
     auto coefficients = scratch_.topLeftCorner(fixed_, count);
     coefficients.noalias() = Q_.topRows(fixed_) * basis;

@@ -30,7 +30,6 @@
 #include <chrono>
 
 #include <Eigen/Core>
-#include <Eigen/QR>
 #include <memory>
 #include <vector>
 
@@ -101,8 +100,8 @@ class Cascade {
   // Projects level k's G off the fixed directions and factorises it; returns how many new
   // directions it has.
   int newDirections(const ReducedProblem& p, int k);
-  // Appends those directions to the fixed ones, valued at u_.
-  void addDirections(int k, int count);
+  // Appends those directions (newDirections leaves them in basis_) to the fixed ones, valued at u_.
+  void addDirections(int count);
   void enableRows(const ReducedProblem& p, int k, Eigen::VectorXd& lower, Eigen::VectorXd& upper) const;
 
   CascadeSettings settings_;
@@ -120,9 +119,7 @@ class Cascade {
   std::vector<Slot> levelSlots_, checkSlots_;
   Slot tieBreakSlot_;
   std::vector<SlackWorkspace> slack_;
-  // Directions of each equality level.
-  std::vector<Eigen::ColPivHouseholderQR<Eigen::MatrixXd>> directionQr_;
-  std::vector<Eigen::MatrixXd> projected_;  // d x rows (G projected off Q, transposed)
+  std::vector<Eigen::MatrixXd> projected_;  // per equality level: d x rows (G projected off Q, transposed)
   Eigen::MatrixXd basis_, scratch_;         // d x max rows
   Eigen::VectorXd work_;
   Eigen::VectorXd empty_;
