@@ -12,7 +12,7 @@ the same MuJoCo scene and friction; only the controller's contacts, and the CoM 
 and draws, per scenario, each sole's slide (its tangential displacement since its stance began, measured in
 MuJoCo) against time, with where the run stopped and why; and writes the numbers as JSON.
 
-    PYTHONPATH=python python benchmarks/scenario_ablation.py [--slope-steps 5] [--ramp-steps 3]
+    PYTHONPATH=build/release/python python benchmarks/scenario_ablation.py [--slope-steps 5] [--ramp-steps 3]
         [--variants dbm,dbm8,dbm4-outer,zmp] [--scenarios slope,ramp] [-o docs/scenario_ablation.png]
         [--json docs/scenario_ablation.json]
 
@@ -21,15 +21,11 @@ One core, sequential runs (the machine is shared); some 1-2 minutes of wall time
 
 import argparse
 import json
-import os
-import sys
 import time
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
-
-from dynbal.sim import scenario  # noqa: E402
+from dynbal.sim import scenario
 
 COLORS = {"dbm": "tab:green", "dbm8": "tab:blue", "dbm4-outer": "tab:orange", "zmp": "tab:red"}
 
