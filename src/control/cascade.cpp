@@ -370,7 +370,7 @@ int Cascade::newDirections(const ReducedProblem& p, int k) {
 
 void Cascade::addDirections(int count) {
   auto basis = basis_.leftCols(count);  // newDirections' orthonormal directions
-  if (fixed_ > 0) {  // once more off the fixed directions, against rounding
+  if (fixed_ > 0) {                     // once more off the fixed directions, against rounding
     auto coefficients = scratch_.topLeftCorner(fixed_, count);
     coefficients.noalias() = Q_.topRows(fixed_) * basis;
     basis.noalias() -= Q_.topRows(fixed_).transpose() * coefficients;
