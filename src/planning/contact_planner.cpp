@@ -391,6 +391,19 @@ ContactPlan planPhases(const Model& model, const World& world, const std::vector
     if (phases[i].contacts.empty())
       fail("phase " + std::to_string(i) + " ('" + phases[i].description + "') has no contacts");
     validateTargets(model, phases[i].contacts, ("phase " + std::to_string(i)).c_str());
+    // A step moves one limb: a phase placing two (e.g. both hands at once) would be executed as
+    // the first one's move, with the second limb's contact never made.
+    const std::vector<ContactTarget>& before = i == 0 ? start : phases[i - 1].contacts;
+    std::string placed;
+    for (const ContactTarget& t : phases[i].contacts) {
+      const int k = indexOfSite(before, t.site);
+      const ContactTarget* was = k >= 0 ? &before[static_cast<std::size_t>(k)] : nullptr;
+      if (was && was->position == t.position && was->rotation == t.rotation) continue;
+      if (!placed.empty())
+        fail("phase " + std::to_string(i) + " ('" + phases[i].description + "') places both " + placed + " and " +
+             t.site + ": one limb per phase");
+      placed = t.site;
+    }
   }
   ContactPlan plan;
   plan.start = start;

@@ -119,7 +119,8 @@ Scene rampScene(const Model& model) {
   scene.start = {leftGround, rightGround};
   scene.phases = {{"the left foot lifted: single support on the right foot", {rightGround}},
                   {"left foot on the ramp", {leftRamp, rightGround}},
-                  {"hands on the handlebars (point contacts)", {leftRamp, rightGround, leftHand, rightHand}},
+                  {"left hand on the handlebars (a point contact)", {leftRamp, rightGround, leftHand}},
+                  {"right hand on the handlebars (a point contact)", {leftRamp, rightGround, leftHand, rightHand}},
                   {"the right foot lifted: the left foot and the hands hold the robot",
                    {leftRamp, leftHand, rightHand}},
                   {"right foot on top, the left foot reduced to its front-edge line contact",

@@ -201,10 +201,29 @@ TEST_CASE("planner: the section 5.1 phases are statically feasible and the edge 
       CHECK_FALSE(dbm::checkMotion(stance.without("left_sole"), demand).feasible);
     }
   }
-  CHECK(plan.steps[1].surface == "ramp");
-  CHECK(plan.steps[2].surface == "handlebars");
-  CHECK(plan.steps[4].surface == "top");
-  CHECK(plan.steps[6].surface == "top");
+  // One limb per step: the hands reach the handlebars one after the other.
+  const std::vector<std::string> limbs = {"left_sole",  "left_sole",  "left_hand_contact", "right_hand_contact",
+                                          "right_sole", "right_sole", "left_sole",         "left_sole"};
+  const std::vector<std::string> surfaces = {"", "ramp", "handlebars", "handlebars", "", "top", "", "top"};
+  REQUIRE(plan.steps.size() == limbs.size());
+  for (std::size_t i = 0; i < limbs.size(); ++i) {
+    CHECK(plan.steps[i].limb == limbs[i]);
+    CHECK(plan.steps[i].surface == surfaces[i]);
+  }
+}
+
+TEST_CASE("planner: a phase placing two limbs at once is refused", "[planning]") {
+  const dbm::Model& model = humanoidModel();
+  const auto scene = dbm::planning::rampScene(model);
+  // Both hands on the handlebars in one phase: the step would make only the first one's contact.
+  std::vector<dbm::planning::Phase> phases(scene.phases.begin(), scene.phases.begin() + 2);
+  phases.push_back(scene.phases[3]);
+  phases.back().description = "both hands";
+  const std::string message =
+      "phase 2 ('both hands') places both left_hand_contact and right_hand_contact: one limb per phase";
+  CHECK_THROWS_WITH(dbm::planning::planPhases(model, scene.world, scene.start, phases, scene.options), message);
+  CHECK_THROWS_AS(dbm::planning::planPhases(model, scene.world, scene.start, phases, scene.options),
+                  std::invalid_argument);
 }
 
 TEST_CASE("planner: the plan as JSON", "[planning]") {

@@ -75,7 +75,7 @@ def test_slope_without_the_patch_is_never_reordered(model, slope_plans):
 
 def test_ramp_phases_feasible_and_the_edge_needed(model):
     scene = dynbal.scenes.ramp(model=model)
-    assert scene.cycle == [] and len(scene.phases) == 7
+    assert scene.cycle == [] and len(scene.phases) == 8
     plan = scene.plan(model)
     assert plan.complete, plan.reason
     kinds_seen = set()
@@ -90,7 +90,12 @@ def test_ramp_phases_feasible_and_the_edge_needed(model):
             # The front edge carries what the rest cannot: without it the robot falls.
             assert not dynbal.check_motion(stance.without("left_sole"), mass=model.total_mass, com=com).feasible
     assert kinds_seen == {"point", "line", "surface"}
-    assert [s.surface for s in plan.steps] == ["", "ramp", "handlebars", "", "top", "", "top"]
+    assert [s.surface for s in plan.steps] == ["", "ramp", "handlebars", "handlebars", "", "top", "", "top"]
+    # one limb per step: the hands one after the other
+    assert [s.limb for s in plan.steps[2:4]] == ["left_hand_contact", "right_hand_contact"]
+    both = list(scene.phases[:2]) + [dynbal.Phase("both hands", scene.phases[3].contacts)]
+    with pytest.raises(ValueError, match="places both left_hand_contact and right_hand_contact"):
+        dynbal.plan_phases(model, scene.world, scene.start, both, scene.options)
 
 
 def test_plan_json(model, slope_plans, tmp_path):

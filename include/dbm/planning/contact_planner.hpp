@@ -94,7 +94,8 @@ ContactPlan planContacts(const Model& model, const World& world, const std::vect
 /// first that went away; its surface the world surface under it (empty for a lift); its
 /// margin_before that of the previous stance without the limb (a lift or a move) or whole (a new
 /// contact), at the previous posture; its reason the phase's description. Stops early when a
-/// posture cannot be found.
+/// posture cannot be found. Throws std::invalid_argument when a phase places (moves or adds) more
+/// than one contact site: one limb moves per step.
 struct Phase {
   std::string description;
   std::vector<ContactTarget> contacts;

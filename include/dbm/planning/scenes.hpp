@@ -58,11 +58,11 @@ Scene slopeScene(const Model& model, double patch_mu = 0.2);
 ///  all with mu = 0.8 and the paper's 4-faced pyramid (type A).
 /// The robot starts standing on the ground, feet at (0, +-0.1, 0), facing the ramp. Phases (the
 /// paper's, with the single supports of the swings made explicit): the left foot lifted (single
-/// support); the left foot on the ramp, 0.15 m up it; hands on the handlebars at (0.7, +-0.2,
-/// 0.7); the right foot lifted; the right foot on top at (0.75, -0.1, 0.3) with the left foot
-/// reduced to its front-edge line contact (its two front corners); the left foot lifted; the
-/// left foot on top at (0.75, 0.1, 0.3). The reference posture is a slight crouch.
-/// Throws std::invalid_argument when the model lacks the humanoid's sites or joints.
+/// support); the left foot on the ramp, 0.15 m up it; the left hand, then the right hand, on the
+/// handlebars at (0.7, +-0.2, 0.7) (one limb per step); the right foot lifted; the right foot on
+/// top at (0.75, -0.1, 0.3) with the left foot reduced to its front-edge line contact (its two
+/// front corners); the left foot lifted; the left foot on top at (0.75, 0.1, 0.3). The reference
+/// posture is a slight crouch. Throws std::invalid_argument when the model lacks the humanoid's sites or joints.
 Scene rampScene(const Model& model);
 
 }  // namespace dbm::planning
