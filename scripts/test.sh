@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # Installs everything, lints (scripts/lint.sh: formatting, naming, ruff, stubtest), then runs every
 # test: the C++ Catch2 suite, the find_package consumers (shared and static libdbm), the pytest
-# suite, the colcon build, and the C++ suite again under ASan + UBSan. ThreadSanitizer on the
-# [threads] cases is opt-in: scripts/tsan.sh (a third full library build).
+# suite, the colcon build, the C++ suite again under ASan + UBSan, and the [threads] cases under
+# ThreadSanitizer (scripts/tsan.sh, a third library build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install.sh
 root=$PWD
 jobs=${JOBS:-2}
-# ccache (installed by install.sh) makes a rebuild of unchanged sources cheap: the three builds
-# below share most translation units with earlier runs on this machine.
+# ccache (installed by install.sh) makes a rebuild of unchanged sources cheap: the builds below
+# share most translation units with earlier runs on this machine. The sanitizer builds compile
+# with -g, for which ccache hashes the working directory unless told not to (CCACHE_NOHASHDIR):
+# without it, a checkout in a new place would rebuild them all.
 if command -v ccache >/dev/null; then
-  export CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_BASEDIR="$root" CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
+  export CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_BASEDIR="$root" CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}" \
+    CCACHE_NOHASHDIR=1
 fi
 
 echo "==> lint"
@@ -37,4 +40,6 @@ cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDBM_SANITIZE=ON -DD
   -DCMAKE_CXX_FLAGS="-O1" >/dev/null
 cmake --build build/asan -j"$jobs" --target dbm_tests
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 build/asan/tests/dbm_tests "~[slow]~[.]"
+echo "==> the [threads] cases under ThreadSanitizer"
+JOBS=$jobs bash scripts/tsan.sh
 echo "all test stages passed"
