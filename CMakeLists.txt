@@ -14,6 +14,7 @@ option(DBM_BUILD_PYTHON "Build the dynbal Python extension" OFF)
 option(BUILD_SHARED_LIBS "Build libdbm as a shared library" ON)
 option(DBM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DBM_SANITIZE_THREAD "Build with ThreadSanitizer (scripts/tsan.sh)" OFF)
+option(DBM_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (Clang; scripts/fuzz.sh)" OFF)
 
 if(DBM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -22,6 +23,17 @@ endif()
 if(DBM_SANITIZE_THREAD)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+endif()
+
+if(DBM_BUILD_FUZZERS)
+  # libFuzzer ships with Clang only. The library gets the coverage instrumentation of the fuzzer
+  # (fuzzer-no-link) and the sanitizers; tests/fuzz links each harness with -fsanitize=fuzzer.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DBM_BUILD_FUZZERS needs Clang (e.g. CXX=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 include(GNUInstallDirs)
@@ -86,4 +98,7 @@ if(DBM_BUILD_TESTS)
 endif()
 if(DBM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(DBM_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

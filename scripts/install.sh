@@ -9,6 +9,7 @@ packages=(build-essential cmake ninja-build pkg-config git
   catch2 libbenchmark-dev liburdfdom-dev coinor-libipopt-dev libblas-dev liblapack-dev
   colcon python3-colcon-cmake python3-colcon-ros python3-venv
   clang-format clang-tidy ccache
+  clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer (libclang_rt.fuzzer) with ASan + UBSan
   libegl1 libgl1-mesa-dri libosmesa6)  # headless rendering of `dynbal scenario` (MUJOCO_GL=egl, osmesa fallback)
 missing=()
 for p in "${packages[@]}"; do

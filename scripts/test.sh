@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs everything, lints (scripts/lint.sh: formatting, naming, ruff, stubtest), then runs every
 # test: the C++ Catch2 suite, the find_package consumers (shared and static libdbm), the pytest
-# suite, the colcon build, and the C++ suite again under ASan + UBSan. ThreadSanitizer on the
+# suite, the colcon build, the C++ suite again under ASan + UBSan, and the libFuzzer harnesses of
+# tests/fuzz (scripts/fuzz.sh, a clang-14 build). ThreadSanitizer on the
 # [threads] cases is opt-in: scripts/tsan.sh (a third full library build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,4 +38,7 @@ cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDBM_SANITIZE=ON -DD
   -DCMAKE_CXX_FLAGS="-O1" >/dev/null
 cmake --build build/asan -j"$jobs" --target dbm_tests
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 build/asan/tests/dbm_tests "~[slow]~[.]"
+
+echo "==> fuzzing (libFuzzer, ASan+UBSan, ${FUZZ_SECONDS:-60} s per harness)"
+JOBS=$jobs bash scripts/fuzz.sh
 echo "all test stages passed"

@@ -1,0 +1,212 @@
+// libFuzzer harness: dbm::control::WholeBodyController ticks on the built-in humanoid with a
+// decoded contact set (soles, hands, partial soles, odd friction), task targets and gains, and
+// random states (q, v), sometimes adversarial. Bad input must throw std::invalid_argument; a
+// tick that returns must give finite values that satisfy level 0 (the equations of motion and
+// the contact constraints) and, where it reports the torque-limit and contact-stability levels
+// satisfied, the limits and the composite DBM.
+#include <dbm/control.hpp>
+#include <dbm/dynamics.hpp>
+#include <dbm/geometry.hpp>
+
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fuzz_common.hpp"
+
+namespace {
+
+using dbm::fuzz::adversarialDouble;
+using dbm::fuzz::mostlyInRange;
+namespace control = dbm::control;
+
+const dbm::Model& humanoid() {
+  static const dbm::Model model = dbm::Model::humanoid();
+  return model;
+}
+
+// Knees and elbows bent, soles near z = 0 (as the controller tests' standing configuration).
+const Eigen::VectorXd& standing() {
+  static const Eigen::VectorXd q = [] {
+    const dbm::Model& model = humanoid();
+    Eigen::VectorXd config = dbm::neutralConfiguration(model);
+    for (const std::string side : {"left", "right"}) {
+      config[model.jointQIndex(side + "_hip_pitch")] = -0.3;
+      config[model.jointQIndex(side + "_knee")] = 0.6;
+      config[model.jointQIndex(side + "_ankle_pitch")] = -0.3;
+      config[model.jointQIndex(side + "_shoulder_pitch")] = -0.4;
+      config[model.jointQIndex(side + "_elbow")] = -0.8;
+    }
+    dbm::Data data(model);
+    dbm::forwardKinematics(model, data, config);
+    config[2] = -dbm::getFramePlacement(model, data, model.frameId("left_sole")).translation.z();
+    return config;
+  }();
+  return q;
+}
+
+dbm::FrictionCone decodeCone(FuzzedDataProvider& in) {
+  const double mu = in.ConsumeIntegralInRange<int>(0, 7) == 0 ? (in.ConsumeBool() ? 1e-3 : 1e3)
+                                                              : mostlyInRange(in, 0.1, 1.5, 32);
+  return dbm::FrictionCone::typeA(mu, in.ConsumeIntegralInRange<int>(3, 8));
+}
+
+void addContacts(FuzzedDataProvider& in, control::WholeBodyController& ctrl) {
+  const dbm::Model& model = ctrl.model();
+  const unsigned mask = in.ConsumeIntegral<std::uint8_t>();
+  for (const char* sole : {"left_sole", "right_sole"}) {
+    if (!(mask & (sole[0] == 'l' ? 1u : 2u))) continue;
+    const dbm::Contact full = dbm::Contact::fromSite(model.contactSite(sole), decodeCone(in));
+    switch (in.ConsumeIntegralInRange<int>(0, 3)) {
+      case 0: ctrl.addContact(sole, full.partial({0, 1})); break;                                  // an edge
+      case 1: ctrl.addContact(sole, full.partial({in.ConsumeIntegralInRange<int>(0, 4)})); break;  // a corner
+      default: ctrl.addContact(sole, full);
+    }
+  }
+  Eigen::Matrix3d wall;
+  wall << 0.0, 0.0, -1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0;
+  for (const char* hand : {"left_hand_contact", "right_hand_contact"}) {
+    if (!(mask & (hand[0] == 'l' ? 4u : 8u))) continue;
+    std::optional<Eigen::Matrix3d> rotation;
+    if (in.ConsumeBool()) rotation = wall;
+    if (in.ConsumeIntegralInRange<int>(0, 7) == 0) {  // any matrix: mostly not a rotation
+      Eigen::Matrix3d R;
+      for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = mostlyInRange(in, -1.0, 1.0, 4);
+      rotation = R;
+    }
+    ctrl.addContact(hand, dbm::Contact::point(decodeCone(in)), rotation);
+  }
+  if (mask & 16u) {  // a tiny (1 mm) polygon under the pelvis's frame
+    dbm::MatrixX2d square(4, 2);
+    square << 0.0, 0.0, 1e-3, 0.0, 1e-3, 1e-3, 0.0, 1e-3;
+    ctrl.addContact("pelvis", dbm::Contact::surface(square, decodeCone(in)));
+  }
+}
+
+std::vector<control::Level> decodeTasks(FuzzedDataProvider& in, const dbm::Model& model) {
+  control::TorqueLimits limits;
+  switch (in.ConsumeIntegralInRange<int>(0, 3)) {
+    case 0: limits.limit = Eigen::VectorXd::Constant(1, mostlyInRange(in, 0.0, 200.0)); break;
+    case 1:
+      limits.limit = Eigen::VectorXd::Constant(model.nv - 6, 150.0);
+      limits.limit[in.ConsumeIntegralInRange<int>(0, model.nv - 7)] = 0.0;  // a failed motor
+      break;
+    default: break;  // the model's effort limits
+  }
+  control::ComTask com;
+  com.kp = mostlyInRange(in, 0.0, 100.0);
+  com.kd = mostlyInRange(in, 0.0, 30.0);
+  for (int k = 0; k < 3; ++k) com.target[k] = mostlyInRange(in, -0.2, 0.2) + (k == 2 ? 0.9 : 0.0);
+  for (int k = 0; k < 3; ++k) com.acceleration[k] = mostlyInRange(in, -5.0, 5.0);
+  control::FrameTask hand;
+  hand.frame = "left_hand_contact";
+  hand.mask = static_cast<control::FrameMask>(in.ConsumeIntegralInRange<int>(0, 2));
+  hand.acceleration = Eigen::VectorXd::Zero(hand.mask == control::FrameMask::Full ? 6 : 3);
+  for (Eigen::Index k = 0; k < hand.acceleration.size(); ++k) hand.acceleration[k] = mostlyInRange(in, -5.0, 5.0);
+  control::OrientationTask trunk;
+  trunk.frame = "pelvis";
+  trunk.kp = mostlyInRange(in, 0.0, 200.0);
+  trunk.kd = mostlyInRange(in, 0.0, 40.0);
+  control::PostureTask posture;
+  posture.target = standing();
+  posture.kp = mostlyInRange(in, 0.0, 100.0);
+  posture.kd = mostlyInRange(in, 0.0, 30.0);
+  control::JointLimits jointLimits;
+  jointLimits.horizon = mostlyInRange(in, 0.001, 0.2);
+  std::vector<control::Level> levels{limits, control::ContactStability{}};
+  if (in.ConsumeBool()) levels.emplace_back(jointLimits);
+  if (in.ConsumeBool())
+    levels.emplace_back(control::Level{com, hand});
+  else {
+    levels.emplace_back(com);
+    levels.emplace_back(hand);
+  }
+  levels.emplace_back(trunk);
+  levels.emplace_back(posture);
+  return levels;
+}
+
+void decodeState(FuzzedDataProvider& in, const dbm::Model& model, Eigen::VectorXd& q, Eigen::VectorXd& v) {
+  q = standing();
+  const double spread = in.ConsumeFloatingPointInRange<double>(0.0, 1.0);
+  for (int i = 7; i < model.nq; ++i)
+    q[i] = std::min(std::max(q[i] + spread * mostlyInRange(in, -1.0, 1.0, 64), model.lower_position_limit[i]),
+                    model.upper_position_limit[i]);
+  if (in.ConsumeBool()) {  // a random base orientation and position
+    Eigen::Vector4d quaternion;
+    for (int k = 0; k < 4; ++k) quaternion[k] = in.ConsumeFloatingPointInRange<double>(-1.0, 1.0);
+    if (quaternion.norm() > 1e-3) q.segment<4>(3) = quaternion.normalized();
+    for (int k = 0; k < 3; ++k) q[k] += mostlyInRange(in, -1.0, 1.0, 64);
+  }
+  if (in.ConsumeIntegralInRange<int>(0, 31) == 0)
+    q[in.ConsumeIntegralInRange<int>(0, model.nq - 1)] = adversarialDouble(in);
+  v.setZero(model.nv);
+  const double speed = in.ConsumeBool() ? 1.0 : 20.0;
+  for (int i = 0; i < model.nv; ++i) v[i] = mostlyInRange(in, -speed, speed, 256);
+}
+
+void checkOutput(control::WholeBodyController& ctrl, const control::ControlOutput& out, const Eigen::VectorXd& q,
+                 const Eigen::VectorXd& v, bool budgeted) {
+  const int levelCount = static_cast<int>(ctrl.levels().size());
+  DBM_FUZZ_CHECK(out.tau.size() == ctrl.torqueSize() && out.qdd.size() == ctrl.accelerationSize());
+  DBM_FUZZ_CHECK(out.wrenches.size() == ctrl.wrenchSize());
+  DBM_FUZZ_CHECK(dbm::fuzz::allFinite(out.x) && dbm::fuzz::allFinite(out.tau) && dbm::fuzz::allFinite(out.qdd) &&
+                 dbm::fuzz::allFinite(out.wrenches));
+  DBM_FUZZ_CHECK(static_cast<int>(out.levels.size()) == levelCount);
+  DBM_FUZZ_CHECK(out.levels_solved <= levelCount && (budgeted || out.levels_solved == levelCount));
+  for (const control::LevelReport& level : out.levels)
+    DBM_FUZZ_CHECK(std::isfinite(level.residual) && level.residual >= 0.0);
+  // Level 0, from the problem's own matrices: the answer satisfies it to rounding.
+  const std::vector<control::HierarchyLevel> problem = ctrl.hierarchy(q, v);
+  const control::HierarchyLevel& zero = problem.front();
+  const double scale = 1.0 + zero.b.cwiseAbs().maxCoeff() + zero.A.cwiseAbs().maxCoeff() * out.x.cwiseAbs().maxCoeff();
+  DBM_FUZZ_CHECK((zero.A * out.x - zero.b).cwiseAbs().maxCoeff() <= 1e-6 * scale);
+  // Torque limits (level 1) and contact stability (level 2), when reported satisfied: a residual
+  // below satisfied_tolerance (1e-8) leaves each row at most 1e-4 outside its bounds.
+  for (int k = 0; k < 2; ++k) {
+    if (!out.levels[k].satisfied) continue;
+    const control::HierarchyLevel& level = problem[k + 1];
+    if (level.C.rows() == 0) continue;
+    const Eigen::VectorXd cx = level.C * out.x;
+    const double tol = 1e-4 + 1e-9 * (1.0 + cx.cwiseAbs().maxCoeff());
+    DBM_FUZZ_CHECK((level.lower - cx).maxCoeff() <= tol && (cx - level.upper).maxCoeff() <= tol);
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t size) {
+  FuzzedDataProvider in(bytes, size);
+  const dbm::Model& model = humanoid();
+  try {
+    control::ControllerSettings settings;
+    if (in.ConsumeIntegralInRange<int>(0, 7) == 0) settings.force_weight = adversarialDouble(in, 1.0);
+    if (in.ConsumeIntegralInRange<int>(0, 7) == 0) settings.rank_tolerance = adversarialDouble(in, 1e-6);
+    control::WholeBodyController ctrl(model, settings);
+    addContacts(in, ctrl);
+    ctrl.setTasks(decodeTasks(in, model));
+    Eigen::VectorXd q, v;
+    for (int tick = 0; tick < 3 && in.remaining_bytes() > 0; ++tick) {
+      decodeState(in, model, q, v);
+      try {
+        if (in.ConsumeIntegralInRange<int>(0, 7) == 0) {
+          const double budget = in.ConsumeBool() ? adversarialDouble(in, 1e-3) : 1e-6;
+          checkOutput(ctrl, ctrl.compute(q, v, budget), q, v, true);
+        } else {
+          checkOutput(ctrl, ctrl.compute(q, v), q, v, false);
+        }
+      } catch (const std::invalid_argument&) {
+        // documented: q or v of the wrong size or not finite, a bad time budget
+      }
+      if (in.ConsumeIntegralInRange<int>(0, 3) == 0)
+        ctrl.task<control::ComTask>("com").kp = mostlyInRange(in, -1.0, 50.0);
+    }
+  } catch (const std::invalid_argument&) {
+    // documented: settings out of range, bad contacts, tasks
+  }
+  return 0;
+}
