@@ -49,11 +49,26 @@ MatrixX2d convexHull2d(const MatrixX2d& points, double tol) {
 
 double extent(const MatrixX2d& points) { return points.rows() ? std::max(1.0, points.cwiseAbs().maxCoeff()) : 1.0; }
 
+// Contact points further than this from their frame's origin (metres) are refused: beyond it the
+// contact's centre, extent and generators overflow or lose every digit of the contact's size
+// (libFuzzer found 1e308 coordinates reaching the hull as a runtime_error).
+constexpr double kMaxCoordinate = 1e9;
+
+void requireModerate(const MatrixX2d& points, const char* name) {
+  for (Eigen::Index i = 0; i < points.rows(); ++i)
+    for (Eigen::Index k = 0; k < 2; ++k)
+      if (std::abs(points(i, k)) > kMaxCoordinate)
+        detail::fail(std::string(name) + " must be within " + detail::show(kMaxCoordinate) +
+                     " m of the contact frame's origin, got " + detail::show(points(i, k)) + " at (" + detail::show(i) +
+                     ", " + detail::show(k) + ")");
+}
+
 }  // namespace
 
 Contact::Contact(ContactKind kind, MatrixX2d vertices, const FrictionCone& cone, const Eigen::Vector3d& reference)
     : kind_(kind), vertices_(std::move(vertices)), cone_(cone), reference_(reference) {
   detail::requireFinite(reference_, "contact reference point");
+  requireModerate(vertices_, "contact vertices");
 }
 
 Contact Contact::point(const FrictionCone& cone, const Eigen::Vector2d& location, const Eigen::Vector3d& reference) {

@@ -15,6 +15,9 @@ constexpr double kPi = 3.14159265358979323846;
 // rows are NaN and below 1e-10 the hull fails (found by tests/python/test_properties.py).
 // [1e-4, 1e4] is far wider than any physical contact.
 constexpr double kMinFriction = 1e-4, kMaxFriction = 1e4;
+// Beyond it, rounding in phase + 2 pi k / m exceeds 1e-10 rad.
+constexpr double kMaxPhase = 1e6;
+
 }  // namespace
 
 FrictionCone::FrictionCone(double mu, int faces, double phase) : mu_(mu), faces_(faces), phase_(phase) {
@@ -28,6 +31,11 @@ FrictionCone::FrictionCone(double mu, int faces, double phase) : mu_(mu), faces_
   // sizes explode; refuse rather than run for hours.
   if (faces > 4096) detail::fail("friction pyramid faces must be <= 4096, got " + detail::show(faces));
   detail::requireFinite(phase, "friction pyramid phase");
+  // phase + 2 pi k / m must still tell the edges apart (libFuzzer: a phase of -1.8e308 gave all
+  // edges one direction, and the hull a runtime_error).
+  if (std::abs(phase) > kMaxPhase)
+    detail::fail("friction pyramid phase must be within +-" + detail::show(kMaxPhase) + " rad, got " +
+                 detail::show(phase));
 }
 
 FrictionCone FrictionCone::typeA(double mu, int faces) {

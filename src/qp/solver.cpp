@@ -44,6 +44,27 @@ void requireProblemShape(int n, int nEq, int nIneq, const QPProblemView& q) {
   requireSize(q.ub, n, "ub", "one per variable");
 }
 
+// Finite entries of H, g, A, b, C and the bounds beyond this magnitude are refused: x and the objective
+// (squares and products of them) would overflow, and an "optimal" answer came back as NaN
+// (found by libFuzzer). Infinite bounds mean "no bound" and stay allowed.
+constexpr double kHugeEntry = 1e150;
+
+void requireModerate(const Eigen::Ref<const Eigen::VectorXd>& v, const char* name) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (std::abs(v[i]) > kHugeEntry && std::isfinite(v[i]))
+      fail(std::string(name) + "[" + show(i) + "] = " + show(v[i]) + " exceeds " + show(kHugeEntry) +
+           " in magnitude: scale the problem (an infinite bound means none)");
+}
+
+// The same for a matrix (called only once its scale or a row norm is beyond kHugeEntry).
+void requireModerateMatrix(const Eigen::Ref<const Eigen::MatrixXd>& M, const char* name) {
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < M.rows(); ++i)
+      if (std::abs(M(i, j)) > kHugeEntry)
+        fail(std::string(name) + "(" + show(i) + ", " + show(j) + ") = " + show(M(i, j)) + " exceeds " +
+             show(kHugeEntry) + " in magnitude: scale the problem");
+}
+
 // Debug builds: the parts the caller said are unchanged are the workspace's copies.
 [[noreturn]] void failTinyRow(const char* name, int row, const Eigen::Ref<const Eigen::MatrixXd>& M) {
   fail(std::string(name) + "'s row " + show(row) + " is not zero but its largest entry, " +
@@ -192,6 +213,14 @@ void QPSolver::readProblem(const QPProblemView& problem, QPChange read) {
     detail::requireInterval(problem.lower, problem.upper, "lower", "upper");
     detail::requireInterval(problem.lb, problem.ub, "lb", "ub");
   }
+  if (hasAny(read, QPChange::G)) requireModerate(problem.g, "g");
+  if (hasAny(read, QPChange::B)) requireModerate(problem.b, "b");
+  if (hasAny(read, QPChange::Bounds)) {
+    requireModerate(problem.lower, "lower");
+    requireModerate(problem.upper, "upper");
+    requireModerate(problem.lb, "lb");
+    requireModerate(problem.ub, "ub");
+  }
 
   // ---- copy into the workspace ----
   // The matrices are checked as they are copied (one pass each); from here on nothing derived
@@ -200,6 +229,7 @@ void QPSolver::readProblem(const QPProblemView& problem, QPChange read) {
   const QPProblemView& q = problem;
   if (hasAny(read, QPChange::H)) {
     if (!p.copyH(q.H)) detail::requireFinite(q.H, "H");  // throws, naming the entry
+    if (p.h_scale > kHugeEntry) requireModerateMatrix(q.H, "H");
     if (p.h_asymmetry > settings_.symmetry_tolerance * p.h_scale) {
       for (int j = 0; j < n_; ++j)
         for (int i = j + 1; i < n_; ++i)
@@ -212,12 +242,15 @@ void QPSolver::readProblem(const QPProblemView& problem, QPChange read) {
   }
   if (hasAny(read, QPChange::A)) {
     p.ne = ne;
+    // A row norm that is not finite: a non-finite entry, or entries whose squares overflow.
     if (!p.copyA(q.A)) detail::requireFinite(q.A, "A");
+    if (ne > 0 && !(p.eq_norm.head(ne).maxCoeff() <= kHugeEntry)) requireModerateMatrix(q.A, "A");
     if (p.tiny_equality >= 0) failTinyRow("A", p.tiny_equality, q.A);
   }
   if (hasAny(read, QPChange::C)) {
     p.m = m;
     if (!p.copyC(q.C)) detail::requireFinite(q.C, "C");
+    if (m > 0 && !(p.row_norm.head(m).maxCoeff() <= kHugeEntry)) requireModerateMatrix(q.C, "C");
     if (p.tiny_inequality >= 0) failTinyRow("C", p.tiny_inequality, q.C);
   }
   if (hasAny(read, QPChange::G)) p.g = q.g;

@@ -158,10 +158,33 @@ void checkOutput(control::WholeBodyController& ctrl, const control::ControlOutpu
                  dbm::fuzz::allFinite(out.wrenches));
   DBM_FUZZ_CHECK(static_cast<int>(out.levels.size()) == levelCount);
   DBM_FUZZ_CHECK(out.levels_solved <= levelCount && (budgeted || out.levels_solved == levelCount));
-  for (const control::LevelReport& level : out.levels)
-    DBM_FUZZ_CHECK(std::isfinite(level.residual) && level.residual >= 0.0);
-  // Level 0, from the problem's own matrices: the answer satisfies it to rounding.
+  if (std::getenv("DBM_FUZZ_VERBOSE") != nullptr) {  // triage
+    std::fprintf(stderr, "|q| %g |v| %g |x| %g contacts %d\n", q.cwiseAbs().maxCoeff(), v.cwiseAbs().maxCoeff(),
+                 out.x.cwiseAbs().maxCoeff(), ctrl.stance().contactCount());
+    const std::vector<control::HierarchyLevel> levels = ctrl.hierarchy(q, v);
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+      const control::HierarchyLevel& l = levels[k];
+      std::fprintf(stderr, "level %s: residual %g |b| %g |A| %g |C| %g\n", l.name.c_str(),
+                   k == 0 ? 0.0 : out.levels[k - 1].residual, l.b.size() ? l.b.cwiseAbs().maxCoeff() : 0.0,
+                   l.A.size() ? l.A.cwiseAbs().maxCoeff() : 0.0, l.C.size() ? l.C.cwiseAbs().maxCoeff() : 0.0);
+    }
+  }
+  // Residuals are squared norms: they may overflow to +inf when a level's targets (or the state)
+  // reach 1e150 and beyond, but never be NaN or negative, and must be finite for moderate data.
   const std::vector<control::HierarchyLevel> problem = ctrl.hierarchy(q, v);
+  const auto moderate = [](const Eigen::VectorXd& values) {
+    for (Eigen::Index i = 0; i < values.size(); ++i)
+      if (std::isfinite(values[i]) && std::abs(values[i]) > 1e100) return false;
+    return true;
+  };
+  for (int k = 0; k < levelCount; ++k) {
+    const double residual = out.levels[k].residual;
+    DBM_FUZZ_CHECK(!std::isnan(residual) && residual >= 0.0);
+    const control::HierarchyLevel& level = problem[k + 1];
+    if (moderate(level.b) && moderate(level.lower) && moderate(level.upper) && moderate(out.x))
+      DBM_FUZZ_CHECK(std::isfinite(residual));
+  }
+  // Level 0, from the problem's own matrices: the answer satisfies it to rounding.
   const control::HierarchyLevel& zero = problem.front();
   const double scale = 1.0 + zero.b.cwiseAbs().maxCoeff() + zero.A.cwiseAbs().maxCoeff() * out.x.cwiseAbs().maxCoeff();
   DBM_FUZZ_CHECK((zero.A * out.x - zero.b).cwiseAbs().maxCoeff() <= 1e-6 * scale);

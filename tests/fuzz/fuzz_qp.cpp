@@ -88,7 +88,21 @@ double scaleOf(const dbm::QPProblem& p, const Eigen::VectorXd& x) {
   return s;
 }
 
+void dump(const char* name, const Eigen::MatrixXd& m) {
+  std::fprintf(stderr, "%s (%d x %d):", name, static_cast<int>(m.rows()), static_cast<int>(m.cols()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    std::fprintf(stderr, "\n ");
+    for (Eigen::Index j = 0; j < m.cols(); ++j) std::fprintf(stderr, " %.17g", m(i, j));
+  }
+  std::fprintf(stderr, "\n");
+}
+
 void checkResult(const dbm::QPProblem& p, const dbm::QPResult& r, bool tame) {
+  if (std::getenv("DBM_FUZZ_VERBOSE") != nullptr) {  // triage: the problem and the answer
+    dump("H", p.H), dump("g", p.g), dump("A", p.A), dump("b", p.b), dump("C", p.C), dump("lower", p.lower);
+    dump("upper", p.upper), dump("lb", p.lb), dump("ub", p.ub), dump("x", r.x);
+    std::fprintf(stderr, "status %s objective %g violation %g\n", dbm::toString(r.status), r.objective, r.violation);
+  }
   DBM_FUZZ_CHECK(r.status != dbm::QPStatus::NotRun);
   DBM_FUZZ_CHECK(r.x.size() == p.variables());
   DBM_FUZZ_CHECK(r.active_set.size() >= p.inequalities() + p.variables());

@@ -11,7 +11,7 @@ namespace dbm {
 class FrictionCone {
  public:
   /// Throws std::invalid_argument unless 1e-4 <= mu <= 1e4 (outside it the hulls lose facets),
-  /// 3 <= faces <= 4096 and phase is finite.
+  /// 3 <= faces <= 4096 and |phase| <= 1e6 (rad).
   FrictionCone(double mu, int faces, double phase);
   static FrictionCone typeA(double mu, int faces);
   static FrictionCone typeB(double mu, int faces);

@@ -1,0 +1,93 @@
+// Regression tests for the crashes the libFuzzer harnesses of tests/fuzz found (scripts/fuzz.sh);
+// each crashing input is also kept in tests/fuzz/corpus/<harness>/.
+#include <catch2/catch.hpp>
+#include <dbm/geometry.hpp>
+#include <dbm/qp.hpp>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+using namespace dbm;
+
+// fuzz_contact: vertices of magnitude 1e308 reached the hull (their centre and extent overflow)
+// and came back as a std::runtime_error ("generators span fewer than 2 dimensions").
+TEST_CASE("fuzz: contacts with astronomically far vertices are refused", "[contact][bad-input][fuzz]") {
+  const FrictionCone cone = FrictionCone::typeA(0.879, 14);
+  const Eigen::Vector2d a(-5.3572573490582939e307, 3.6772477852829908e307), b(-1.0560885395806961e308, -7.19e307);
+  CHECK_THROWS_AS(Contact::line(a, b, cone), std::invalid_argument);
+  CHECK_THROWS_WITH(Contact::line(a, b, cone), Catch::Contains("contact vertices") && Catch::Contains("1e+09"));
+  CHECK_THROWS_AS(Contact::point(cone, Eigen::Vector2d(2e9, 0.0)), std::invalid_argument);
+  MatrixX2d square(4, 2);
+  square << 0, 0, 1e10, 0, 1e10, 1e10, 0, 1e10;
+  CHECK_THROWS_WITH(Contact::surface(square, cone), Catch::Contains("1e+10"));
+  // Within the bound, a far contact still gets a DBM that holds its generators (Theorem 1).
+  const Contact far = Contact::line(Eigen::Vector2d(1e6, 0.0), Eigen::Vector2d(1e6 + 0.2, 0.0), cone);
+  const BalanceMatrix dbm = balanceMatrix(far);
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> G = wrenchGenerators(far);
+  for (int j = 0; j < G.cols(); ++j) CHECK(dbm.contains(G.col(j), 1e-6));
+}
+
+// fuzz_qp: g = 1e300 (or a bound at the largest double) gave status "optimal" with x or the
+// objective NaN: the answer's squares overflow.
+TEST_CASE("fuzz: QP data beyond 1e150 is refused, and 1e100 still solves", "[qp][bad-input][fuzz]") {
+  QPProblem p(2);
+  p.H = Eigen::Matrix2d::Identity();
+  QPSolver solver(2, 0, 0);
+  p.g << 1.0, 1e300;
+  CHECK_THROWS_AS(solver.solve(p, QPChange::All), std::invalid_argument);
+  CHECK_THROWS_WITH(solver.solve(p, QPChange::All), Catch::Contains("g[1] = 1e+300"));
+  p.g << 1.0, 1e100;
+  const QPResult& r = solver.solve(p, QPChange::All);
+  REQUIRE(r.status == QPStatus::Optimal);
+  CHECK(r.x[0] == Approx(-1.0));  // x = -g: H = I, no constraints
+  CHECK(r.x[1] == Approx(-1e100));
+  CHECK(r.objective == Approx(-0.5 * (1.0 + 1e200)));
+  p.g.setZero();
+  p.lb[0] = p.ub[0] = std::numeric_limits<double>::max();
+  CHECK_THROWS_WITH(solver.solve(p, QPChange::All), Catch::Contains("lb[0]"));
+  p.lb[0] = -std::numeric_limits<double>::infinity();  // infinite: no bound, still fine
+  p.ub[0] = std::numeric_limits<double>::infinity();
+  CHECK(solver.solve(p, QPChange::All).status == QPStatus::Optimal);
+}
+
+// fuzz_contact: a finite but huge pyramid phase (-1.8e308) swallowed 2 pi k / m, so every edge
+// pointed the same way and the hull threw a std::runtime_error.
+TEST_CASE("fuzz: a friction pyramid phase beyond 1e6 rad is refused", "[friction-cone][bad-input][fuzz]") {
+  CHECK_THROWS_AS(FrictionCone(1.157, 16, -1.7976931348611176e308), std::invalid_argument);
+  CHECK_THROWS_WITH(FrictionCone(1.157, 16, 2e6), Catch::Contains("phase") && Catch::Contains("2e+06"));
+  // Within the bound the edges keep their spacing: edge k is at phase + 2 pi k / m.
+  const FrictionCone cone(1.157, 16, 1e6);
+  for (int k = 0; k < 16; ++k) {
+    const double angle = 1e6 + 2.0 * 3.14159265358979323846 * k / 16;
+    CHECK(cone.edge(k).x() == Approx(1.157 * std::cos(angle)).margin(1e-9));
+    CHECK(cone.edge(k).y() == Approx(1.157 * std::sin(angle)).margin(1e-9));
+  }
+  const BalanceMatrix dbm = balanceMatrix(Contact::point(cone));
+  CHECK(dbm.Z.rows() == 16);
+}
+
+// fuzz_qp: H with entries of 9e307 gave status "optimal" with x = NaN.
+TEST_CASE("fuzz: QP matrices with entries beyond 1e150 are refused", "[qp][bad-input][fuzz]") {
+  QPProblem p(3, 2, 1);
+  p.H = Eigen::Matrix3d::Identity();
+  p.H(0, 2) = p.H(2, 0) = 8.9884656743115785e307;
+  QPSolver solver(3, 2, 1);
+  CHECK_THROWS_WITH(solver.solve(p, QPChange::All), Catch::Contains("H(2, 0)") || Catch::Contains("H(0, 2)"));
+  p.H = Eigen::Matrix3d::Identity();
+  p.A << 1e200, 0, 0, 0, 1, 0;  // finite, but its row norm overflows
+  CHECK_THROWS_WITH(solver.solve(p, QPChange::All), Catch::Contains("A(0, 0) = 1e+200"));
+  p.A << 1, 0, 0, 0, 1, 0;
+  p.C << 0, 0, 1e160;
+  CHECK_THROWS_WITH(solver.solve(p, QPChange::All), Catch::Contains("C(0, 2)"));
+  p.C << 0, 0, 1;
+  p.b << 1, 2;
+  p.lower << -1;
+  p.upper << 1;
+  p.g << 0, 0, -5;  // unconstrained x2 = 5, clipped by C x = x2 <= 1
+  const QPResult& r = solver.solve(p, QPChange::All);
+  REQUIRE(r.status == QPStatus::Optimal);
+  CHECK(r.x[0] == Approx(1.0));
+  CHECK(r.x[1] == Approx(2.0));
+  CHECK(r.x[2] == Approx(1.0));
+}
