@@ -70,6 +70,7 @@ void checkBalanceMatrix(const dbm::Contact& contact, const dbm::BalanceMatrix& d
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t size) {
   FuzzedDataProvider in(bytes, size);
   try {

@@ -25,13 +25,13 @@ using dbm::fuzz::mostlyInRange;
 namespace control = dbm::control;
 
 const dbm::Model& humanoid() {
-  static const dbm::Model model = dbm::Model::humanoid();
-  return model;
+  static const dbm::Model kModel = dbm::Model::humanoid();
+  return kModel;
 }
 
 // Knees and elbows bent, soles near z = 0 (as the controller tests' standing configuration).
 const Eigen::VectorXd& standing() {
-  static const Eigen::VectorXd q = [] {
+  static const Eigen::VectorXd kStanding = [] {
     const dbm::Model& model = humanoid();
     Eigen::VectorXd config = dbm::neutralConfiguration(model);
     for (const std::string side : {"left", "right"}) {
@@ -46,7 +46,7 @@ const Eigen::VectorXd& standing() {
     config[2] = -dbm::getFramePlacement(model, data, model.frameId("left_sole")).translation.z();
     return config;
   }();
-  return q;
+  return kStanding;
 }
 
 dbm::FrictionCone decodeCone(FuzzedDataProvider& in) {
@@ -202,6 +202,7 @@ void checkOutput(control::WholeBodyController& ctrl, const control::ControlOutpu
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t size) {
   FuzzedDataProvider in(bytes, size);
   const dbm::Model& model = humanoid();

@@ -130,6 +130,7 @@ bool tameProblem(const dbm::QPProblem& p) {
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t size) {
   FuzzedDataProvider in(bytes, size);
   const int n = in.ConsumeIntegralInRange<int>(1, 8);

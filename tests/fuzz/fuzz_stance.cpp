@@ -65,6 +65,7 @@ dbm::Vector6d insideWrench(FuzzedDataProvider& in, const dbm::Contact& contact) 
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-identifier-naming): the entry point libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t size) {
   FuzzedDataProvider in(bytes, size);
   try {
