@@ -43,8 +43,8 @@ void Phase::allocate(int n, int neCap, int mCap) {
   z_box.setZero(n);
   residual.setZero(n);
   term.setZero(n);
-  rowStep.setZero(mCap);
-  rowX.setZero(mCap);
+  row_step.setZero(mCap);
+  row_x.setZero(mCap);
 }
 
 bool Phase::isUnboundedRay(const Eigen::VectorXd& d, double hScale) const {
@@ -193,14 +193,14 @@ bool Phase::extrapolateCentre() {
   double t = curvature > 0 ? -slope / curvature : kExtrapolationCap;
   t = std::min(t, kExtrapolationCap);
   if (p.m > 0) {
-    rowStep.head(p.m).noalias() = p.C.topRows(p.m) * d;
-    rowX.head(p.m).noalias() = p.C.topRows(p.m) * x;
+    row_step.head(p.m).noalias() = p.C.topRows(p.m) * d;
+    row_x.head(p.m).noalias() = p.C.topRows(p.m) * x;
     for (int i = 0; i < p.m; ++i) {
       // Rows parallel to d to rounding (the active ones the step stayed on) do not stop it.
-      const double v = rowStep(i);
+      const double v = row_step(i);
       if (std::abs(v) <= kParallel * p.row_norm(i) * dn) continue;
-      if (v > 0 && p.upper(i) < kInf) t = std::min(t, std::max(p.upper(i) - rowX(i), 0.0) / v);
-      if (v < 0 && p.lower(i) > -kInf) t = std::min(t, std::min(p.lower(i) - rowX(i), 0.0) / v);
+      if (v > 0 && p.upper(i) < kInf) t = std::min(t, std::max(p.upper(i) - row_x(i), 0.0) / v);
+      if (v < 0 && p.lower(i) > -kInf) t = std::min(t, std::min(p.lower(i) - row_x(i), 0.0) / v);
     }
   }
   for (int j = 0; j < p.n; ++j) {

@@ -23,7 +23,7 @@ struct Phase {
   GoldfarbIdnani core;
   Eigen::VectorXd g_prox, centre, step, scratch;
   Eigen::VectorXd y, z, z_box, residual, term;  // the stopping test's multipliers and sums
-  Eigen::VectorXd rowStep, rowX;                // C d and C x of the centre's extrapolation
+  Eigen::VectorXd row_step, row_x;              // C d and C x of the centre's extrapolation
   Eigen::VectorXi warm;                         // starting active set (QPResult::active_set encoding)
 
   void allocate(int n, int neCap, int mCap);
