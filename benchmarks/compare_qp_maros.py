@@ -33,6 +33,7 @@ downloaded from the repository above.
 
 Usage: PYTHONPATH=<build>/python python benchmarks/compare_qp_maros.py [--data DIR] [--only NAME,...]
 """
+
 import argparse
 import math
 import os
@@ -99,10 +100,17 @@ def load(path):
     lc, uc = l[:-n], u[:-n]
     eq = (uc - lc) < 1e-10
     return dict(
-        name=os.path.basename(path)[:-4], H=P, g=q, r=r,
-        A=np.ascontiguousarray(rows[eq]), b=uc[eq].copy(),
-        C=np.ascontiguousarray(rows[~eq]), lower=lc[~eq].copy(), upper=uc[~eq].copy(),
-        lb=l[-n:].copy(), ub=u[-n:].copy(),
+        name=os.path.basename(path)[:-4],
+        H=P,
+        g=q,
+        r=r,
+        A=np.ascontiguousarray(rows[eq]),
+        b=uc[eq].copy(),
+        C=np.ascontiguousarray(rows[~eq]),
+        lower=lc[~eq].copy(),
+        upper=uc[~eq].copy(),
+        lb=l[-n:].copy(),
+        ub=u[-n:].copy(),
     )
 
 
@@ -177,9 +185,17 @@ def run_proxsuite(p, eps=1e-9):
     qp.settings.compute_timings = True
     qp.settings.max_iter = 10000
     inf = 1e20
-    qp.init(p["H"], p["g"], p["A"] if ne else None, p["b"] if ne else None, p["C"] if m else None,
-            np.clip(p["lower"], -inf, inf) if m else None, np.clip(p["upper"], -inf, inf) if m else None,
-            np.clip(p["lb"], -inf, inf), np.clip(p["ub"], -inf, inf))
+    qp.init(
+        p["H"],
+        p["g"],
+        p["A"] if ne else None,
+        p["b"] if ne else None,
+        p["C"] if m else None,
+        np.clip(p["lower"], -inf, inf) if m else None,
+        np.clip(p["upper"], -inf, inf) if m else None,
+        np.clip(p["lb"], -inf, inf),
+        np.clip(p["ub"], -inf, inf),
+    )
     qp.solve()
     info = qp.results.info
     ok = info.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
@@ -235,8 +251,15 @@ def main():
         for sname, run in SOLVERS:
             ok, x, total, solve = run(p)
             viol = violation(p, x) if ok else math.inf
-            out[sname] = dict(ok=ok and viol <= FEAS_TOL, reported=ok, x=x, total=total, solve=solve, viol=viol,
-                              f=objective(p, x) if ok else math.nan)
+            out[sname] = dict(
+                ok=ok and viol <= FEAS_TOL,
+                reported=ok,
+                x=x,
+                total=total,
+                solve=solve,
+                viol=viol,
+                f=objective(p, x) if ok else math.nan,
+            )
         # The reference: the lowest objective among the answers (of any solver) feasible to FEAS_TOL.
         # No feasible point is below the optimum, so an answer above it by more is suboptimal.
         feasible = [o["f"] for o in out.values() if o["ok"]]
@@ -248,13 +271,16 @@ def main():
             o["wrong"] = o["reported"] and (not o["ok"] or off)
             o["ok"] = o["ok"] and not o["wrong"]
             tag = "ok" if o["ok"] else ("WRONG" if o["wrong"] else "fail")
-            line.append(f"{sname}:{tag:5s} {o['total'] * 1e3:9.3f}ms/{o['solve'] * 1e3:9.3f}ms")
+            gap = (o["f"] - ref) / (1 + abs(ref)) if o["ok"] and ref is not None else math.nan
+            line.append(f"{sname}:{tag:5s} {o['total'] * 1e3:9.3f}ms/{o['solve'] * 1e3:9.3f}ms gap {gap:8.1e}")
         print("  ".join(line), flush=True)
         rows.append((name, out))
     print(f"\n{len(rows)} problems (n <= 1000, constraints <= 1000 as qpbenchmark counts them)")
     everyone = [out for _, out in rows if all(out[s]["ok"] for s, _ in SOLVERS if s != "quadprog")]
-    print(f"shifted geometric means (shift {SHIFT * 1e3:g} ms), ms; 'common' = the {len(everyone)} problems "
-          "dynbal, daqp and proxsuite all solved")
+    print(
+        f"shifted geometric means (shift {SHIFT * 1e3:g} ms), ms; 'common' = the {len(everyone)} problems "
+        "dynbal, daqp and proxsuite all solved"
+    )
     print("| solver | solved | wrong | total, all | solve, all | total, common | solve, common |")
     print("|---|---|---|---|---|---|---|")
     for sname, _ in SOLVERS:
@@ -264,9 +290,11 @@ def main():
         sol = [out[sname]["solve"] if out[sname]["ok"] else TIME_LIMIT for _, out in rows]
         ctot = [out[sname]["total"] for out in everyone] or [0.0]
         csol = [out[sname]["solve"] for out in everyone] or [0.0]
-        print(f"| {sname} | {solved}/{len(rows)} | {wrong} | {shifted_geomean(tot) * 1e3:.3f} | "
-              f"{shifted_geomean(sol) * 1e3:.3f} | {shifted_geomean(ctot) * 1e3:.3f} | "
-              f"{shifted_geomean(csol) * 1e3:.3f} |")
+        print(
+            f"| {sname} | {solved}/{len(rows)} | {wrong} | {shifted_geomean(tot) * 1e3:.3f} | "
+            f"{shifted_geomean(sol) * 1e3:.3f} | {shifted_geomean(ctot) * 1e3:.3f} | "
+            f"{shifted_geomean(csol) * 1e3:.3f} |"
+        )
     return 0
 
 

@@ -38,9 +38,14 @@ struct QPSettings {
   /// |z_box|)_inf, s = max(max|H_ij|, max|g_i|) (1 when both are 0): the scaled dual residual
   /// of OSQP and proxsuite, relative to the largest of its terms. The test is on the gradient,
   /// not on the step: a step test must shrink with rho and asks for steps that rounding cannot
-  /// deliver once rho is small. The default, 1e-9, is the relative accuracy at which answers on
-  /// the Maros-Meszaros LP-like problems agree with proxsuite at eps 1e-9 to 1e-6 in objective
-  /// (benchmarks/compare_qp_maros.py).
+  /// deliver once rho is small. How the default, 1e-9, was chosen: it is the accuracy the
+  /// benchmark asks of proxsuite (eps_abs), it keeps the old rule's answers on this project's
+  /// tests, and with it the objective of every dense Maros-Meszaros problem solved lies within
+  /// 1.2e-9 (relative) of the best feasible answer of daqp, proxsuite and quadprog
+  /// (benchmarks/compare_qp_maros.py), and x within 1e-6 of the planted optimum of
+  /// tests/cpp/test_qp_general.cpp's LP-like problems; a looser 1e-6 would leave objective
+  /// errors of order 1e-6 relative on LP-like problems, where x follows r only through the
+  /// constraints.
   double proximal_tolerance = 1e-9;
   /// Proximal iterations in a row that fail to lower the residual estimate rho |x_{k+1} - x_k|
   /// below 0.9 times its best value so far end the solve with QPStatus::MaxIterations. A run
