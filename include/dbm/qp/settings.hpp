@@ -43,9 +43,9 @@ struct QPSettings {
   /// tests, and with it the objective of every dense Maros-Meszaros problem solved lies within
   /// 1.2e-9 (relative) of the best feasible answer of daqp, proxsuite and quadprog
   /// (benchmarks/compare_qp_maros.py), and x within 1e-6 of the planted optimum of
-  /// tests/cpp/test_qp_general.cpp's LP-like problems; a looser 1e-6 would leave objective
-  /// errors of order 1e-6 relative on LP-like problems, where x follows r only through the
-  /// constraints.
+  /// tests/cpp/test_qp_general.cpp's LP-like problems. 1e-6 was measured too: objective errors
+  /// up to 6e-10 on the LP-like Maros-Meszaros problems, and up to half the time on a few
+  /// (QSCAGR7, QSC205), so a caller who needs less accuracy may loosen it.
   double proximal_tolerance = 1e-9;
   /// Proximal iterations in a row that fail to lower the residual estimate rho |x_{k+1} - x_k|
   /// below 0.9 times its best value so far end the solve with QPStatus::MaxIterations. A run
