@@ -28,6 +28,8 @@ double forceScale(const Vector6d& wrench) { return std::max(1.0, wrench.head<3>(
 // A demand out of the range of rank-deficient equalities by more than this (relative to
 // max(1, |b|_inf)) cannot be produced by the contacts (the QP solver's feasibility tolerance).
 constexpr double kEqualityTolerance = 1e-9;
+// com_offset answers this small (m) are checked against the CoM itself (see comOffset).
+constexpr double kSnapShift = 1e-4;
 }  // namespace
 
 MotionPrograms::MotionPrograms(const Stance& stance, double tolerance)
@@ -298,6 +300,16 @@ const ComOffset& MotionPrograms::comOffset(const MotionDemand& demand, const Eig
   out.wrenches = r.x.head(w_);
   if (out.feasible) {
     out.delta = r.x.tail<3>();
+    // The QP stops on a KKT residual e, which leaves Delta up to ~sqrt(e) from the nearest shift
+    // (the program is linear in F). When that can be all of Delta, the margin LP settles it: a
+    // margin >= 0 at the CoM itself means no shift is needed at all.
+    if (out.delta.lpNorm<Eigen::Infinity>() <= kSnapShift) {
+      const MotionCheck& here = check(demand, -1);
+      if (here.status == QPStatus::Optimal && here.margin >= 0.0) {
+        out.delta.setZero();
+        out.wrenches = here.wrenches;
+      }
+    }
   } else {
     out.delta.setZero();
   }
