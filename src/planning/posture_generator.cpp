@@ -58,6 +58,15 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> makeApplication(const PostureOptions& o
   opt.SetIntegerValue("max_iter", o.max_iterations);
   opt.SetNumericValue("max_cpu_time", o.max_seconds);
   opt.SetStringValue("mu_strategy", "adaptive");
+  // Measured on the section 5 stances (bench_planning under callgrind, instructions per solve):
+  // the adaptive barrier's monotone fallback is never needed here and costs iterations; every
+  // MUMPS call (~1e6 instructions even on these ~400-row systems) is worth saving, so no
+  // iterative refinement step unless the residual asks for one, and no MUMPS scaling (the
+  // rows are already scaled: m, rad, x W, x effort). Together about 15 % fewer instructions.
+  opt.SetStringValue("adaptive_mu_globalization", "never-monotone-mode");
+  opt.SetIntegerValue("min_refinement_steps", 0);
+  opt.SetIntegerValue("mumps_permuting_scaling", 0);
+  opt.SetIntegerValue("mumps_scaling", 0);
   opt.SetNumericValue("warm_start_bound_push", 1e-6);
   opt.SetNumericValue("warm_start_mult_bound_push", 1e-6);
   opt.SetNumericValue("warm_start_slack_bound_push", 1e-6);
