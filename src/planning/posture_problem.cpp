@@ -186,6 +186,38 @@ void PostureProblem::setup(const PostureRequest& request) {
       for (int e = 0; e < s.wrench_size; ++e)
         structure_.emplace_back(inequalityRow_ + s.inequality_offset + r, nv_ + s.wrench_offset + e);
   }
+  // Hessian groups: greedy colouring of the joint columns; two conflict when some joint column
+  // is related to both (then a row would hold both columns' entries).
+  hessianRows_.assign(static_cast<std::size_t>(nv_), {});
+  for (int j = 6; j < nv_; ++j) {
+    auto& rows = hessianRows_[static_cast<std::size_t>(j)];
+    for (int r = 6; r < nv_; ++r)
+      if (related(jointOfColumn[r], jointOfColumn[j])) rows.push_back(r);
+    for (int k = 0; k < targets; ++k) {
+      if (!torques_.supports(jointOfColumn[j], frameJoint_[k])) continue;
+      const StanceRows s = stance_.rowRange(k);
+      for (int e = 0; e < s.wrench_size; ++e) rows.push_back(nv_ + s.wrench_offset + e);
+    }
+  }
+  hessianGroups_.clear();
+  std::vector<std::vector<char>> touched;  // per group: the joint rows its columns reach
+  for (int j = 6; j < nv_; ++j) {
+    const auto& rows = hessianRows_[static_cast<std::size_t>(j)];
+    std::size_t g = 0;
+    for (; g < hessianGroups_.size(); ++g) {
+      bool free = true;
+      for (int r : rows) free = free && (r >= nv_ || !touched[g][static_cast<std::size_t>(r)]);
+      if (free) break;
+    }
+    if (g == hessianGroups_.size()) {
+      hessianGroups_.emplace_back();
+      touched.emplace_back(static_cast<std::size_t>(nv_), 0);
+    }
+    hessianGroups_[g].push_back(j);
+    for (int r : rows)
+      if (r < nv_) touched[g][static_cast<std::size_t>(r)] = 1;
+  }
+
   jac_.setZero(m_, n_);
   jac_.block(balanceRow_, nv_, 6, w_) = g0_;
   if (stance_.equalityCount() > 0) jac_.block(equalityRow_, nv_, stance_.equalityCount(), w_) = ebar_;
@@ -502,12 +534,28 @@ const Eigen::MatrixXd& PostureProblem::lagrangianHessian(const Eigen::Ref<const 
   shifted_.resize(n_);
   xh_ = x;
   lagrangianGradient(xh_, sigma, lambda, lagrangianGradient_);
-  for (int j = 0; j < nv_; ++j) {
-    const double h = 1e-7 * (1.0 + std::abs(x(j)));
+  auto step = [&](int j) { return 1e-7 * (1.0 + std::abs(x(j))); };
+  const bool grouped = !comTarget_;  // a CoM target's cost couples every pair of joints
+  for (int j = 0; j < (grouped ? 6 : nv_); ++j) {
+    const double h = step(j);
     xh_(j) = x(j) + h;
     lagrangianGradient(xh_, sigma, lambda, shifted_);
     hessian_.col(j) = (shifted_ - lagrangianGradient_) / h;
     xh_(j) = x(j);
+  }
+  if (grouped) {
+    for (const auto& group : hessianGroups_) {
+      for (int j : group) xh_(j) = x(j) + step(j);
+      lagrangianGradient(xh_, sigma, lambda, shifted_);
+      for (int j : group) {
+        const double h = step(j);
+        for (int r : hessianRows_[static_cast<std::size_t>(j)])
+          hessian_(r, j) = (shifted_(r) - lagrangianGradient_(r)) / h;
+        xh_(j) = x(j);
+      }
+    }
+    // The base rows of the joint columns, from the base columns.
+    hessian_.block(0, 6, 6, nv_ - 6) = hessian_.block(6, 0, nv_ - 6, 6).transpose();
   }
   // The configuration block symmetrised; the cross terms come from the force rows of those
   // columns; the force block is the objective's.

@@ -70,6 +70,12 @@ class PostureProblem {
   /// The Hessian of the Lagrangian sigma f + lambda' g (n x n, symmetric): its columns along the
   /// configuration variables by forward differences of lagrangianGradient (exact, analytic),
   /// the force-force block exactly (sigma wf I: the constraints are at most linear in f).
+  /// Without a CoM target the joint columns are differenced in groups (Curtis-Powell-Reid): a
+  /// second derivative in joints a and b vanishes unless one supports the other (every term is
+  /// a placement, a body's CoM or a joint torque, each depending on its chain only), so joints
+  /// of which no joint is related to two (e.g. a knee and the other leg's hip) share one
+  /// gradient evaluation; the base rows of the joint columns come from the base columns by
+  /// symmetry. About 15 evaluations instead of nv + 1 on the humanoid.
   const Eigen::MatrixXd& lagrangianHessian(const Eigen::Ref<const Eigen::VectorXd>& x, double sigma,
                                            const Eigen::Ref<const Eigen::VectorXd>& lambda);
 
@@ -107,6 +113,9 @@ class PostureProblem {
   int placementRows_ = 0, comRow_ = 0, torqueRow_ = 0, balanceRow_ = 0, equalityRow_ = 0, inequalityRow_ = 0;
   std::vector<int> placementRow_, frame_, frameJoint_;  // per target
   std::vector<int> torqueColumns_;                      // velocity columns with a torque row
+  // Hessian column groups (joint columns only) and, per joint column, the rows of its
+  // structural nonzeros outside the base rows (related joint columns, then supported wrenches).
+  std::vector<std::vector<int>> hessianGroups_, hessianRows_;
   Eigen::Matrix3d rotation0_, referenceRotation_;
   Eigen::VectorXd referenceJoints_, x0_;
   Eigen::MatrixXd zbar_, ebar_, g0_;

@@ -106,6 +106,10 @@ TEST_CASE("static torques equal g(q) - J'F and their derivative matches finite d
 }
 
 TEST_CASE("posture problem: constraint Jacobian and gradient match finite differences", "[planning]") {
+  // With a CoM target every Hessian column is differenced alone; without, joint columns are
+  // differenced in groups (posture_problem.hpp): both against central differences below.
+  const bool comTarget = GENERATE(true, false);
+  INFO("CoM target: " << comTarget);
   const dbm::Model& model = humanoidModel();
   dbm::planning::PostureOptions options;
   options.com_weight = 10.0;
@@ -128,7 +132,7 @@ TEST_CASE("posture problem: constraint Jacobian and gradient match finite differ
                       ContactTarget("right_hand_contact", dbm::Contact::point(cone), Eigen::Matrix3d::Identity(),
                                     Eigen::Vector3d(0.4, -0.3, 1.0))};
   request.q_init = q;
-  request.com_target = Eigen::Vector3d(0.05, 0.0, 0.8);
+  if (comTarget) request.com_target = Eigen::Vector3d(0.05, 0.0, 0.8);
   request.com_lower = Eigen::Vector3d(-1, -dbm::kInf, 0.5);
   request.com_upper = Eigen::Vector3d(1, 0.5, dbm::kInf);
   problem.setup(request);
