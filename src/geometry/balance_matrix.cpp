@@ -224,18 +224,22 @@ BalanceMatrix hullRows(const Contact& contact, const Eigen::Vector3d& point, Hul
   }
 
   const Eigen::MatrixXd hullInput = span.dim == 5 ? P : Eigen::MatrixXd(span.basis.transpose() * centred);
-  if (backend == HullBackend::Cgal) {
-    if (!facetRows(detail::cgalHyperplanes(hullInput), span, out.E, G, true, out.Z))
-      throw std::runtime_error("CGAL returned a hyperplane that cuts the contact's generators");
+  // CGAL's predicates are exact on the rounded points, so for a line or point contact (points
+  // projected onto their affine span in floating point) it can return sliver facets whose
+  // normal rounding decides, and such a hyperplane cuts the generators (about 5 % of random
+  // line contacts with a low mu and a far reference point; found by tests/fuzz). The rows then
+  // come from Qhull's merged run, which the same check guards.
+  if (backend == HullBackend::Cgal && facetRows(detail::cgalHyperplanes(hullInput), span, out.E, G, true, out.Z))
     return out;
-  }
   // Qhull: the fast unmerged run first; if Qhull gives up on it or its answer fails the
   // check, the run with Qhull's own facet merging.
   bool ok = false;
-  try {
-    ok = facetRows(detail::qhullHyperplanes(hullInput, false), span, out.E, G, false, out.Z);
-  } catch (const std::runtime_error&) {
-    ok = false;
+  if (backend == HullBackend::Qhull) {
+    try {
+      ok = facetRows(detail::qhullHyperplanes(hullInput, false), span, out.E, G, false, out.Z);
+    } catch (const std::runtime_error&) {
+      ok = false;
+    }
   }
   if (!ok && !facetRows(detail::qhullHyperplanes(hullInput, true), span, out.E, G, false, out.Z))
     throw std::runtime_error("Qhull returned a hyperplane that cuts the contact's generators");

@@ -5,6 +5,7 @@
 #include <dbm/qp.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
@@ -26,6 +27,39 @@ TEST_CASE("fuzz: contacts with astronomically far vertices are refused", "[conta
   const BalanceMatrix dbm = balanceMatrix(far);
   const Eigen::Matrix<double, 6, Eigen::Dynamic> G = wrenchGenerators(far);
   for (int j = 0; j < G.cols(); ++j) CHECK(dbm.contains(G.col(j), 1e-6));
+}
+
+// fuzz_contact: with the CGAL backend, a line contact with a low mu and a reference point away
+// from it got a facet that cuts its generators (std::runtime_error): exact predicates on points
+// rounded by the projection onto their affine span. The rows now come from Qhull's merged run.
+TEST_CASE("fuzz: CGAL's line-contact slivers fall back to Qhull's rows", "[contact][fuzz]") {
+  const Contact line = Contact::line(Eigen::Vector2d(0.2, 0.3), Eigen::Vector2d(-0.6, 2.1),
+                                     FrictionCone::typeA(0.13, 12), Eigen::Vector3d(-0.2, 0.8, 0.8));
+  const BalanceMatrix cgal = balanceMatrix(line, HullBackend::Cgal);
+  const BalanceMatrix qhull = balanceMatrix(line, HullBackend::Qhull);
+  REQUIRE(cgal.Z.rows() == qhull.Z.rows());
+  CHECK((cgal.Z - qhull.Z).cwiseAbs().maxCoeff() <= 1e-9);  // Qhull's merged and unmerged runs
+  // Theorem 1 from the generators: each, and a positive combination, is inside; the opposite of
+  // the total (a pull on the contact) is not.
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> G = wrenchGenerators(line);
+  for (int j = 0; j < G.cols(); ++j) CHECK(cgal.contains(G.col(j), 1e-9));
+  const Vector6d total = G.rowwise().sum();
+  CHECK(cgal.contains(total));
+  CHECK_FALSE(cgal.contains(-total));
+  // Random line contacts of that kind: the CGAL backend always answers, with rows that hold.
+  std::srand(7);
+  const auto uniform = [](double lo, double hi) { return lo + (hi - lo) * std::rand() / double(RAND_MAX); };
+  for (int trial = 0; trial < 60; ++trial) {
+    const Eigen::Vector2d a(uniform(-1, 1), uniform(-1, 1));
+    const Eigen::Vector2d b = a + Eigen::Vector2d(uniform(0.3, 2.0), uniform(-2.0, 2.0));
+    const Contact c = Contact::line(a, b, FrictionCone::typeA(uniform(0.02, 0.2), 3 + trial % 10),
+                                    Eigen::Vector3d(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3)));
+    INFO("trial " << trial);
+    BalanceMatrix m;
+    REQUIRE_NOTHROW(m = balanceMatrix(c, HullBackend::Cgal));
+    const Eigen::Matrix<double, 6, Eigen::Dynamic> Gc = wrenchGenerators(c);
+    for (int j = 0; j < Gc.cols(); ++j) CHECK(m.contains(Gc.col(j), 1e-9));
+  }
 }
 
 // fuzz_qp: g = 1e300 (or a bound at the largest double) gave status "optimal" with x or the

@@ -11,7 +11,10 @@ namespace dbm {
 /// Convex-hull engines. Both give the same rows (within 1e-9 after normalisation).
 enum class HullBackend {
   Qhull,  ///< libqhull_r, floating point; the default.
-  Cgal    ///< CGAL's d-dimensional hull with exact predicates; the reference.
+  /// CGAL's d-dimensional hull with exact predicates; the reference. For a line or point
+  /// contact a facet may come out cutting the generators (exact predicates on rounded, projected
+  /// points); those rows are then taken from Qhull's merged run instead.
+  Cgal
 };
 
 /// Parses "qhull" or "cgal"; throws std::invalid_argument for anything else.
