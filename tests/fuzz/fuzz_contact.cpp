@@ -85,9 +85,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
       for (Eigen::Index i = 0; i < contact.vertices().rows(); ++i)
         std::fprintf(stderr, "  vertex %.17g %.17g\n", contact.vertices()(i, 0), contact.vertices()(i, 1));
     }
-    // CGAL only when DBM_FUZZ_CGAL is set: it has a known, unfixed finding (a hyperplane that
-    // cuts the generators of a long, low-friction line contact, tests/fuzz/known/), which would
-    // stop every CI run; the bytes still choose, so a corpus stays valid either way.
+    // CGAL only when DBM_FUZZ_CGAL is set: its finding (a hyperplane that cuts the generators of
+    // a long, low-friction line contact, tests/fuzz/known/) is handled by the Qhull fallback now,
+    // but CI's fixed-seed runs were measured without it; the bytes still choose, so a corpus
+    // stays valid either way.
     const bool cgal = !in.ConsumeBool() && std::getenv("DBM_FUZZ_CGAL") != nullptr;
     const dbm::HullBackend backend = cgal ? dbm::HullBackend::Cgal : dbm::HullBackend::Qhull;
     // Keep one input fast: at most 256 generators (CGAL's exact hull of a 294-faced line took
