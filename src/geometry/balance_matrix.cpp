@@ -241,9 +241,15 @@ BalanceMatrix hullRows(const Contact& contact, const Eigen::Vector3d& point, Hul
       ok = false;
     }
   }
-  if (!ok && !facetRows(detail::qhullHyperplanes(hullInput, true), span, out.E, G, false, out.Z))
-    throw std::runtime_error("Qhull returned a hyperplane that cuts the contact's generators");
-  return out;
+  if (ok) return out;
+  try {
+    if (facetRows(detail::qhullHyperplanes(hullInput, true), span, out.E, G, false, out.Z)) return out;
+  } catch (const std::runtime_error&) {
+    // A topology error of the merged run (QH6271 on a sliver polygon, found by tests/fuzz): CGAL's
+    // exact predicates have none; its rows pass the same check or the contact is refused below.
+  }
+  if (facetRows(detail::cgalHyperplanes(hullInput), span, out.E, G, true, out.Z)) return out;
+  throw std::runtime_error("neither Qhull nor CGAL gave hyperplanes that hold the contact's generators");
 }
 
 }  // namespace

@@ -95,7 +95,11 @@ Contact Contact::surface(const MatrixX2d& points, const FrictionCone& cone, cons
   if (points.rows() < 3) detail::fail("a surface contact needs at least 3 points, got " + detail::show(points.rows()));
   detail::requireFinite(points, "surface contact points");
   const double scale = extent(points);
-  MatrixX2d hull = convexHull2d(points, 1e-12 * scale * scale);
+  // Corners within about 1e-9 of the extent from the line through their neighbours are dropped:
+  // such a sliver corner changes no force by more than rounding, but its near-coplanar wrench
+  // generators broke both hull engines (Qhull's topology error QH6271, CGAL's cutting facets;
+  // tests/fuzz/known/contact-ci-2026-12-23).
+  MatrixX2d hull = convexHull2d(points, 1e-9 * scale * scale);
   // A perimeter with fewer than 3 corners, or of negligible area, is a line or a point.
   double area2 = 0.0;
   for (Eigen::Index i = 0; i < hull.rows(); ++i) {

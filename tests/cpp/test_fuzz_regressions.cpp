@@ -62,6 +62,24 @@ TEST_CASE("fuzz: CGAL's line-contact slivers fall back to Qhull's rows", "[conta
   }
 }
 
+// fuzz_contact (CI's run): a surface whose corners lie within 1e-10 of one diagonal but one. Its
+// nearly coplanar generators stopped Qhull's merged run (QH6271) and made CGAL cut them; the
+// sliver corners are now dropped from the perimeter.
+TEST_CASE("fuzz: sliver corners of a surface contact are dropped", "[contact][fuzz]") {
+  MatrixX2d v(5, 2);
+  v << -0.32784313725435943, -0.32784313711600782, -0.163921568627451, -0.163921568627451, 0.19999999999966903,
+      0.19999999991526793, 0.327843137254902, 0.327843137254902, -0.16392156862726909, 0.10702546166152388;
+  const Contact c = Contact::surface(v, FrictionCone(1.1574297214175111, 12, 4.9406564584124654e-324));
+  REQUIRE(c.vertices().rows() == 3);  // the two diagonal ends and the off-diagonal corner
+  CHECK(c.vertices().row(0).isApprox(v.row(0)));
+  for (const HullBackend backend : {HullBackend::Qhull, HullBackend::Cgal}) {
+    const BalanceMatrix m = balanceMatrix(c, backend);
+    const Eigen::Matrix<double, 6, Eigen::Dynamic> G = wrenchGenerators(c);
+    for (int j = 0; j < G.cols(); ++j) CHECK(m.contains(G.col(j), 1e-9));
+    CHECK_FALSE(m.contains(-G.rowwise().sum()));
+  }
+}
+
 // fuzz_qp: g = 1e300 (or a bound at the largest double) gave status "optimal" with x or the
 // objective NaN: the answer's squares overflow.
 TEST_CASE("fuzz: QP data beyond 1e150 is refused, and 1e100 still solves", "[qp][bad-input][fuzz]") {
