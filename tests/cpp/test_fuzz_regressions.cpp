@@ -80,6 +80,27 @@ TEST_CASE("fuzz: sliver corners of a surface contact are dropped", "[contact][fu
   }
 }
 
+// fuzz_qp (CI's run): H = 5e-324 (the smallest denormal), g = -4.06, x >= -2.62 was taken as
+// definite and answered "optimal" with x = inf. A nonzero H below 1e-150 is now refused.
+TEST_CASE("fuzz: a vanishing but nonzero H is refused", "[qp][bad-input][fuzz]") {
+  QPProblem p(1, 0, 0);
+  p.H(0, 0) = 4.9406564584124654e-324;
+  p.g << -4.0588235294117645;
+  p.lb << -2.6235294117647059;
+  p.ub << std::numeric_limits<double>::infinity();
+  QPSolver solver(1, 0, 0);
+  CHECK_THROWS_AS(solver.solve(p, QPChange::All), std::invalid_argument);
+  CHECK_THROWS_WITH(solver.solve(p, QPChange::All),
+                    Catch::Contains("H is not zero") && Catch::Contains("below 1e-150"));
+  // H = 0 is an LP: unbounded here; and H = 1e-100 is a (badly scaled) QP with a finite answer.
+  p.H(0, 0) = 0.0;
+  CHECK(solver.solve(p, QPChange::All).status == QPStatus::Unbounded);
+  p.H(0, 0) = 1e-100;
+  const QPResult& r = solver.solve(p, QPChange::All);
+  REQUIRE(r.status == QPStatus::Optimal);
+  CHECK(r.x[0] == Approx(4.0588235294117645e100));
+}
+
 // fuzz_qp: g = 1e300 (or a bound at the largest double) gave status "optimal" with x or the
 // objective NaN: the answer's squares overflow.
 TEST_CASE("fuzz: QP data beyond 1e150 is refused, and 1e100 still solves", "[qp][bad-input][fuzz]") {
