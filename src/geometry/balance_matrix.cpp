@@ -248,7 +248,8 @@ BalanceMatrix hullRows(const Contact& contact, const Eigen::Vector3d& point, Hul
     // A topology error of the merged run (QH6271 on a sliver polygon, found by tests/fuzz): CGAL's
     // exact predicates have none; its rows pass the same check or the contact is refused below.
   }
-  if (facetRows(detail::cgalHyperplanes(hullInput), span, out.E, G, true, out.Z)) return out;
+  if (backend != HullBackend::Cgal && facetRows(detail::cgalHyperplanes(hullInput), span, out.E, G, true, out.Z))
+    return out;
   throw std::runtime_error("neither Qhull nor CGAL gave hyperplanes that hold the contact's generators");
 }
 

@@ -95,7 +95,8 @@ struct DenseProblem {
   // norms by computeEqualityNorms, C's squared ones during the copy, both finished as
   // computeRowNorms finishes them). Each returns false when an entry is not finite (or so large
   // that its square overflows: the caller then checks entry by entry).
-  double h_scale = 1.0;      ///< max(1, max |H_ij|) of the copy
+  double h_max = 0.0;        ///< max |H_ij| of the copy
+  double h_scale = 1.0;      ///< max(1, h_max)
   double h_asymmetry = 0.0;  ///< max |H_ij - H_ji| of the copy
 
   bool copyH(const Eigen::Ref<const Eigen::MatrixXd>& given) {
@@ -125,7 +126,8 @@ struct DenseProblem {
       }
     }
     if (!(predux(bad) + badTail == 0.0)) return false;
-    h_scale = std::max({1.0, predux_max(big), bigTail});
+    h_max = std::max(predux_max(big), bigTail);
+    h_scale = std::max(1.0, h_max);
     h_asymmetry = asymmetry();
     return true;
   }

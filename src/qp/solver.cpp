@@ -230,14 +230,11 @@ void QPSolver::readProblem(const QPProblemView& problem, QPChange read) {
   if (hasAny(read, QPChange::H)) {
     if (!p.copyH(q.H)) detail::requireFinite(q.H, "H");  // throws, naming the entry
     if (p.h_scale > kHugeEntry) requireModerateMatrix(q.H, "H");
-    if (p.h_scale == 1.0 && n_ > 0) {  // all of H within [-1, 1]: is it all but vanishing?
-      // H = 5e-324 passed as definite (its one pivot is its largest entry) and gave x = inf
-      // (found by tests/fuzz): a nonzero H below kTinyNorm is refused, as tiny rows are.
-      const double hMax = q.H.cwiseAbs().maxCoeff();
-      if (hMax > 0.0 && hMax < detail::DenseProblem::kTinyNorm)
-        fail("H is not zero but its largest entry, " + show(hMax) + ", is below " +
-             show(detail::DenseProblem::kTinyNorm) + ": scale the problem (or set H to zero)");
-    }
+    // H = 5e-324 passed as definite (a 1 x 1 H's one pivot is its largest entry) and gave x = inf
+    // (found by tests/fuzz): a nonzero H below kTinyNorm is refused, as tiny rows are.
+    if (p.h_max > 0.0 && p.h_max < detail::DenseProblem::kTinyNorm)
+      fail("H is not zero but its largest entry, " + show(p.h_max) + ", is below " +
+           show(detail::DenseProblem::kTinyNorm) + ": scale the problem (or set H to zero)");
     if (p.h_asymmetry > settings_.symmetry_tolerance * p.h_scale) {
       for (int j = 0; j < n_; ++j)
         for (int i = j + 1; i < n_; ++i)
