@@ -600,6 +600,7 @@ class PostureOptions(metaclass=_Pybind11Type):
     base_orientation_weight: float
     com_weight: float
     force_weight: float
+    torque_weight: float
     min_margin: float
     max_iterations: int
     max_seconds: float

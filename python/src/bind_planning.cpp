@@ -259,6 +259,8 @@ void bindPlanning(py::module_& m) {
       .def_readwrite("base_orientation_weight", &PostureOptions::base_orientation_weight)
       .def_readwrite("com_weight", &PostureOptions::com_weight)
       .def_readwrite("force_weight", &PostureOptions::force_weight)
+      .def_readwrite("torque_weight", &PostureOptions::torque_weight,
+                     "cost 1/2 w sum (tau_j / effort_j)^2: torque to spare (0: torques only bounded)")
       .def_readwrite("min_margin", &PostureOptions::min_margin, "Zbar F >= min_margin (N)")
       .def_readwrite("max_iterations", &PostureOptions::max_iterations)
       .def_readwrite("max_seconds", &PostureOptions::max_seconds)

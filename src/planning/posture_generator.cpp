@@ -95,6 +95,7 @@ void PostureOptions::validate() const {
   nonNegative(base_orientation_weight, "base_orientation_weight");
   nonNegative(com_weight, "com_weight");
   nonNegative(force_weight, "force_weight");
+  nonNegative(torque_weight, "torque_weight");
   nonNegative(min_margin, "min_margin");
   positive(max_seconds, "max_seconds");
   positive(tolerance, "tolerance");

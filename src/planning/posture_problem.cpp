@@ -186,6 +186,15 @@ void PostureProblem::setup(const PostureRequest& request) {
       for (int e = 0; e < s.wrench_size; ++e)
         structure_.emplace_back(inequalityRow_ + s.inequality_offset + r, nv_ + s.wrench_offset + e);
   }
+  // A torque cost's square couples any two joints below a joint of finite effort; the groups
+  // below assume that two such joints are related, i.e. that every subtree is a chain.
+  groupedHessian_ = true;
+  if (options_.torque_weight > 0.0)
+    for (int c : torqueColumns_)
+      for (int a = 1; a < model_.njoints && groupedHessian_; ++a)
+        for (int b = a + 1; b < model_.njoints && groupedHessian_; ++b)
+          if (torques_.supports(jointOfColumn[c], a) && torques_.supports(jointOfColumn[c], b) && !related(a, b))
+            groupedHessian_ = false;
   // Hessian groups: greedy colouring of the joint columns; two conflict when some joint column
   // is related to both (then a row would hold both columns' entries).
   hessianRows_.assign(static_cast<std::size_t>(nv_), {});
@@ -451,6 +460,8 @@ double PostureProblem::objective(const Eigen::Ref<const Eigen::VectorXd>& x) {
                 0.5 * options_.base_orientation_weight * (3.0 - M.trace()) +
                 0.5 * options_.force_weight * x.tail(w_).squaredNorm();
   if (comTarget_) cost += 0.5 * options_.com_weight * (com_ - request_.com_target).squaredNorm();
+  if (options_.torque_weight > 0.0)
+    for (int c : torqueColumns_) cost += 0.5 * options_.torque_weight * std::pow(tau_(c) / model_.effort_limit(c), 2);
   return cost;
 }
 
@@ -464,9 +475,27 @@ void PostureProblem::objectiveGradientInVelocity(Eigen::Ref<Eigen::VectorXd> gra
   grad.tail(w_) = options_.force_weight * xk_.tail(w_);
 }
 
+void PostureProblem::addTorqueGradient(const Eigen::VectorXd& weights, Eigen::Ref<Eigen::VectorXd> grad) {
+  yq_.resize(nv_);
+  torques_.weightedDerivative(model_, data_, weights, yq_);
+  grad.head(nv_) += yq_;
+  auto yf = grad.tail(w_);
+  for (int k = 0; k < static_cast<int>(request_.contacts.size()); ++k) {
+    const StanceRows s = stance_.rowRange(k);
+    yf.segment(s.wrench_offset, s.wrench_size).noalias() -= weight_ *
+                                                            (frameJ_.middleRows(6 * k, s.wrench_size) * weights);
+  }
+}
+
 void PostureProblem::gradient(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad) {
   evaluateKinematics(x);
   objectiveGradientInVelocity(grad);
+  if (options_.torque_weight > 0.0) {
+    torqueWeights_.setZero(nv_);
+    for (int c : torqueColumns_)
+      torqueWeights_(c) = options_.torque_weight * tau_(c) / std::pow(model_.effort_limit(c), 2);
+    addTorqueGradient(torqueWeights_, grad);
+  }
   toVariables(grad);
 }
 
@@ -507,18 +536,16 @@ void PostureProblem::lagrangianGradient(const Eigen::Ref<const Eigen::VectorXd>&
     }
   }
   if (comBox_) yq.noalias() += jcom_.transpose() * lambda.segment<3>(comRow_);
+  // The torque rows' multipliers and the torque cost's gradient share one pass (both are
+  // weighted sums of the torques' gradients).
   torqueWeights_.setZero(nv_);
-  for (std::size_t t = 0; t < torqueColumns_.size(); ++t)
-    torqueWeights_(torqueColumns_[t]) = lambda(torqueRow_ + static_cast<int>(t)) /
-                                        model_.effort_limit(torqueColumns_[t]);
-  yq_.resize(nv_);
-  torques_.weightedDerivative(model_, data_, torqueWeights_, yq_);
-  yq += yq_;
-  for (int k = 0; k < targets; ++k) {
-    const StanceRows s = stance_.rowRange(k);
-    yf.segment(s.wrench_offset, s.wrench_size).noalias() -= weight_ *
-                                                            (frameJ_.middleRows(6 * k, s.wrench_size) * torqueWeights_);
+  for (std::size_t t = 0; t < torqueColumns_.size(); ++t) {
+    const int c = torqueColumns_[t];
+    const double effort = model_.effort_limit(c);
+    torqueWeights_(c) = lambda(torqueRow_ + static_cast<int>(t)) / effort +
+                        sigma * options_.torque_weight * tau_(c) / (effort * effort);
   }
+  addTorqueGradient(torqueWeights_, out);
   yq.noalias() += jcom_.transpose() * (spatial::skew(gUnit_) * lambda.segment<3>(balanceRow_ + 3));
   yf.noalias() += g0_.transpose() * lambda.segment<6>(balanceRow_);
   if (stance_.equalityCount() > 0)
@@ -535,7 +562,7 @@ const Eigen::MatrixXd& PostureProblem::lagrangianHessian(const Eigen::Ref<const 
   xh_ = x;
   lagrangianGradient(xh_, sigma, lambda, lagrangianGradient_);
   auto step = [&](int j) { return 1e-7 * (1.0 + std::abs(x(j))); };
-  const bool grouped = !comTarget_;  // a CoM target's cost couples every pair of joints
+  const bool grouped = !comTarget_ && groupedHessian_;  // a CoM target's cost couples every pair of joints
   for (int j = 0; j < (grouped ? 6 : nv_); ++j) {
     const double h = step(j);
     xh_(j) = x(j) + h;
@@ -562,7 +589,25 @@ const Eigen::MatrixXd& PostureProblem::lagrangianHessian(const Eigen::Ref<const 
   hessian_.topLeftCorner(nv_, nv_) =
       0.5 * (hessian_.topLeftCorner(nv_, nv_) + hessian_.topLeftCorner(nv_, nv_).transpose()).eval();
   hessian_.topRightCorner(nv_, w_) = hessian_.bottomLeftCorner(w_, nv_).transpose();
-  hessian_.bottomRightCorner(w_, w_).diagonal().setConstant(sigma * options_.force_weight);
+  auto forces = hessian_.bottomRightCorner(w_, w_);
+  forces.setZero();
+  forces.diagonal().setConstant(sigma * options_.force_weight);
+  if (options_.torque_weight > 0.0) {
+    // d tau_c / d f = -W (the torque column c of the wrench points' Jacobians), at x itself (the
+    // differences above left the kinematics at a shifted point).
+    evaluateKinematics(x);
+    const int targets = static_cast<int>(request_.contacts.size());
+    for (int c : torqueColumns_) {
+      forceColumn_.setZero(w_);
+      for (int k = 0; k < targets; ++k) {
+        const StanceRows s = stance_.rowRange(k);
+        forceColumn_.segment(s.wrench_offset, s.wrench_size) = frameJ_.col(c).segment(6 * k, s.wrench_size);
+      }
+      // v v' with v = sqrt(scale) a_c: exactly symmetric in floating point.
+      forceColumn_ *= std::sqrt(sigma * options_.torque_weight) * weight_ / model_.effort_limit(c);
+      forces.noalias() += forceColumn_ * forceColumn_.transpose();
+    }
+  }
   return hessian_;
 }
 

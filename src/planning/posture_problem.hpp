@@ -13,7 +13,7 @@
 // library's Jacobians, then its base columns are multiplied by R' and Jr(w).
 //
 // Objective: 1/2 wj |theta - theta_ref|^2 + 1/4 wb |R - R_ref|_F^2 + 1/2 wc |c(q) - c*|^2
-//            + 1/2 wf |f|^2.
+//            + 1/2 wf |f|^2 + 1/2 wt sum_j (tau_j / effort_j)^2 (joints of finite effort).
 // Constraints, in row order:
 //   placement  per target: point contact: its point's world position - target (3 rows);
 //              line/surface: the frame origin - target (3) and log(R_t' R_f) (3, a rotation vector,
@@ -69,13 +69,15 @@ class PostureProblem {
                           const Eigen::Ref<const Eigen::VectorXd>& lambda, Eigen::Ref<Eigen::VectorXd> out);
   /// The Hessian of the Lagrangian sigma f + lambda' g (n x n, symmetric): its columns along the
   /// configuration variables by forward differences of lagrangianGradient (exact, analytic),
-  /// the force-force block exactly (sigma wf I: the constraints are at most linear in f).
+  /// the force-force block exactly (sigma (wf I + wt W^2 A D^-2 A'), A the torques' wrench
+  /// columns and D the efforts: the constraints are at most linear in f, the torques linear).
   /// Without a CoM target the joint columns are differenced in groups (Curtis-Powell-Reid): a
   /// second derivative in joints a and b vanishes unless one supports the other (every term is
   /// a placement, a body's CoM or a joint torque, each depending on its chain only), so joints
   /// of which no joint is related to two (e.g. a knee and the other leg's hip) share one
   /// gradient evaluation; the base rows of the joint columns come from the base columns by
-  /// symmetry. About 15 evaluations instead of nv + 1 on the humanoid.
+  /// symmetry. About 15 evaluations instead of nv + 1 on the humanoid. A torque cost couples
+  /// the joints below a joint of finite effort: grouped only while each such subtree is a chain.
   const Eigen::MatrixXd& lagrangianHessian(const Eigen::Ref<const Eigen::VectorXd>& x, double sigma,
                                            const Eigen::Ref<const Eigen::VectorXd>& lambda);
 
@@ -94,7 +96,9 @@ class PostureProblem {
   void evaluate(const Eigen::Ref<const Eigen::VectorXd>& x);
   void objectiveGradientInVelocity(Eigen::Ref<Eigen::VectorXd> grad) const;  // base entries in v coordinates
   void toVariables(Eigen::Ref<Eigen::VectorXd> grad) const;                  // base entries: v coordinates -> x
-  Eigen::VectorXd referenceOnTargets();                                      // the default starting point
+  // Adds sum_c weights_c d tau_c to grad (v coordinates; weights per velocity column, 0 off torque rows).
+  void addTorqueGradient(const Eigen::VectorXd& weights, Eigen::Ref<Eigen::VectorXd> grad);
+  Eigen::VectorXd referenceOnTargets();       // the default starting point
   void placeOnTargets(Eigen::VectorXd& x);    // the start's contacts moved onto their targets
   void balancedWrenches(Eigen::VectorXd& x);  // the start's wrenches from check_motion
   void configurationInto(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd& q) const;
@@ -108,7 +112,7 @@ class PostureProblem {
   double weight_ = 0.0;    // W = m |g|
   Eigen::Vector3d gUnit_;  // g / |g|
   int nv_ = 0, w_ = 0, n_ = 0, m_ = 0;
-  bool comTarget_ = false, comBox_ = false;
+  bool comTarget_ = false, comBox_ = false, groupedHessian_ = true;
   // Row blocks.
   int placementRows_ = 0, comRow_ = 0, torqueRow_ = 0, balanceRow_ = 0, equalityRow_ = 0, inequalityRow_ = 0;
   std::vector<int> placementRow_, frame_, frameJoint_;  // per target
@@ -125,7 +129,7 @@ class PostureProblem {
   bool cachedKinematics_ = false, cached_ = false;
   Eigen::VectorXd xk_, x_, q_, tau_, g_;
   Eigen::MatrixXd dtau_, jcom_, frameJ_, jac_, hessian_, base_;
-  Eigen::VectorXd lagrangianGradient_, shifted_, xh_, torqueWeights_, yq_;
+  Eigen::VectorXd lagrangianGradient_, shifted_, xh_, torqueWeights_, yq_, forceColumn_;
   std::vector<Transform> placements_;
   Eigen::Vector3d com_;
   Eigen::Matrix3d rotation_, jr_;

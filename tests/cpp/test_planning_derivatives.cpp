@@ -109,10 +109,12 @@ TEST_CASE("posture problem: constraint Jacobian and gradient match finite differ
   // With a CoM target every Hessian column is differenced alone; without, joint columns are
   // differenced in groups (posture_problem.hpp): both against central differences below.
   const bool comTarget = GENERATE(true, false);
-  INFO("CoM target: " << comTarget);
+  const double torqueWeight = GENERATE(0.0, 3.0);
+  INFO("CoM target: " << comTarget << ", torque weight " << torqueWeight);
   const dbm::Model& model = humanoidModel();
   dbm::planning::PostureOptions options;
   options.com_weight = 10.0;
+  options.torque_weight = torqueWeight;
   dbm::planning::detail::PostureProblem problem(model, options);
   const Eigen::VectorXd q = insideConfiguration(model, 11);
   // Every kind of target: a surface with an off-origin reference point, a line, and point

@@ -216,3 +216,30 @@ def test_posture_bad_input(model):
         dynbal.PostureOptions(hessian="exact")
     with pytest.raises(TypeError, match="no field"):
         dynbal.PostureOptions(tolerence=1e-6)
+
+
+def test_torque_weight_leaves_torque_to_spare(model, pinocchio):
+    """The ramp's three-contact stances (one foot on the 45-degree ramp, both hands on the bars) with
+    and without the torque cost: every posture verified by Pinocchio; without it the plan uses a
+    shoulder's whole effort (measured 1.00 of it), with torque_weight = 1 at most 64 % of any joint's."""
+    def peak_ratio(torque_weight):
+        scene = dynbal.scenes.ramp(model=model)
+        options = scene.options
+        posture = options.posture
+        posture.torque_weight = torque_weight
+        options.posture = posture
+        plan = dynbal.plan_phases(model, scene.world, scene.start, scene.phases, options)
+        assert plan.complete, plan.reason
+        ratios = []
+        for phase, step in zip(scene.phases, plan.steps):
+            verify_against_pinocchio(model, pinocchio, list(phase.contacts), step.posture)
+            ratios.append(np.max(np.abs(step.posture.torques[6:]) / model.effort_limit[6:]))
+        return ratios
+    plain, spared = peak_ratio(0.0), peak_ratio(1.0)
+    assert max(plain[4:7]) >= 0.99  # the hands' stances: a joint at its limit
+    assert max(spared) <= 0.9
+    assert all(s <= p + 1e-9 for s, p in zip(spared[4:7], plain[4:7]))
+    with pytest.raises(ValueError, match="torque_weight"):
+        dynbal.PostureGenerator(model, dynbal.PostureOptions(torque_weight=-1.0))
+    with pytest.raises(ValueError, match="torque_weight"):
+        dynbal.PostureGenerator(model, dynbal.PostureOptions(torque_weight=float("nan")))

@@ -35,6 +35,11 @@ struct PostureOptions {
   double base_orientation_weight = 1.0;  ///< cost 1/2 w |R - R_ref|_F^2 / 2 on the base (~ 1/2 w angle^2)
   double com_weight = 100.0;             ///< cost 1/2 w |c - c_target|^2 when a CoM target is given (m)
   double force_weight = 1e-3;            ///< cost 1/2 w |F / W|^2: among balancing wrenches, the smaller
+  /// cost 1/2 w sum_j (tau_j / effort_j)^2 over the joints of finite effort: postures and wrenches
+  /// that hold the stance with torque to spare (0: torques only bounded by their limits, so a
+  /// posture close to the reference may use a joint's whole effort, leaving a controller nothing
+  /// to correct with).
+  double torque_weight = 0.0;
   /// Zbar F >= min_margin (N, the rows have unit norm): wrenches kept this far inside the DBM, so
   /// the posture stays feasible for check_motion with a little to spare.
   double min_margin = 1.0;
@@ -89,7 +94,8 @@ struct PostureResult {
 /// quaternion constraint is needed and the tangent space is exact), the joint angles (bounded
 /// by the joint limits) and F_ext / W. Constraints: contact placements, CoM box, Zbar F >=
 /// min_margin, Ebar F = 0, Newton-Euler balance about the world origin, |g - Jbar' F| <= effort.
-/// Exact first derivatives (analytic, including d(g - Jbar' F)/dq); limited-memory BFGS Hessian.
+/// Exact first derivatives (analytic, including d(g - Jbar' F)/dq). Second derivatives by
+/// default from forward differences of those (PostureOptions::hessian), or Ipopt's L-BFGS.
 class PostureGenerator {
  public:
   explicit PostureGenerator(const Model& model, const PostureOptions& options = {});
