@@ -275,12 +275,43 @@ void TaskRows::checkShapes(const std::vector<Level>& levels) const {
   }
 }
 
+namespace {
+// A task's right-hand sides and finite bounds of this tick, checked before they reach the QP
+// solver, so that an absurd target, gain or state is reported as the task's, not as the
+// solver's internal vectors. 1e100 is far beyond any physical acceleration or torque and far
+// below the solver's own limit (1e150) after the reduced problem's scaling.
+constexpr double kHugeRow = 1e100;
+
+void requireModerateEntries(const Eigen::VectorXd& v, bool boundsMayBeInfinite, const char* what, const Task& task) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    const double x = v[i];
+    if (boundsMayBeInfinite && std::isinf(x)) continue;
+    if (!std::isfinite(x) || std::abs(x) > kHugeRow)
+      fail(taskLabel(taskName(task)) + ": its " + what + " [" + show(i) + "] this tick is " + show(x) +
+           " (not finite or beyond 1e100): its target, gains or the state are too large");
+  }
+}
+
+void requireModerateRows(const std::vector<RowBlock>& blocks, std::size_t first, std::size_t last, const Task& task) {
+  for (std::size_t i = first; i < last; ++i) {
+    const RowBlock& r = blocks[i];
+    if (r.equality) {
+      requireModerateEntries(r.b, false, "desired value", task);
+    } else {
+      requireModerateEntries(r.lower, true, "lower bound", task);
+      requireModerateEntries(r.upper, true, "upper bound", task);
+    }
+  }
+}
+}  // namespace
+
 void TaskRows::fill(const std::vector<Level>& levels, const TickState& s) {
   const RobotTerms& terms = s.terms;
   const int nv = sizes_.nv, nj = sizes_.na;
   for (std::size_t k = 0; k < levels.size(); ++k) {
     std::size_t b = 0;
     for (const Task& task : levels[k].tasks) {
+      const std::size_t first = b;
       std::visit(Overloaded{
                      [&](const TorqueLimits& t) {
                        RowBlock& r = levels_[k].blocks[b++];
@@ -358,6 +389,7 @@ void TaskRows::fill(const std::vector<Level>& levels, const TickState& s) {
                      },
                  },
                  task);
+      requireModerateRows(levels_[k].blocks, first, b, task);
     }
   }
 }

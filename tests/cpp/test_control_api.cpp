@@ -138,6 +138,37 @@ TEST_CASE("tasks made invalid in place are refused by the next tick", "[control]
   CHECK(ctrl.compute(q, v).x.isApprox(x, 1e-6));
 }
 
+TEST_CASE("absurd targets, gains or states are refused naming the task, not the QP's vectors", "[control][api]") {
+  // Found by the fuzzer: such ticks were refused by the QP solver ("g: entries beyond 1e150"),
+  // a message that names none of the user's input.
+  const Model& model = test::humanoidModel();
+  WholeBodyController ctrl = benchmarkController(2);
+  const Eigen::VectorXd q = test::standingConfiguration(model), v = Eigen::VectorXd::Zero(model.nv);
+  const Eigen::VectorXd x = ctrl.compute(q, v).x;
+  auto& com = ctrl.task<control::ComTask>("com");
+  const Eigen::Vector3d target = com.target;
+  com.target = Eigen::Vector3d(1e200, 0.0, 0.0);
+  CHECK_THROWS_WITH(ctrl.compute(q, v),
+                    Contains("task 'com': its desired value [0] this tick is") && Contains("too large"));
+  com.target = target + Eigen::Vector3d(0.01, 0.0, 0.0);
+  com.kp = 1e308;  // finite, but kp * error is beyond 1e100
+  CHECK_THROWS_WITH(ctrl.compute(q, v), Contains("task 'com'"));
+  com.kp = 100.0;
+  com.target = target;
+  // A state whose joint velocity puts the joint-limit bounds beyond 1e100 (checked per task, not
+  // as a bad input of compute: v is finite).
+  std::vector<control::Level> withLimits = test::benchmarkTasks(model);
+  withLimits.insert(withLimits.begin() + 2, control::Level(control::JointLimits{}));
+  WholeBodyController limited(model);
+  test::addStandardContacts(limited, 2);
+  limited.setTasks(withLimits);
+  Eigen::VectorXd fast = v;
+  fast[10] = 1e120;
+  CHECK_THROWS_WITH(limited.compute(q, fast), Contains("task 'joint_limits'") && Contains("bound"));
+  CHECK(ctrl.output().x == x);
+  CHECK(ctrl.compute(q, v).x.isApprox(x, 1e-6));
+}
+
 TEST_CASE("ticks allocate no heap memory", "[control][alloc]") {
   const Model& model = test::humanoidModel();
   WholeBodyController ctrl = benchmarkController(4);
