@@ -601,6 +601,7 @@ class PostureOptions(metaclass=_Pybind11Type):
     com_weight: float
     force_weight: float
     torque_weight: float
+    joint_limit_margin: float
     min_margin: float
     max_iterations: int
     max_seconds: float

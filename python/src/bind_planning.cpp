@@ -261,6 +261,8 @@ void bindPlanning(py::module_& m) {
       .def_readwrite("force_weight", &PostureOptions::force_weight)
       .def_readwrite("torque_weight", &PostureOptions::torque_weight,
                      "cost 1/2 w sum (tau_j / effort_j)^2: torque to spare (0: torques only bounded)")
+      .def_readwrite("joint_limit_margin", &PostureOptions::joint_limit_margin,
+                     "joints kept this far inside their position limits (rad or m; 0: on a limit allowed)")
       .def_readwrite("min_margin", &PostureOptions::min_margin, "Zbar F >= min_margin (N)")
       .def_readwrite("max_iterations", &PostureOptions::max_iterations)
       .def_readwrite("max_seconds", &PostureOptions::max_seconds)

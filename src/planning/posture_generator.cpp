@@ -96,6 +96,7 @@ void PostureOptions::validate() const {
   nonNegative(com_weight, "com_weight");
   nonNegative(force_weight, "force_weight");
   nonNegative(torque_weight, "torque_weight");
+  nonNegative(joint_limit_margin, "joint_limit_margin");
   nonNegative(min_margin, "min_margin");
   positive(max_seconds, "max_seconds");
   positive(tolerance, "tolerance");

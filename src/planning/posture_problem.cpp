@@ -326,8 +326,10 @@ void PostureProblem::bounds(Eigen::Ref<Eigen::VectorXd> x_lower, Eigen::Ref<Eige
   x_lower.segment<3>(3).setConstant(-kRotationVectorBound);
   x_upper.segment<3>(3).setConstant(kRotationVectorBound);
   for (int c = 6; c < nv_; ++c) {
-    x_lower(c) = model_.lower_position_limit(c + 1);
-    x_upper(c) = model_.upper_position_limit(c + 1);
+    const double lower = model_.lower_position_limit(c + 1), upper = model_.upper_position_limit(c + 1);
+    const double margin = std::min(options_.joint_limit_margin, 0.5 * (upper - lower));
+    x_lower(c) = lower + margin;
+    x_upper(c) = upper - margin;
   }
   g_lower.setZero();
   g_upper.setZero();

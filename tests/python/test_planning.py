@@ -243,3 +243,26 @@ def test_torque_weight_leaves_torque_to_spare(model, pinocchio):
         dynbal.PostureGenerator(model, dynbal.PostureOptions(torque_weight=-1.0))
     with pytest.raises(ValueError, match="torque_weight"):
         dynbal.PostureGenerator(model, dynbal.PostureOptions(torque_weight=float("nan")))
+
+
+def test_joint_limit_margin_keeps_joints_inside(model, pinocchio):
+    """The ramp plan's postures sit on joint limits (a straight knee, the ankle at its stop on the
+    45-degree ramp); with joint_limit_margin = 0.03 every joint of every posture is 0.03 inside
+    (to Ipopt's bound tolerance), each posture verified by Pinocchio."""
+    lo, hi = model.lower_position_limit[7:], model.upper_position_limit[7:]
+
+    def inside(margin):
+        scene = dynbal.scenes.ramp(model=model)
+        options = scene.options
+        posture = options.posture
+        posture.joint_limit_margin = margin
+        options.posture = posture
+        plan = dynbal.plan_phases(model, scene.world, scene.start, scene.phases, options)
+        assert plan.complete, plan.reason
+        for phase, step in zip(scene.phases, plan.steps):
+            verify_against_pinocchio(model, pinocchio, list(phase.contacts), step.posture)
+        return min(np.minimum(s.q[7:] - lo, hi - s.q[7:]).min() for s in plan.steps)
+    assert inside(0.0) < 1e-6
+    assert inside(0.03) >= 0.03 - 1e-7  # (0.05 leaves no posture for the sixth phase: 1.7 mm short)
+    with pytest.raises(ValueError, match="joint_limit_margin"):
+        dynbal.PostureGenerator(model, dynbal.PostureOptions(joint_limit_margin=-0.1))

@@ -40,6 +40,10 @@ struct PostureOptions {
   /// posture close to the reference may use a joint's whole effort, leaving a controller nothing
   /// to correct with).
   double torque_weight = 0.0;
+  /// Joints kept this far (rad or m) inside their position limits (a joint whose range is
+  /// narrower than twice this: its midpoint), so that a controller tracking the posture has room
+  /// to move every joint both ways. 0: postures may sit on a limit (a straight knee, say).
+  double joint_limit_margin = 0.0;
   /// Zbar F >= min_margin (N, the rows have unit norm): wrenches kept this far inside the DBM, so
   /// the posture stays feasible for check_motion with a little to spare.
   double min_margin = 1.0;
