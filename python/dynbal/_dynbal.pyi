@@ -332,6 +332,7 @@ class QPProblem(metaclass=_Pybind11Type):
 class QPSolver(metaclass=_Pybind11Type):
     """min 1/2 x'Hx + g'x s.t. A x = b, lower <= C x <= upper, lb <= x <= ub (dense active set)."""
     def __init__(self, n: int, n_eq: int = 0, n_ineq: int = 0, settings: Optional[QPSettings] = None) -> None: ...
+    def reserve_least_violation(self) -> None: ...  # else the first infeasible solve builds it
     @property
     def n(self) -> int: ...
     @property

@@ -169,6 +169,9 @@ void bindQp(py::module_& m) {
              return dbm::QPSolver(n, n_eq, n_ineq, settings ? *settings : dbm::QPSettings());
            }),
            py::arg("n"), py::arg("n_eq") = 0, py::arg("n_ineq") = 0, py::arg("settings") = py::none())
+      .def(
+          "reserve_least_violation", [](dbm::QPSolver& s) { exclusively(&s, [&] { s.reserveLeastViolation(); }); },
+          "Builds the least-violation workspace now (else the first infeasible solve builds it).")
       .def_property_readonly("n", &dbm::QPSolver::variables)
       .def_property_readonly("n_eq", &dbm::QPSolver::maxEqualities)
       .def_property_readonly("n_ineq", &dbm::QPSolver::maxInequalities)

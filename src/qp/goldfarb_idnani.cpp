@@ -17,9 +17,6 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   mCap_ = mCap;
   dim_ = n;
   eliminated_ = false;
-  // Sizes the factor once. Not LLT(n): that constructor leaves info() uninitialised, and moving
-  // it here loads the garbage enum (UBSan).
-  llt_.compute(Eigen::MatrixXd::Identity(n, n));
   factorInput_.setZero(n, n);
   J0_.setZero(n, n);
   J_.setZero(n, n);
@@ -106,14 +103,18 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
     dim_ = n_;
     factorInput_ = p.H;
     factorInput_.diagonal().array() += reg;
-    llt_.compute(factorInput_);
-    cachedOk_ = llt_.info() == Eigen::Success;
+    // In place in Lr_ (no heap), as above: the constructor then sizes Lr_ only, where an
+    // Eigen::LLT member would have to be sized by factorising an n x n matrix (O(n^3)).
+    Lr_ = factorInput_;
+    Eigen::Ref<Eigen::MatrixXd> whole(Lr_);
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> inPlace(whole);
+    cachedOk_ = inPlace.info() == Eigen::Success;
   }
   if (!cachedOk_) {
     smallestPivotRatio = 0;
     return false;
   }
-  const Eigen::MatrixXd& L = eliminate ? Lr_ : llt_.matrixLLT();  // L in the lower triangle
+  const Eigen::MatrixXd& L = Lr_;  // L in the lower triangle
   double maxDiag = 0, minPivot = kInf;
   for (int i = 0; i < dim_; ++i) {
     maxDiag = std::max(maxDiag, factorInput_(i, i));

@@ -140,9 +140,8 @@ class GoldfarbIdnani {
   int shortCount_ = 0;
 
   int n_ = 0, neCap_ = 0, mCap_ = 0;
-  int dim_ = 0;              // working dimension: n, or n - rank(A) when eliminating
-  bool eliminated_ = false;  // the mode of the current factorisation
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  int dim_ = 0;                  // working dimension: n, or n - rank(A) when eliminating
+  bool eliminated_ = false;      // the mode of the current factorisation
   Eigen::MatrixXd factorInput_;  // H + reg I, or Z'(H + reg I)Z in its top-left corner
   CacheState* cache_ = nullptr;  // what of the below is current (see allocate)
   // The factorisation's regularisation, pivot ratio and verdict (positive definite or not).
@@ -162,7 +161,7 @@ class GoldfarbIdnani {
 
   // Elimination state.
   EqualityBasis basis_;
-  Eigen::MatrixXd HZ_, Hr_, Lr_;  // H Z, Z' H Z, and the factor of Z'(H + reg I)Z
+  Eigen::MatrixXd HZ_, Hr_, Lr_;  // H Z, Z' H Z, and the factor of Z'(H + reg I)Z (or of H + reg I)
   Eigen::MatrixXd CZ_;            // mCap x n storage, top-left m x dim_ in use
   Eigen::MatrixXd scratch_;       // max(n, mCap) x n, for EqualityBasis::multiplyByZ
   Eigen::VectorXd xp_, hxp_, w_, gw_, c0_, znormal_, yElim_;

@@ -13,6 +13,11 @@ namespace dbm::detail {
 namespace {
 // Tolerance of the unboundedness certificate, relative to the scale of the data.
 constexpr double kRayTolerance = 1e-9;
+// Longest extrapolation of the proximal centre, in steps (along a line without curvature or
+// constraint in the way; isUnboundedRay has then found no ray only through rounding).
+constexpr double kExtrapolationCap = 1e6;
+// A row whose change along the step is below this (per unit row norm and step) is parallel to it.
+constexpr double kParallel = 1e-9;
 
 QPStatus fromCore(CoreStatus s) {
   switch (s) {
@@ -33,6 +38,13 @@ void Phase::allocate(int n, int neCap, int mCap) {
   step.setZero(n);
   scratch.setZero(n);
   warm.setZero(mCap + n);
+  y.setZero(neCap);
+  z.setZero(mCap);
+  z_box.setZero(n);
+  residual.setZero(n);
+  term.setZero(n);
+  row_step.setZero(mCap);
+  row_x.setZero(mCap);
 }
 
 bool Phase::isUnboundedRay(const Eigen::VectorXd& d, double hScale) const {
@@ -81,8 +93,7 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   double dataScale = std::max(hMax, problem.g.lpNorm<Eigen::Infinity>());
   if (!(dataScale > 0)) dataScale = 1.0;
   double rho = settings.proximal_weight * dataScale;
-  // Proximal steps shrink by rho / (rho + mu) per iteration along a direction of curvature mu;
-  // when they stall (mu << rho), rho is cut tenfold, down to this floor, and H + rho I refactorised.
+  // The floor of the adaptive weight (see the loop), where H + rho I is refactorised.
   const double rhoFloor = rho * 1e-4;
   const bool keepsFactor = hot && cached && cachedReg == rho;
   if (!core.factorize(problem, rho, limits.dependency_tolerance, pivotRatio))
@@ -93,9 +104,29 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   } else {
     centre.setZero();
   }
+  // Stopping rule (see QPSettings::proximal_tolerance). The answer x_{k+1} of proximal
+  // subproblem k satisfies, with its multipliers, (H + rho I) x_{k+1} + g - rho x_k + A'y + C'z +
+  // z_box = 0, primal feasibility, the multipliers' signs and complementarity (the dual method
+  // ends only there). For the ORIGINAL problem these multipliers therefore satisfy every KKT
+  // condition but stationarity, whose residual is r = H x + g + A'y + C'z + z_box =
+  // -rho (x_{k+1} - x_k): x is optimal when r is small against the terms it is the sum of. So
+  // the loop stops when |r|_inf <= proximal_tolerance * max(data scale, |Hx|, |g|, |A'y|, |C'z|,
+  // |z_box|)_inf, the scaled dual residual of OSQP and proxsuite with the relative part at the
+  // largest term. r is evaluated explicitly (O(n^2 + active rows * n)) only when the cheap
+  // estimate rho |x_{k+1} - x_k|_inf passes the test with the last evaluated scale, so rounding
+  // in the subproblem cannot fake convergence and the loop pays for the explicit test about
+  // once. The test is on the gradient, not on |x_{k+1} - x_k|: the earlier rule,
+  // |x_{k+1} - x_k| <= tol (1 + |x|), asked for steps that rounding (amplified by 1 / rho)
+  // cannot deliver once rho is small, and never fired on LP-like problems whose x was already
+  // optimal.
+  double kktScale = dataScale;
   double previousStep = std::numeric_limits<double>::infinity();
   bool refactorised = false;
-  for (int k = 0; k < settings.max_proximal_iterations; ++k) {
+  // Proximal iterations in a row that did not lower the best residual estimate by a tenth: the
+  // cap counts those, so a converging run (one whose residual keeps falling) never hits it.
+  int stalled = 0;
+  double bestResidual = std::numeric_limits<double>::infinity();
+  for (int k = 0;; ++k) {
     g_prox = problem.g - rho * centre;
     CoreStatus s;
     if (k == 0 && keepsFactor) {
@@ -112,10 +143,30 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
     if (s != CoreStatus::Optimal) return fromCore(s);
     step = core.x() - centre;
     const double stepNorm = step.lpNorm<Eigen::Infinity>();
-    if (stepNorm <= settings.proximal_tolerance * (1.0 + core.x().lpNorm<Eigen::Infinity>())) return QPStatus::Optimal;
+    const double estimate = rho * stepNorm;
+    if (estimate <= settings.proximal_tolerance * kktScale) {
+      const double residual = stationarityResidual(kktScale);
+      if (residual <= settings.proximal_tolerance * kktScale) return QPStatus::Optimal;
+    }
     if (k > 0 && isUnboundedRay(step, hScale)) return QPStatus::Unbounded;
+    if (estimate < 0.9 * bestResidual) {
+      bestResidual = estimate;
+      stalled = 0;
+    } else if (++stalled >= settings.max_proximal_iterations) {
+      return QPStatus::MaxIterations;
+    }
     centre = core.x();
-    if (k > 0 && stepNorm > 0.5 * previousStep && rho > rhoFloor) {
+    // When steps stall (more than half the previous one: a direction of curvature mu below rho,
+    // along which they shrink by only rho / (rho + mu) per iteration; on LP-like problems, an
+    // edge walked at |g| / rho per iteration), first an exact line search along the step from
+    // x moves the centre to the best feasible point on that line (the proximal method converges
+    // from any centre; the stopping test is always at a subproblem's answer), and only when that
+    // moves less than one more step is the weight cut tenfold, down to rhoFloor (adaptive
+    // weight); the residual estimate rho |step| falls with it.
+    const bool stalls = k > 0 && stepNorm > 0.5 * previousStep;
+    if (stalls && extrapolateCentre()) {
+      previousStep = std::numeric_limits<double>::infinity();
+    } else if (stalls && rho > rhoFloor) {
       rho = std::max(rho * 0.1, rhoFloor);
       if (!core.factorize(problem, rho, limits.dependency_tolerance, pivotRatio))
         detail::fail("H must be positive semi-definite: H + " + detail::show(rho) + " I has no Cholesky factor");
@@ -125,7 +176,69 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
       previousStep = stepNorm;
     }
   }
-  return QPStatus::MaxIterations;
+}
+
+bool Phase::extrapolateCentre() {
+  // x = centre (the feasible answer just found) and d = step: minimise f(x + t d) over t >= 0
+  // with every row and bound kept; accept t >= 1 (at least one more step's worth).
+  const DenseProblem& p = problem;
+  const Eigen::VectorXd& x = centre;
+  const Eigen::VectorXd& d = step;
+  const double dn = d.lpNorm<Eigen::Infinity>();
+  scratch.noalias() = p.H * d;
+  const double curvature = d.dot(scratch);
+  residual.noalias() = p.H * x;
+  const double slope = d.dot(residual) + d.dot(p.g);
+  if (!(slope < 0)) return false;
+  double t = curvature > 0 ? -slope / curvature : kExtrapolationCap;
+  t = std::min(t, kExtrapolationCap);
+  if (p.m > 0) {
+    row_step.head(p.m).noalias() = p.C.topRows(p.m) * d;
+    row_x.head(p.m).noalias() = p.C.topRows(p.m) * x;
+    for (int i = 0; i < p.m; ++i) {
+      // Rows parallel to d to rounding (the active ones the step stayed on) do not stop it.
+      const double v = row_step(i);
+      if (std::abs(v) <= kParallel * p.row_norm(i) * dn) continue;
+      if (v > 0 && p.upper(i) < kInf) t = std::min(t, std::max(p.upper(i) - row_x(i), 0.0) / v);
+      if (v < 0 && p.lower(i) > -kInf) t = std::min(t, std::min(p.lower(i) - row_x(i), 0.0) / v);
+    }
+  }
+  for (int j = 0; j < p.n; ++j) {
+    const double v = d(j);
+    if (std::abs(v) <= kParallel * dn) continue;
+    if (v > 0 && p.ub(j) < kInf) t = std::min(t, std::max(p.ub(j) - x(j), 0.0) / v);
+    if (v < 0 && p.lb(j) > -kInf) t = std::min(t, std::min(p.lb(j) - x(j), 0.0) / v);
+  }
+  if (!(t >= 1.0)) return false;
+  centre += t * d;
+  return true;
+}
+
+double Phase::stationarityResidual(double& scale) {
+  // r = H x + g + A'y + C'z + z_box at the core's answer and multipliers; scale becomes the
+  // largest of its terms (and the data scale it held).
+  const DenseProblem& p = problem;
+  const Eigen::VectorXd& x = core.x();
+  core.multipliers(y, z, z_box);
+  residual.noalias() = p.H * x;
+  double s = std::max(
+      {scale, residual.lpNorm<Eigen::Infinity>(), p.g.lpNorm<Eigen::Infinity>(), z_box.lpNorm<Eigen::Infinity>()});
+  residual += p.g;
+  residual += z_box;
+  if (p.ne > 0) {
+    term.noalias() = p.At.leftCols(p.ne) * y.head(p.ne);
+    s = std::max(s, term.lpNorm<Eigen::Infinity>());
+    residual += term;
+  }
+  if (p.m > 0) {
+    term.setZero();
+    for (int i = 0; i < p.m; ++i)
+      if (z(i) != 0.0) term += z(i) * p.C.row(i).transpose();
+    s = std::max(s, term.lpNorm<Eigen::Infinity>());
+    residual += term;
+  }
+  scale = s;
+  return residual.lpNorm<Eigen::Infinity>();
 }
 
 }  // namespace dbm::detail

@@ -94,7 +94,7 @@ QPSolver::QPSolver(int n, int n_eq, int n_ineq, const QPSettings& settings)
     : n_(n), nEq_(n_eq), nIneq_(n_ineq), settings_(settings) {
   detail::requireDimensions(n, n_eq, n_ineq);
   setSettings(settings);
-  work_ = std::make_unique<detail::Workspace>(n, n_eq, n_ineq, settings.least_violation);
+  work_ = std::make_unique<detail::Workspace>(n, n_eq, n_ineq);
   result_.x.setZero(n);
   result_.active_set.setZero(n_ineq + n);
   result_.y.setZero(n_eq);
@@ -120,14 +120,14 @@ void QPSolver::setSettings(const QPSettings& s) {
   if (s.max_iterations < 1) fail("QPSettings::max_iterations must be >= 1, got " + show(s.max_iterations));
   if (s.max_proximal_iterations < 1)
     fail("QPSettings::max_proximal_iterations must be >= 1, got " + show(s.max_proximal_iterations));
-  if (work_ && s.least_violation && !work_->has_elastic && nIneq_ > 0)
-    fail("QPSettings::least_violation cannot be switched on after construction");
   settings_ = s;
   if (work_) {  // the copies' checks and the factorisations' verdicts used the old tolerances
     work_->main.cache.invalidateTolerances();
     work_->elastic.cache.invalidateTolerances();
   }
 }
+
+void QPSolver::reserveLeastViolation() { work_->ensureElastic(); }
 
 void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) {
   if (activeSet.size() != nIneq_ + n_)
@@ -330,7 +330,8 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
   cache.active_set = true;
   const detail::GoldfarbIdnani* answer = &w.main.core;
 
-  if (status == QPStatus::Infeasible && w.has_elastic && m > 0) {
+  if (status == QPStatus::Infeasible && settings_.least_violation && m > 0) {
+    w.ensureElastic();  // allocates at the first need (see reserveLeastViolation)
     // Phase A: the smallest squared violation of the rows of C (equalities and bounds hard).
     detail::DenseProblem& e = w.elastic.problem;
     e.ne = ne;

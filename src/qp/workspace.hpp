@@ -22,7 +22,9 @@ struct Phase {
   CacheState cache;
   GoldfarbIdnani core;
   Eigen::VectorXd g_prox, centre, step, scratch;
-  Eigen::VectorXi warm;  // starting active set (QPResult::active_set encoding)
+  Eigen::VectorXd y, z, z_box, residual, term;  // the stopping test's multipliers and sums
+  Eigen::VectorXd row_step, row_x;              // C d and C x of the centre's extrapolation
+  Eigen::VectorXi warm;                         // starting active set (QPResult::active_set encoding)
 
   void allocate(int n, int neCap, int mCap);
   /// Runs to a final status; the answer is core.x(). centre0 (size n) is the first proximal
@@ -35,16 +37,26 @@ struct Phase {
 
  private:
   bool isUnboundedRay(const Eigen::VectorXd& d, double hScale) const;
+  // |H x + g + A'y + C'z + z_box|_inf at the core's answer and its multipliers; raises scale to
+  // the largest |term|_inf.
+  double stationarityResidual(double& scale);
+  // Moves centre (the last answer) along step to the minimiser of the objective on that line
+  // within the constraints; false (centre unchanged) when that is less than one step away.
+  bool extrapolateCentre();
 };
 
 class Workspace {
  public:
-  Workspace(int n, int neCap, int mCap, bool leastViolation);
+  Workspace(int n, int neCap, int mCap);
+  /// Builds the least-violation workspace (elastic) unless it exists or there are no rows of C.
+  /// Allocates: construction stays O(n^2 + mCap n), and only the first solve that needs it
+  /// (or QPSolver::reserveLeastViolation) pays for it.
+  void ensureElastic();
 
   Phase main;
   /// Least violation, phase A: min 1/2|s|^2 over (x, s) with l - s <= Cx <= u + s, s >= 0.
   Phase elastic;
-  bool has_elastic = false;
+  bool has_elastic = false;  // elastic is allocated
   /// A warm start on changed matrices first tries the warm set and its repair; after f failed
   /// tries in a row the next 2^f - 1 warm starts skip it (f at most kMaxShortcutBackoff).
   WarmSetShortcut shortcut;
@@ -61,6 +73,9 @@ class Workspace {
   // The last optimal x (main.cache.lastX): the first proximal centre of a warm start
   // (consecutive problems are close).
   Eigen::VectorXd last_x;
+
+ private:
+  int n_, neCap_, mCap_;
 };
 
 }  // namespace dbm::detail

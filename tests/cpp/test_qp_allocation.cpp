@@ -69,6 +69,8 @@ TEST_CASE("QPSolver::solve allocates no heap memory", "[qp][alloc]") {
         r.A.array() += 1e-3;
         r.H.diagonal().array() += 1e-3;
         dbm::QPSolver solver(40, shape.neCap, 120);
+        // The least-violation workspace is built at the first need unless reserved.
+        solver.reserveLeastViolation();
         std::size_t allocations = 0;
         dbm::QPStatus cold, hot, warm, coldAgain;
         {
@@ -88,6 +90,28 @@ TEST_CASE("QPSolver::solve allocates no heap memory", "[qp][alloc]") {
         CHECK(allocations == 0);
       }
     }
+}
+
+TEST_CASE("only the first infeasible solve of an unreserved solver allocates", "[qp][alloc]") {
+  std::mt19937 rng(22);
+  const QPData p = controllerSizedProblem(rng, 40, 10, 120, 40, true);
+  dbm::QPSolver solver(40, 10, 120);
+  std::size_t first = 0, later = 0;
+  dbm::QPStatus a, b;
+  {
+    dbm::test::AllocationScope scope;
+    a = solver.solve(p, dbm::QPChange::All).status;
+    first = scope.count();
+  }
+  {
+    dbm::test::AllocationScope scope;
+    b = solver.solve(p, dbm::QPChange::All).status;
+    later = scope.count();
+  }
+  REQUIRE(a == dbm::QPStatus::LeastViolation);
+  REQUIRE(b == dbm::QPStatus::LeastViolation);
+  if (dbm::test::mallocCounted()) CHECK(first > 0);  // the workspace, built lazily (Eigen mallocs)
+  CHECK(later == 0);
 }
 
 TEST_CASE("the allocation counter sees the solver's and Eigen's allocations", "[qp][alloc]") {

@@ -99,6 +99,17 @@ def test_status_strings_not_run_least_violation_and_infeasible():
     s = dynbal.QPSettings()
     s.least_violation = False
     assert dynbal.QPSolver(2, 0, 2, settings=s).solve(np.eye(2), None, **args).status == "infeasible"
+    # The least-violation workspace is built at the first need, or up front on request; switching
+    # least_violation on after construction works either way.
+    later = dynbal.QPSolver(2, 0, 2, settings=s)
+    later.settings = dynbal.QPSettings()
+    reserved = dynbal.QPSolver(2, 0, 2)
+    reserved.reserve_least_violation()
+    reserved.reserve_least_violation()  # idempotent
+    for solver in (later, reserved):
+        r = solver.solve(np.eye(2), None, **args)
+        assert r.status == "least_violation"
+        assert np.allclose(r.x, [0.0, 0.2], atol=1e-7)
 
 
 def test_problem_form_keeps_what_is_not_named_changed():

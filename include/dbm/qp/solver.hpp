@@ -79,9 +79,8 @@ class QPSolver {
   int maxInequalities() const { return nIneq_; }
 
   const QPSettings& settings() const { return settings_; }
-  /// Changes tolerances and limits (least_violation cannot be switched on after construction
-  /// when it was off, as its workspace would be missing). The next solve reads every part again:
-  /// the copies were checked, and the factorisations judged, with the old tolerances.
+  /// Changes tolerances and limits. The next solve reads every part again: the copies were
+  /// checked, and the factorisations judged, with the old tolerances.
   void setSettings(const QPSettings& settings);
 
   /// Solves `problem`, of which `changed` names the parts that differ from the last solve's
@@ -94,6 +93,14 @@ class QPSolver {
   /// The same on views of the caller's storage (no copy beyond the one solve() makes of the
   /// parts it reads).
   const QPResult& solve(const QPProblemView& problem, QPChange changed, QPStart start = QPStart::Cold);
+
+  /// Builds the least-violation workspace now (a second solver of n + n_ineq variables and
+  /// 2 n_ineq rows: about ten (n + n_ineq)^2 doubles). Without this call it is built by the
+  /// first solve that finds the inequalities infeasible with QPSettings::least_violation on,
+  /// and that solve allocates; after it (or this call) every solve() is allocation-free. Call
+  /// it up front when infeasible problems must be solved without allocating. Idempotent; does
+  /// nothing when n_ineq = 0.
+  void reserveLeastViolation();
 
   /// Sets the active set the next warm solve starts from (encoding of QPResult::active_set,
   /// size n_ineq + n).

@@ -1,0 +1,200 @@
+// The QP solver outside the controller's shapes (issue 16): semi-definite LP-like problems
+// (low-rank H, hundreds of variables), hundreds of rows on a few variables, and many variables
+// with few active constraints. Every problem is planted: a primal-dual pair (x*, y*, z*, z_box*)
+// with strict complementarity is drawn first and g, b and the bounds are set so that it satisfies
+// the KKT conditions, with enough active constraints (and rank of H) that x* is the unique
+// minimiser. x* is the oracle, independent of the solver; the solver's own multipliers are
+// checked against the KKT conditions as well.
+#include <dbm/qp/solver.hpp>
+
+#include "test_qp_problem.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <vector>
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Planted {
+  dbm::QPProblem problem;
+  Eigen::VectorXd x;  // the unique minimiser
+};
+
+struct PlantedShape {
+  int n, ne, m;
+  int rankH;         // columns of H's factor
+  double shift;      // H = F F' / max(rank, 1) + shift I
+  int activeRows;    // rows of C active at x* (at a random side)
+  int activeBounds;  // bounds active at x*
+};
+
+// x* = N(0, I); A, C, F standard normal; active sides at x* with multipliers of magnitude
+// U(0.5, 2) and the right signs; inactive sides U(0.1, 2) away (or infinite, one in four).
+Planted planted(std::mt19937& rng, const PlantedShape& s) {
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> mag(0.5, 2.0), gap(0.1, 2.0), unit(0.0, 1.0);
+  const int n = s.n, ne = s.ne, m = s.m;
+  Planted out{dbm::QPProblem(n, ne, m), Eigen::VectorXd()};
+  dbm::QPProblem& p = out.problem;
+  const Eigen::MatrixXd F = dbm::test::randomNormal(rng, normal, n, std::max(s.rankH, 0));
+  p.H = F * F.transpose() / std::max(s.rankH, 1);
+  p.H.diagonal().array() += s.shift;
+  const Eigen::VectorXd x = dbm::test::randomNormal(rng, normal, n, 1);
+  p.A = dbm::test::randomNormal(rng, normal, ne, n);
+  p.b = p.A * x;
+  const Eigen::VectorXd y = dbm::test::randomNormal(rng, normal, ne, 1);
+  p.C = dbm::test::randomNormal(rng, normal, m, n);
+  const Eigen::VectorXd cx = p.C * x;
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(m), zBox = Eigen::VectorXd::Zero(n);
+  std::vector<int> rows(m), vars(n);
+  std::iota(rows.begin(), rows.end(), 0);
+  std::iota(vars.begin(), vars.end(), 0);
+  std::shuffle(rows.begin(), rows.end(), rng);
+  std::shuffle(vars.begin(), vars.end(), rng);
+  auto away = [&] { return unit(rng) < 0.25 ? kInf : gap(rng); };
+  for (int k = 0; k < m; ++k) {
+    const int i = rows[k];
+    if (k < s.activeRows) {
+      const bool atLower = unit(rng) < 0.5;
+      p.lower(i) = atLower ? cx(i) : cx(i) - away();
+      p.upper(i) = atLower ? cx(i) + away() : cx(i);
+      z(i) = atLower ? -mag(rng) : mag(rng);
+    } else {
+      p.lower(i) = cx(i) - away();
+      p.upper(i) = cx(i) + away();
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    const int j = vars[k];
+    if (k < s.activeBounds) {
+      const bool atLower = unit(rng) < 0.5;
+      p.lb(j) = atLower ? x(j) : x(j) - away();
+      p.ub(j) = atLower ? x(j) + away() : x(j);
+      zBox(j) = atLower ? -mag(rng) : mag(rng);
+    } else {
+      p.lb(j) = x(j) - away();
+      p.ub(j) = x(j) + away();
+    }
+  }
+  // H x + g + A'y + C'z + z_box = 0 at x*.
+  p.g = -(p.H * x + p.A.transpose() * y + p.C.transpose() * z + zBox);
+  out.x = x;
+  return out;
+}
+
+// The KKT conditions of p at the result: stationarity (relative to its largest term),
+// feasibility, the multipliers' signs and complementarity.
+void checkKkt(const dbm::QPProblem& p, const dbm::QPResult& r) {
+  const Eigen::VectorXd hx = p.H * r.x, ay = p.A.transpose() * r.y, cz = p.C.transpose() * r.z;
+  const double scale =
+      std::max({1.0, hx.lpNorm<Eigen::Infinity>(), p.g.lpNorm<Eigen::Infinity>(), ay.lpNorm<Eigen::Infinity>(),
+                cz.lpNorm<Eigen::Infinity>(), r.z_box.lpNorm<Eigen::Infinity>()});
+  CHECK((hx + p.g + ay + cz + r.z_box).lpNorm<Eigen::Infinity>() <= 1e-7 * scale);
+  CHECK(r.violation <= 1e-8);
+  const Eigen::VectorXd cx = p.C * r.x;
+  for (int i = 0; i < p.inequalities(); ++i) {
+    if (r.z(i) < 0) CHECK(-r.z(i) * std::abs(cx(i) - p.lower(i)) <= 1e-7 * scale);  // at lower
+    if (r.z(i) > 0) CHECK(r.z(i) * std::abs(cx(i) - p.upper(i)) <= 1e-7 * scale);   // at upper
+  }
+  for (int j = 0; j < p.variables(); ++j) {
+    if (r.z_box(j) < 0) CHECK(-r.z_box(j) * std::abs(r.x(j) - p.lb(j)) <= 1e-7 * scale);
+    if (r.z_box(j) > 0) CHECK(r.z_box(j) * std::abs(r.x(j) - p.ub(j)) <= 1e-7 * scale);
+  }
+}
+
+double objective(const dbm::QPProblem& p, const Eigen::VectorXd& x) { return 0.5 * x.dot(p.H * x) + p.g.dot(x); }
+
+void solveAndCheck(const Planted& t, const dbm::QPSettings& settings = dbm::QPSettings()) {
+  const dbm::QPProblem& p = t.problem;
+  dbm::QPSolver solver(p.variables(), p.equalities(), p.inequalities(), settings);
+  const dbm::QPResult& r = solver.solve(p, dbm::QPChange::All);
+  REQUIRE(r.status == dbm::QPStatus::Optimal);
+  const double xScale = 1.0 + t.x.lpNorm<Eigen::Infinity>();
+  CHECK((r.x - t.x).lpNorm<Eigen::Infinity>() <= 1e-6 * xScale);
+  const double f = objective(p, t.x);
+  CHECK(std::abs(r.objective - f) <= 1e-6 * (1.0 + std::abs(f)));
+  checkKkt(p, r);
+}
+
+}  // namespace
+
+TEST_CASE("semi-definite LP-like problems stop at the optimum", "[qp][general]") {
+  std::mt19937 rng(1601);
+  // rank(H) + n_eq + active >= n (x* unique), n_eq + active <= n (independent normals).
+  const PlantedShape shapes[] = {
+      {225, 10, 300, 18, 0.0, 120, 80},  // rank 18 of 225
+      {300, 0, 200, 40, 0.0, 150, 120},  // rank 40 of 300, no equalities
+      {120, 10, 150, 0, 0.0, 60, 50},    // a linear program at a vertex
+  };
+  for (const PlantedShape& s : shapes) {
+    DYNAMIC_SECTION("n " << s.n << ", rank " << s.rankH) {
+      for (int trial = 0; trial < 2; ++trial) solveAndCheck(planted(rng, s));
+    }
+  }
+}
+
+TEST_CASE("a converging proximal run is not cut by max_proximal_iterations", "[qp][general]") {
+  // The cap counts iterations that do not lower the residual: a small cap still lets a run
+  // whose residual keeps falling reach the optimum.
+  std::mt19937 rng(1602);
+  dbm::QPSettings settings;
+  settings.max_proximal_iterations = 3;
+  solveAndCheck(planted(rng, {225, 10, 300, 18, 0.0, 120, 80}), settings);
+}
+
+TEST_CASE("hundreds of rows on a few variables", "[qp][general]") {
+  std::mt19937 rng(1603);
+  const PlantedShape shapes[] = {
+      {8, 0, 500, 8, 0.1, 3, 0},  // definite H, 3 of 500 rows active
+      {8, 1, 500, 0, 0.0, 7, 0},  // a linear program: 7 rows and the equality at a vertex
+      {8, 0, 500, 2, 0.0, 6, 0},  // rank 2: 6 active rows pin the rest
+  };
+  for (const PlantedShape& s : shapes) {
+    DYNAMIC_SECTION("rank " << s.rankH << ", " << s.activeRows << " active") {
+      for (int trial = 0; trial < 3; ++trial) solveAndCheck(planted(rng, s));
+    }
+  }
+}
+
+TEST_CASE("many variables, few active constraints", "[qp][general]") {
+  std::mt19937 rng(1604);
+  const PlantedShape shapes[] = {
+      {500, 0, 30, 50, 1.0, 5, 3},
+      {400, 10, 20, 40, 0.5, 4, 2},
+  };
+  for (const PlantedShape& s : shapes) {
+    DYNAMIC_SECTION("n " << s.n << ", n_eq " << s.ne) { solveAndCheck(planted(rng, s)); }
+  }
+}
+
+TEST_CASE("the least-violation workspace is built at the first infeasible solve", "[qp][general]") {
+  // Two rows that cannot both hold: x0 + x1 >= 2 and x0 + x1 <= 0, with x in [-5, 5]. The least
+  // violation splits the gap: x0 + x1 = 1, and among those points the objective |x|^2 / 2 picks
+  // (0.5, 0.5).
+  dbm::QPProblem p(2, 0, 2);
+  p.H.setIdentity();
+  p.C << 1, 1, 1, 1;
+  p.lower << 2, -kInf;
+  p.upper << kInf, 0;
+  p.lb.setConstant(-5);
+  p.ub.setConstant(5);
+  dbm::QPSettings off;
+  off.least_violation = false;
+  dbm::QPSolver lazy(2, 0, 2);
+  dbm::QPSolver switched(2, 0, 2, off);
+  CHECK(switched.solve(p, dbm::QPChange::All).status == dbm::QPStatus::Infeasible);
+  switched.setSettings(dbm::QPSettings());  // least violation on after construction
+  for (dbm::QPSolver* s : {&lazy, &switched}) {
+    const dbm::QPResult& r = s->solve(p, dbm::QPChange::All);
+    REQUIRE(r.status == dbm::QPStatus::LeastViolation);
+    CHECK(std::abs(r.x(0) - 0.5) <= 1e-8);
+    CHECK(std::abs(r.x(1) - 0.5) <= 1e-8);
+  }
+}
