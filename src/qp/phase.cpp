@@ -18,6 +18,12 @@ constexpr double kRayTolerance = 1e-9;
 constexpr double kExtrapolationCap = 1e6;
 // A row whose change along the step is below this (per unit row norm and step) is parallel to it.
 constexpr double kParallel = 1e-9;
+// Stalled proximal iterations (see Phase::run) before the first explicit residual test of a
+// stalled run; the next tests come at twice as many.
+constexpr int kFirstStallTest = 8;
+// The residual (relative to its largest term) accepted from a run whose progress has stalled
+// (see QPSettings::max_proximal_iterations for how it was chosen).
+constexpr double kStallTolerance = 1e-8;
 
 QPStatus fromCore(CoreStatus s) {
   switch (s) {
@@ -125,6 +131,8 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
   // Proximal iterations in a row that did not lower the best residual estimate by a tenth: the
   // cap counts those, so a converging run (one whose residual keeps falling) never hits it.
   int stalled = 0;
+  // Stalled iterations at which the iterate's residual is evaluated (doubling).
+  int nextStallTest = kFirstStallTest;
   double bestResidual = std::numeric_limits<double>::infinity();
   for (int k = 0;; ++k) {
     g_prox = problem.g - rho * centre;
@@ -152,8 +160,16 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
     if (estimate < 0.9 * bestResidual) {
       bestResidual = estimate;
       stalled = 0;
-    } else if (++stalled >= settings.max_proximal_iterations) {
-      return QPStatus::MaxIterations;
+      nextStallTest = kFirstStallTest;
+    } else if (++stalled >= nextStallTest || stalled >= settings.max_proximal_iterations) {
+      // Progress stalls: the residual has reached the floor that rounding in the subproblems
+      // leaves. The iterate is accepted when its explicit residual is within the stall
+      // tolerance of its terms (see kStallTolerance); only an iterate that is not optimal
+      // to that accuracy after max_proximal_iterations stalled iterations is MaxIterations.
+      const double residual = stationarityResidual(kktScale);
+      if (residual <= std::max(settings.proximal_tolerance, kStallTolerance) * kktScale) return QPStatus::Optimal;
+      if (stalled >= settings.max_proximal_iterations) return QPStatus::MaxIterations;
+      nextStallTest *= 2;
     }
     centre = core.x();
     // When steps stall (more than half the previous one: a direction of curvature mu below rho,
@@ -162,9 +178,13 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
     // x moves the centre to the best feasible point on that line (the proximal method converges
     // from any centre; the stopping test is always at a subproblem's answer), and only when that
     // moves less than one more step is the weight cut tenfold, down to rhoFloor (adaptive
-    // weight); the residual estimate rho |step| falls with it.
+    // weight); the residual estimate rho |step| falls with it. The line search is tried only
+    // after an iterate that lowered the best residual estimate (or once the weight is at its
+    // floor): on a stance of the slope scenario, line searches that gained nothing alternated
+    // with single steps in a two-cycle at 2-3e-7 relative residual, and since each succeeded
+    // the weight was never cut (tests/python/test_feasibility.py, the slope stance).
     const bool stalls = k > 0 && stepNorm > 0.5 * previousStep;
-    if (stalls && extrapolateCentre()) {
+    if (stalls && (stalled == 0 || !(rho > rhoFloor)) && extrapolateCentre()) {
       previousStep = std::numeric_limits<double>::infinity();
     } else if (stalls && rho > rhoFloor) {
       rho = std::max(rho * 0.1, rhoFloor);

@@ -198,3 +198,16 @@ TEST_CASE("the least-violation workspace is built at the first infeasible solve"
     CHECK(std::abs(r.x(1) - 0.5) <= 1e-8);
   }
 }
+
+TEST_CASE("a run stalled at the rounding floor ends optimal when its residual is", "[qp][general]") {
+  // A proximal tolerance no arithmetic can meet (1e-15 relative): the residual stalls at the floor
+  // rounding leaves, the stall test evaluates it explicitly and accepts the iterate (it is within
+  // the stall tolerance, 1e-8 of its terms), so the answer is Optimal and is the planted optimum,
+  // not MaxIterations.
+  std::mt19937 rng(1605);
+  dbm::QPSettings settings;
+  settings.proximal_tolerance = 1e-15;
+  solveAndCheck(planted(rng, {120, 10, 150, 0, 0.0, 60, 50}), settings);
+  solveAndCheck(planted(rng, {8, 1, 500, 0, 0.0, 7, 0}), settings);
+  solveAndCheck(planted(rng, {225, 10, 300, 18, 0.0, 120, 80}), settings);
+}

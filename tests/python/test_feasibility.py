@@ -323,3 +323,49 @@ def test_unknown_contact_and_bad_bound():
         dynbal.com_offset(st, bound=-0.1, **kw)
     with pytest.raises(ValueError, match="no contacts"):
         dynbal.check_motion(dynbal.Stance(), **kw)
+
+
+def slope_step12_stance():
+    """The stance of the slope scenario's step 12 without right_sole (dynbal scenario slope, dumped
+    from Scenario._safe_com): the left sole on the 45-degree slope and both hands on the ledge, one
+    on the mu = 0.2 strip. Its com_offset ended in max_iterations once (issue 16): the proximal
+    iterations zigzagged between line-search moves of the centre and never cut their weight."""
+    st = dynbal.Stance()
+    sole = dynbal.SurfaceContact(
+        vertices=[
+            [-0.04, -0.01595462562886337],
+            [0.13724442216644084, -0.03376769005659068],
+            [0.12201935577197989, 0.034897359382428224],
+            [0.051021541156838934, 0.0331224140170497],
+            [-0.039999999999999994, 0.016647515067661853],
+        ],
+        cone=dynbal.FrictionCone(mu=0.8, faces=4, phase=math.pi / 4),
+    )
+    c, s = 0.7071067811865476, 0.7071067811865475
+    tilt = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    st.add(sole, rotation=tilt, position=[0.0, -0.16999999999999998, 0.0], name="left_sole")
+    for name, mu, y in (("right_hand_contact", 0.8, -0.77), ("left_hand_contact", 0.2, -0.27999999999999997)):
+        hand = dynbal.PointContact(cone=dynbal.FrictionCone(mu=mu, faces=4, phase=math.pi / 4))
+        st.add(hand, rotation=np.eye(3), position=[0.63, y, 0.65], name=name)
+    return st
+
+
+def test_com_offset_on_the_slope_stance_that_stalled():
+    """Verdict and minimality by HiGHS as in test_com_offset_is_the_smallest_shift: the CoM is not
+    admissible as it is (the margin LP at delta = 0 is infeasible), the returned shift is (margin
+    >= 0 there, by HiGHS on eq. 21 with the box at |delta|), and no admissible shift is shorter
+    (the projection certificate)."""
+    st = slope_step12_stance()
+    mass, zero = 75.00000000000001, np.zeros(3)
+    com = np.array([0.3114126984674457, -0.5455998452152806, 0.8600094887835563])
+    off = dynbal.com_offset(st, mass=mass, com=com)
+    assert off.status == "optimal" and off.feasible
+    d = np.asarray(off.delta)
+    assert offset_lp(st, mass, com, zero, zero, 0.0, zero) is None  # a shift is needed
+    assert 0.03 < np.linalg.norm(d) < 0.05, d
+    lowest = offset_lp(st, mass, com, zero, zero, 10.0, d)
+    assert lowest >= d @ d - 1e-7, (lowest, d @ d)
+    # d itself is admissible: eq. 21 holds with the box shrunk around d (HiGHS finds a point).
+    assert offset_lp(st, mass, com + d, zero, zero, 1e-7, zero) is not None
+    moved = dynbal.check_motion(st, mass=mass, com=com + d)
+    assert moved.margin >= -1e-6 * mass * 9.81

@@ -48,9 +48,17 @@ struct QPSettings {
   /// (QSCAGR7, QSC205), so a caller who needs less accuracy may loosen it.
   double proximal_tolerance = 1e-9;
   /// Proximal iterations in a row that fail to lower the residual estimate rho |x_{k+1} - x_k|
-  /// below 0.9 times its best value so far end the solve with QPStatus::MaxIterations. A run
-  /// whose residual keeps falling is never stopped by this (only by max_iterations or
-  /// time_limit); each iteration's active-set steps count towards max_iterations too.
+  /// below 0.9 times its best value so far count as stalled. After 8, 16, 32, ... of them the
+  /// iterate's explicit residual (as for proximal_tolerance) is evaluated, and the solve ends
+  /// Optimal when it is within max(proximal_tolerance, 1e-8) of its terms: progress has stopped
+  /// at the floor that rounding in the subproblems leaves (about eps / 1e-7 = 2.2e-9 relative
+  /// once the adaptive weight is at its floor, 1e-7 of the data scale; 1e-8 leaves a few times
+  /// that for the dual method's growth of it on ill-conditioned active sets, and is still 20
+  /// times below the 2e-7 of a run that is not optimal, the stalled slope stance of
+  /// tests/python/test_feasibility.py before its fix). Only when this many stalled iterations
+  /// end on an iterate that fails that test is the status QPStatus::MaxIterations. A run whose
+  /// residual keeps falling is never stopped by this (only by max_iterations or time_limit);
+  /// each iteration's active-set steps count towards max_iterations too.
   int max_proximal_iterations = 200;
   /// Cap on active-set iterations (constraint additions and removals) per solve.
   int max_iterations = 10000;
