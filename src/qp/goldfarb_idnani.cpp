@@ -34,11 +34,14 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   hw_.setZero(n);
   Linv_.setZero(n, n);
   basis_.allocate(n, neCap);
-  HZ_.setZero(n, n);
-  scratch_.setZero(std::max(n, mCap), n);
-  Hr_.setZero(n, n);
+  // The elimination's products (H Z, Z'H Z, C Z and their scratch) only with equalities: a
+  // solver built for none never eliminates, and skips three n x n and one mCap x n matrices.
+  const int ez = neCap > 0 ? n : 0;
+  HZ_.setZero(ez, ez);
+  scratch_.setZero(neCap > 0 ? std::max(n, mCap) : 0, ez);
+  Hr_.setZero(ez, ez);
   Lr_.setZero(n, n);
-  CZ_.setZero(mCap, n);
+  CZ_.setZero(neCap > 0 ? mCap : 0, ez);
   xp_.setZero(n);
   hxp_.setZero(n);
   w_.setZero(n);
