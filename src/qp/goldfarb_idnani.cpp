@@ -17,9 +17,6 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   mCap_ = mCap;
   dim_ = n;
   eliminated_ = false;
-  // Sizes the factor once. Not LLT(n): that constructor leaves info() uninitialised, and moving
-  // it here loads the garbage enum (UBSan).
-  llt_.compute(Eigen::MatrixXd::Identity(n, n));
   factorInput_.setZero(n, n);
   J0_.setZero(n, n);
   J_.setZero(n, n);
@@ -37,11 +34,14 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   hw_.setZero(n);
   Linv_.setZero(n, n);
   basis_.allocate(n, neCap);
-  HZ_.setZero(n, n);
-  scratch_.setZero(std::max(n, mCap), n);
-  Hr_.setZero(n, n);
+  // The elimination's products (H Z, Z'H Z, C Z and their scratch) only with equalities: a
+  // solver built for none never eliminates, and skips three n x n and one mCap x n matrices.
+  const int ez = neCap > 0 ? n : 0;
+  HZ_.setZero(ez, ez);
+  scratch_.setZero(neCap > 0 ? std::max(n, mCap) : 0, ez);
+  Hr_.setZero(ez, ez);
   Lr_.setZero(n, n);
-  CZ_.setZero(mCap, n);
+  CZ_.setZero(neCap > 0 ? mCap : 0, ez);
   xp_.setZero(n);
   hxp_.setZero(n);
   w_.setZero(n);
@@ -106,14 +106,18 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
     dim_ = n_;
     factorInput_ = p.H;
     factorInput_.diagonal().array() += reg;
-    llt_.compute(factorInput_);
-    cachedOk_ = llt_.info() == Eigen::Success;
+    // In place in Lr_ (no heap), as above: the constructor then sizes Lr_ only, where an
+    // Eigen::LLT member would have to be sized by factorising an n x n matrix (O(n^3)).
+    Lr_ = factorInput_;
+    Eigen::Ref<Eigen::MatrixXd> whole(Lr_);
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> inPlace(whole);
+    cachedOk_ = inPlace.info() == Eigen::Success;
   }
   if (!cachedOk_) {
     smallestPivotRatio = 0;
     return false;
   }
-  const Eigen::MatrixXd& L = eliminate ? Lr_ : llt_.matrixLLT();  // L in the lower triangle
+  const Eigen::MatrixXd& L = Lr_;  // L in the lower triangle
   double maxDiag = 0, minPivot = kInf;
   for (int i = 0; i < dim_; ++i) {
     maxDiag = std::max(maxDiag, factorInput_(i, i));
