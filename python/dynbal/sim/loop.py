@@ -303,28 +303,45 @@ class Recorder:
                 self.site_of_geom[loop.sim.geom_ids[g]] = site
         self.names = names
         self.soles = list(loop.sim.sole_geoms)
+        self.site_ids = {name: mujoco.mj_name2id(loop.mj, mujoco.mjtObj.mjOBJ_SITE, name) for name in names}
+        self.edges = {}  # per sole: its edges' start points and inward unit normals (CCW polygon)
+        for sole in self.soles:
+            v = np.asarray(loop.sites[sole].vertices, dtype=float)
+            e = np.roll(v, -1, axis=0) - v
+            self.edges[sole] = (v, np.stack([-e[:, 1], e[:, 0]], axis=1) / np.linalg.norm(e, axis=1)[:, None])
 
     def contact_points(self):
-        """{site: [(world point, world force on the robot)]} from MuJoCo's contacts."""
+        """{site: (points (k, 3), world forces on the robot (k, 3))} from MuJoCo's contacts."""
         loop = self.loop
         d, m = loop.data, loop.mj
-        out = {name: [] for name in self.names}
+        ncon = d.ncon
+        found = {name: ([], []) for name in self.names}
+        if ncon == 0:
+            return {name: (np.zeros((0, 3)), np.zeros((0, 3))) for name in self.names}
+        g1, g2 = d.contact.geom1[:ncon], d.contact.geom2[:ncon]
+        frames = d.contact.frame[:ncon].reshape(ncon, 3, 3)  # rows: normal (geom1 -> geom2), tangents
         f6 = np.zeros(6)
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = int(c.geom1), int(c.geom2)
-            if g1 in self.site_of_geom:
-                site, sign = self.site_of_geom[g1], -1.0
-            elif g2 in self.site_of_geom:
-                site, sign = self.site_of_geom[g2], 1.0
+        for i in range(ncon):
+            a, b = int(g1[i]), int(g2[i])
+            if a in self.site_of_geom:
+                site, sign = self.site_of_geom[a], -1.0
+            elif b in self.site_of_geom:
+                site, sign = self.site_of_geom[b], 1.0
             else:
                 continue
             mujoco.mj_contactForce(m, d, i, f6)
-            frame = np.asarray(c.frame).reshape(3, 3)  # rows: normal (geom1 -> geom2), tangents
-            out[site].append((np.array(c.pos), sign * (frame.T @ f6[:3])))
-        return out
+            points, forces = found[site]
+            points.append(i)
+            forces.append(sign * (frames[i].T @ f6[:3]))
+        pos = d.contact.pos[:ncon]
+        return {
+            name: (pos[idx], np.array(forces)) if idx else (np.zeros((0, 3)), np.zeros((0, 3)))
+            for name, (idx, forces) in found.items()
+        }
 
     def record(self, t, out, elapsed):
+        """One tick's row. Vectorised per site (points as arrays, site frames read once): the
+        record used to take two thirds of a scenario's wall time."""
         loop = self.loop
         r = self.rows
         r["time"].append(t)
@@ -338,46 +355,50 @@ class Recorder:
         wrenches = np.asarray(out.wrenches)
         measured = np.zeros(len(wrenches))
         self.active.append(sorted(layout))
+        placements = {name: self._placement(name) for name in self.names}
         for name in self.names:
-            ws = self.wrench_sim.setdefault(name, [])
-            wc = self.wrench_ctrl.setdefault(name, [])
-            ref = np.asarray(stance.reference_point(name)) if name in layout else loop.site_placement(name)[:3, 3]
-            F, M = np.zeros(3), np.zeros(3)
-            for p, f in points[name]:
-                F += f
-                M += np.cross(p - ref, f)
-            ws.append(np.r_[F, M])
+            R, o = placements[name]
+            ref = np.asarray(stance.reference_point(name)) if name in layout else o
+            P, Fk = points[name]
+            wrench = np.zeros(6)
+            if len(P):
+                wrench[:3] = Fk.sum(axis=0)
+                G = (P - ref).T @ Fk  # sum of the moments (p - ref) x f, from G[a, b] = sum d_a f_b
+                wrench[3:] = (G[1, 2] - G[2, 1], G[2, 0] - G[0, 2], G[0, 1] - G[1, 0])
+            self.wrench_sim.setdefault(name, []).append(wrench)
+            wc = np.full(6, np.nan)
             if name in layout:
                 offset, size = layout[name]
-                wc.append(
-                    np.r_[wrenches[offset : offset + size], np.zeros(6 - size)]
-                    if size < 6
-                    else wrenches[offset : offset + 6].copy()
-                )
-                measured[offset : offset + size] = np.r_[F, M][:size]
-            else:
-                wc.append(np.full(6, np.nan))
+                wc[:size] = wrenches[offset : offset + size]
+                wc[size:] = 0.0
+                measured[offset : offset + size] = wrench[:size]
+            self.wrench_ctrl.setdefault(name, []).append(wc)
+            self.site_pos.setdefault(name, []).append(o.copy())
+            self.site_normal.setdefault(name, []).append(R[:, 2].copy())
         self.dbm_violation.append(standing.dbm_violation(stance, measured) if len(layout) else 0.0)
-        for name in self.names:
-            T = loop.site_placement(name)
-            self.site_pos.setdefault(name, []).append(T[:3, 3].copy())
-            self.site_normal.setdefault(name, []).append(T[:3, 2].copy())
         for sole in self.soles:
-            T = loop.site_placement(sole)
-            R, o = T[:3, :3], T[:3, 3]
-            fn, moment = 0.0, np.zeros(2)
-            for p, f in points[sole]:
-                n = float(R[:, 2] @ f)
-                fn += n
-                moment += n * (R.T @ (p - o))[:2]
-            if fn > 1.0:  # newtons: a CoP only where the sole carries weight
-                cop = moment / fn
-                edge = polygon_edge_distance(loop.sites[sole].vertices, cop)
-            else:
-                cop, edge = np.full(2, np.nan), np.nan
+            R, o = placements[sole]
+            P, Fk = points[sole]
+            cop, edge = np.full(2, np.nan), np.nan
+            if len(P):
+                n = Fk @ R[:, 2]
+                fn = float(n.sum())
+                if fn > 1.0:  # newtons: a CoP only where the sole carries weight
+                    cop = (n @ ((P - o) @ R))[:2] / fn
+                    edge = self._edge_distance(sole, cop)
             self.cop.setdefault(sole, []).append(cop)
             self.cop_world.setdefault(sole, []).append(o + R[:, :2] @ cop)
             self.edge.setdefault(sole, []).append(edge)
+
+    def _placement(self, site):
+        """(R, origin) of a site in MuJoCo's current state."""
+        d, sid = self.loop.data, self.site_ids[site]
+        return d.site_xmat[sid].reshape(3, 3).copy(), d.site_xpos[sid].copy()
+
+    def _edge_distance(self, sole, point):
+        """polygon_edge_distance(sole's vertices, point), with the edges' normals computed once."""
+        a, n = self.edges[sole]
+        return float(np.min(np.einsum("ij,ij->i", point - a, n)))
 
     def arrays(self):
         a = {k: np.array(v) for k, v in self.rows.items()}
