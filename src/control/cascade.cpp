@@ -63,7 +63,7 @@ void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings)
   empty_.resize(0);
 }
 
-void Cascade::solve(const ReducedProblem& p, Clock::time_point deadline) {
+void Cascade::solve(const ReducedProblem& p, Clock::time_point deadline, const Eigen::VectorXd* start) {
   stats_ = {};
   fixed_ = 0;
   pending_.clear();
@@ -75,7 +75,11 @@ void Cascade::solve(const ReducedProblem& p, Clock::time_point deadline) {
   solvedLevels_ = levels;
   if (d_ == 0) return;  // level 0 alone decides x
   working_.newMatrix(p.C());
-  u_.setZero();  // the first level's proximal centre (any point would do): x0
+  // The first level's proximal centre (any point would do): the start given, else x0.
+  if (start != nullptr)
+    u_ = *start;
+  else
+    u_.setZero();
   const bool timed = deadline != Clock::time_point::max();
   int solved = 0;  // levels the answer so far holds
   for (int k = 0; k < levels; ++k) {

@@ -63,8 +63,11 @@ class Cascade {
   void allocate(const ReducedProblem& problem, const CascadeSettings& settings);
   using Clock = std::chrono::steady_clock;
   /// Solves; the answer is u(). No heap allocation (except a level's first slack problem). No
-  /// level after the first QP starts once `deadline` has passed.
-  void solve(const ReducedProblem& problem, Clock::time_point deadline = Clock::time_point::max());
+  /// level after the first QP starts once `deadline` has passed. `start` (d entries; null: 0) is
+  /// the first level's proximal centre and the point its working rows are chosen at: any point
+  /// gives the same answer, one near it (the last tick's answer) gives the first QP fewer rows.
+  void solve(const ReducedProblem& problem, Clock::time_point deadline = Clock::time_point::max(),
+             const Eigen::VectorXd* start = nullptr);
 
   const Eigen::VectorXd& u() const { return u_; }
   /// How many levels, from the first, the last solve's answer holds (all unless a deadline

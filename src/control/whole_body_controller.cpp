@@ -56,6 +56,8 @@ class WholeBodyController::Impl {
   ControlOutput output;
   bool shaped = false;         // rows, level 0 and output match the contacts and tasks
   int cascade_dimension = -1;  // the dimension of u the cascade's workspaces are for
+  bool have_answer = false;    // output.x is the last tick's answer on the same shapes
+  Eigen::VectorXd start;       // that answer's coordinates on this tick's basis
 
   void checkState(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v) const {
     checkConfiguration(model, q, "q");
@@ -80,6 +82,7 @@ class WholeBodyController::Impl {
     output.levels.clear();
     for (const Level& level : levels) output.levels.push_back({level.name, 0.0, true, true});
     cascade_dimension = -1;
+    have_answer = false;
     shaped = true;
   }
 
@@ -97,16 +100,28 @@ class WholeBodyController::Impl {
       reduced.allocate(rows, d);
       cascade.allocate(reduced, {settings.level_regularization, settings.rank_tolerance, settings.qp});
       cascade_dimension = d;
+      start.setZero(d);
+      have_answer = false;
     }
     reduced.fill(rows, zero, settings.force_weight);
-    cascade.solve(reduced, deadline);
-    output.levels_solved = cascade.solvedLevels();
+    // The last answer's coordinates u on this tick's basis (least squares in the metric
+    // |tau|^2 + |F|^2, on which the basis is orthonormal): the cascade's first QP starts near
+    // its optimum, with the rows near their bounds there.
     const detail::Sizes& sizes = rows.sizes();
+    if (have_answer && d > 0) {
+      const Eigen::MatrixXd& phi = reduced.phi();
+      output.x -= zero.x0();
+      start.noalias() = phi.middleRows(sizes.nv, sizes.na).transpose() * output.x.segment(sizes.nv, sizes.na);
+      start.noalias() += phi.bottomRows(sizes.nf).transpose() * output.x.tail(sizes.nf);
+    }
+    cascade.solve(reduced, deadline, have_answer && d > 0 ? &start : nullptr);
+    output.levels_solved = cascade.solvedLevels();
     output.x = zero.x0();
     if (d > 0) output.x.noalias() += reduced.phi() * cascade.u();
     output.qdd = output.x.head(sizes.nv);
     output.tau = output.x.segment(sizes.nv, sizes.na);
     output.wrenches = output.x.tail(sizes.nf);
+    have_answer = output.x.allFinite();
     for (std::size_t k = 0; k < output.levels.size(); ++k) {
       LevelReport& report = output.levels[k];
       report.residual = rows.residual(static_cast<int>(k), output.x);
