@@ -112,7 +112,7 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing,
                         double hMin) {
   if (!continuing) {
-    working_.select(p.C(), lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin);
+    working_.select(p, lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin);
   }
   for (int round = 0;; ++round) {
     QPProblemView problem(H, g, Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(),
@@ -138,7 +138,7 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
     // Optimal on the selected rows: done when no other row is violated.
     int added = 0;  // after kMaxRounds, the QP gets every row at once
     if (round < kMaxRounds)
-      added = working_.addViolated(p.C(), lower, upper, main_->x(), settings_.qp.feasibility_tolerance);
+      added = working_.addViolated(p, lower, upper, main_->x(), settings_.qp.feasibility_tolerance);
     else if (round == kMaxRounds)
       added = working_.selectAll(p.C(), lower, upper);
     if (added == 0) break;

@@ -82,6 +82,11 @@ void ReducedProblem::allocate(const TaskRows& rows, int d) {
   offset_.setZero(offset);
   Hr_.setIdentity(d, d);
   gr_.setZero(d);
+  std::size_t blocks = 0;
+  for (const LevelRows& level : rows.levels()) blocks += level.blocks.size();
+  factors_.clear();
+  factors_.reserve(blocks);
+  step_.setZero(rows.sizes().nx());
   phi_.setZero(rows.sizes().nx(), d);
   // Sizes the factor once. Not LLT(d): that constructor leaves info() uninitialised, and moving
   // it here loads the garbage enum (UBSan).
@@ -115,6 +120,7 @@ void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double fo
   gr_.noalias() = phi_.middleRows(sizes.nv, sizes.na).transpose() * x0.segment(sizes.nv, sizes.na);
   gr_.noalias() += forceWeight * (phiF.transpose() * x0.tail(sizes.nf));
   const Eigen::MatrixXd& phi = phi_;
+  factors_.clear();
   for (std::size_t k = 0; k < levels_.size(); ++k) {
     ReducedLevel& out = levels_[k];
     int row = out.equality ? 0 : out.offset;
@@ -126,6 +132,7 @@ void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double fo
       auto target = out.equality ? out.G.middleRows(row, b.rows) : C_.middleRows(row, b.rows);
       auto value = out.equality ? out.r.segment(row, b.rows) : offset_.segment(row, b.rows);
       if (out.equality) out.scale += (b.identity ? 1.0 : b.matrix.squaredNorm()) * phiBlock.squaredNorm();
+      if (!out.equality) factors_.push_back({row, b.rows, start, b.cols, b.identity ? nullptr : &b.matrix});
       if (b.identity) {
         target = phiBlock;
         value = x0Block;
@@ -149,6 +156,16 @@ void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double fo
       row += b.rows;
     }
     out.scale = std::sqrt(out.scale);
+  }
+}
+
+void ReducedProblem::multiplyC(const Eigen::VectorXd& u, Eigen::VectorXd& out) const {
+  step_.noalias() = phi_ * u;
+  for (const Factor& f : factors_) {
+    if (f.matrix == nullptr)
+      out.segment(f.row, f.rows) = step_.segment(f.start, f.rows);
+    else
+      out.segment(f.row, f.rows).noalias() = *f.matrix * step_.segment(f.start, f.cols);
   }
 }
 

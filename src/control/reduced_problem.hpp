@@ -50,6 +50,10 @@ class ReducedProblem {
   double tieBreakMinEigenvalue() const { return tieBreakMin_; }
   /// x = x0 + phi() u (level 0's basis, scaled as above).
   const Eigen::MatrixXd& phi() const { return phi_; }
+  /// out = C u (rows of C), from C's factors: each block of rows is a block's matrix (or I) on a
+  /// segment of x - x0 = phi() u, so C u costs phi() u and the blocks' narrow products, a
+  /// fraction of C's rows times d.
+  void multiplyC(const Eigen::VectorXd& u, Eigen::VectorXd& out) const;
 
  private:
   int d_ = -1;
@@ -58,6 +62,12 @@ class ReducedProblem {
   Eigen::VectorXd lower_, upper_, offset_;
   Eigen::MatrixXd Hr_, phi_;
   Eigen::VectorXd gr_;
+  struct Factor {  // rows [row, row + rows) of C: matrix (null: I) times x's entries [start, start + cols)
+    int row = 0, rows = 0, start = 0, cols = 0;
+    const Eigen::MatrixXd* matrix = nullptr;
+  };
+  std::vector<Factor> factors_;
+  mutable Eigen::VectorXd step_;  // phi() u
   double tieBreakMin_ = 0.0;
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };

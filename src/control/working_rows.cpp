@@ -36,14 +36,14 @@ void WorkingRows::newMatrix(const Eigen::MatrixXd& C) {
   haveValues_ = false;
 }
 
-double WorkingRows::distance(const Eigen::MatrixXd& C, const Eigen::VectorXd& u) {
+double WorkingRows::distance(const ReducedProblem& p, const Eigen::VectorXd& u) {
   double moved = kInf;
   if (haveValues_) {
     step_ = u - reference_;
     moved = step_.norm();
   }
   if (!(moved * maxNorm_ <= kRefreshDistance)) {
-    values_.noalias() = C * u;
+    p.multiplyC(u, values_);
     reference_ = u;
     haveValues_ = true;
     moved = 0.0;
@@ -63,9 +63,10 @@ void WorkingRows::append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower,
   ++count_;
 }
 
-void WorkingRows::select(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+void WorkingRows::select(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                          const Eigen::VectorXd& u, const Eigen::VectorXi* active, double margin) {
-  const double moved = distance(C, u);
+  const Eigen::MatrixXd& C = p.C();
+  const double moved = distance(p, u);
   std::fill(member_.begin(), member_.end(), 0);
   count_ = 0;
   warm_.setZero();
@@ -88,9 +89,10 @@ int WorkingRows::selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lowe
   return added;
 }
 
-int WorkingRows::addViolated(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+int WorkingRows::addViolated(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                              const Eigen::VectorXd& u, double tolerance) {
-  const double moved = distance(C, u);
+  const Eigen::MatrixXd& C = p.C();
+  const double moved = distance(p, u);
   // A row may be violated beyond tolerance only where its reference value's violation exceeds
   // tolerance less how far u may have moved it; only those rows are evaluated at u.
   gap_ = (lower - values_).cwiseMax(values_ - upper) - (tolerance + moved) * norms_;

@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "reduced_problem.hpp"
+
 namespace dbm::control::detail {
 
 class WorkingRows {
@@ -20,13 +22,13 @@ class WorkingRows {
   void allocate(int rows, int d);
   /// C has changed (a new tick): its row norms, and no reference values yet.
   void newMatrix(const Eigen::MatrixXd& C);
-  /// Selects the rows with a finite bound that are active in `active` (QPResult encoding over all
+  /// Selects the rows (of p.C()) with a finite bound that are active in `active` (QPResult encoding over all
   /// rows; may be null) or whose value at u is within `margin` of a bound or beyond it.
-  void select(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+  void select(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
               const Eigen::VectorXd& u, const Eigen::VectorXi* active, double margin);
   /// Appends the rows not selected whose value at u violates a bound by more than tolerance times
   /// the row's norm; returns their count.
-  int addViolated(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+  int addViolated(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                   const Eigen::VectorXd& u, double tolerance);
   /// Also selects every other row with a finite bound; returns their count.
   int selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
@@ -44,7 +46,7 @@ class WorkingRows {
  private:
   void append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row, int side);
   // How far u is from the reference point (after refreshing the values when it is too far).
-  double distance(const Eigen::MatrixXd& C, const Eigen::VectorXd& u);
+  double distance(const ReducedProblem& p, const Eigen::VectorXd& u);
   std::vector<int> index_;    // selected rows, in selection order
   std::vector<char> member_;  // per row: selected?
   Eigen::MatrixXd C_;
