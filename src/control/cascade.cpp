@@ -26,7 +26,7 @@ constexpr double kProximalTolerance = 1e-10;
 void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings) {
   settings_ = settings;
   d_ = p.dimension();
-  nineq_ = static_cast<int>(p.C().rows());
+  nineq_ = p.inequalityRows();
   main_ = d_ > 0 ? std::make_unique<QpAdapter>(d_, d_, nineq_, settings.qp) : nullptr;
   Q_.setZero(d_, d_);
   c_.setZero(d_);
@@ -74,7 +74,7 @@ void Cascade::solve(const ReducedProblem& p, Clock::time_point deadline, const E
   const int levels = static_cast<int>(p.levels().size());
   solvedLevels_ = levels;
   if (d_ == 0) return;  // level 0 alone decides x
-  working_.newMatrix(p.C());
+  working_.newMatrix(p);
   // The first level's proximal centre (any point would do): the start given, else x0.
   if (start != nullptr)
     u_ = *start;
@@ -140,7 +140,7 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
     if (round < kMaxRounds)
       added = working_.addViolated(p, lower, upper, main_->x(), settings_.qp.feasibility_tolerance);
     else if (round == kMaxRounds)
-      added = working_.selectAll(p.C(), lower, upper);
+      added = working_.selectAll(p, lower, upper);
     if (added == 0) break;
     ++stats_.rounds;
     working_.warm() = main_->activeSet();  // the appended rows start inactive

@@ -77,6 +77,13 @@ void ReducedProblem::allocate(const TaskRows& rows, int d) {
     levels_.push_back(std::move(out));
   }
   C_.setZero(offset, d);
+  norms_.setZero(offset);
+  factorOf_.assign(static_cast<std::size_t>(offset), 0);
+  formed_.assign(static_cast<std::size_t>(offset), 1);  // no factors yet: C stays 0
+  int widest = 1;
+  for (const LevelRows& level : rows.levels())
+    for (const RowBlock& b : level.blocks) widest = std::max(widest, b.cols);
+  gram_.setZero(widest, widest);
   lower_.setZero(offset);
   upper_.setZero(offset);
   offset_.setZero(offset);
@@ -129,20 +136,38 @@ void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double fo
       const int start = sizes.start(b.segment) + b.column;
       const auto phiBlock = phi.middleRows(start, b.cols);
       const auto x0Block = x0.segment(start, b.cols);
-      auto target = out.equality ? out.G.middleRows(row, b.rows) : C_.middleRows(row, b.rows);
       auto value = out.equality ? out.r.segment(row, b.rows) : offset_.segment(row, b.rows);
-      if (out.equality) out.scale += (b.identity ? 1.0 : b.matrix.squaredNorm()) * phiBlock.squaredNorm();
-      if (!out.equality) factors_.push_back({row, b.rows, start, b.cols, b.identity ? nullptr : &b.matrix});
-      if (b.identity) {
-        target = phiBlock;
-        value = x0Block;
-      } else {
-        if (b.matrix.cols() >= 1 && b.matrix.cols() <= kNarrow)
+      if (out.equality) {
+        out.scale += (b.identity ? 1.0 : b.matrix.squaredNorm()) * phiBlock.squaredNorm();
+        auto target = out.G.middleRows(row, b.rows);
+        if (b.identity)
+          target = phiBlock;
+        else if (b.matrix.cols() >= 1 && b.matrix.cols() <= kNarrow)
           narrowProduct(b.matrix, phiBlock, target);
         else
           target.noalias() = b.matrix * phiBlock;
-        value.noalias() = b.matrix * x0Block;
+      } else {
+        // C's rows are formed when read (row()); their norms now, |m_i phi_b|^2 = m_i (phi_b phi_b') m_i'.
+        std::fill(factorOf_.begin() + row, factorOf_.begin() + row + b.rows, static_cast<int>(factors_.size()));
+        std::fill(formed_.begin() + row, formed_.begin() + row + b.rows, 0);
+        factors_.push_back({row, b.rows, start, b.cols, b.identity ? nullptr : &b.matrix});
+        if (b.identity) {
+          norms_.segment(row, b.rows) = phiBlock.rowwise().norm();
+        } else {
+          auto gram = gram_.topLeftCorner(b.cols, b.cols);
+          gram.noalias() = phiBlock * phiBlock.transpose();
+          auto square = norms_.segment(row, b.rows);  // column pairs, each a pass over the rows
+          square.setZero();
+          for (int a = 0; a < b.cols; ++a)
+            for (int c = 0; c <= a; ++c)
+              square += ((a == c ? 1.0 : 2.0) * gram(a, c)) * b.matrix.col(a).cwiseProduct(b.matrix.col(c));
+          square = square.cwiseMax(0.0).cwiseSqrt();
+        }
       }
+      if (b.identity)
+        value = x0Block;
+      else
+        value.noalias() = b.matrix * x0Block;
       // Rows on x read M x = M x0 + (M Phi) u: move M x0 to the other side.
       if (out.equality) {
         value = b.b - value;
@@ -157,6 +182,27 @@ void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double fo
     }
     out.scale = std::sqrt(out.scale);
   }
+}
+
+void ReducedProblem::formRow(int i) const {
+  const Factor& f = factors_[static_cast<std::size_t>(factorOf_[static_cast<std::size_t>(i)])];
+  const int local = i - f.row;
+  if (f.matrix == nullptr) {
+    C_.row(i) = phi_.row(f.start + local);
+  } else {
+    const Eigen::MatrixXd& M = *f.matrix;
+    for (int c = 0; c < d_; ++c) {
+      double sum = 0.0;
+      for (int k = 0; k < f.cols; ++k) sum += M(local, k) * phi_(f.start + k, c);
+      C_(i, c) = sum;
+    }
+  }
+  formed_[static_cast<std::size_t>(i)] = 1;
+}
+
+void ReducedProblem::formAll() const {
+  for (int i = 0; i < static_cast<int>(C_.rows()); ++i)
+    if (!formed_[static_cast<std::size_t>(i)]) formRow(i);
 }
 
 void ReducedProblem::multiplyC(const Eigen::VectorXd& u, Eigen::VectorXd& out) const {

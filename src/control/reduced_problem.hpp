@@ -41,7 +41,20 @@ class ReducedProblem {
 
   int dimension() const { return d_; }
   const std::vector<ReducedLevel>& levels() const { return levels_; }
-  const Eigen::MatrixXd& C() const { return C_; }
+  /// Every inequality row on u. Formed on first use in a tick: the cascade reads the rows it
+  /// selects (row()) and the norms, and most of the composite DBM's rows are never selected.
+  const Eigen::MatrixXd& C() const {
+    formAll();
+    return C_;
+  }
+  int inequalityRows() const { return static_cast<int>(C_.rows()); }
+  /// Row i of C (formed now if it is not yet).
+  Eigen::MatrixXd::ConstRowXpr row(int i) const {
+    if (!formed_[static_cast<std::size_t>(i)]) formRow(i);
+    return static_cast<const Eigen::MatrixXd&>(C_).row(i);
+  }
+  /// |C_i| for every row (from each block's Gram matrix on phi(), without forming C).
+  const Eigen::VectorXd& rowNorms() const { return norms_; }
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
   const Eigen::MatrixXd& tieBreakHessian() const { return Hr_; }
@@ -58,7 +71,6 @@ class ReducedProblem {
  private:
   int d_ = -1;
   std::vector<ReducedLevel> levels_;
-  Eigen::MatrixXd C_;
   Eigen::VectorXd lower_, upper_, offset_;
   Eigen::MatrixXd Hr_, phi_;
   Eigen::VectorXd gr_;
@@ -67,6 +79,13 @@ class ReducedProblem {
     const Eigen::MatrixXd* matrix = nullptr;
   };
   std::vector<Factor> factors_;
+  std::vector<int> factorOf_;         // per row of C: its factor
+  mutable std::vector<char> formed_;  // per row of C: formed this tick
+  mutable Eigen::MatrixXd C_;         // (formed rows only)
+  Eigen::VectorXd norms_;
+  Eigen::MatrixXd gram_;  // a block's phi rows times their transpose
+  void formRow(int i) const;
+  void formAll() const;
   mutable Eigen::VectorXd step_;  // phi() u
   double tieBreakMin_ = 0.0;
   Eigen::LLT<Eigen::MatrixXd> llt_;

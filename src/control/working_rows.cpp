@@ -30,8 +30,8 @@ namespace {
 constexpr double kRefreshDistance = 0.02;
 }  // namespace
 
-void WorkingRows::newMatrix(const Eigen::MatrixXd& C) {
-  norms_ = C.rowwise().norm();
+void WorkingRows::newMatrix(const ReducedProblem& p) {
+  norms_ = p.rowNorms();
   maxNorm_ = rows_ > 0 ? norms_.maxCoeff() : 0.0;
   haveValues_ = false;
 }
@@ -51,12 +51,12 @@ double WorkingRows::distance(const ReducedProblem& p, const Eigen::VectorXd& u) 
   return moved;
 }
 
-void WorkingRows::append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row,
+void WorkingRows::append(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row,
                          int side) {
   const std::size_t r = static_cast<std::size_t>(row);
   member_[r] = 1;
   index_[static_cast<std::size_t>(count_)] = row;
-  C_.row(count_) = C.row(row);
+  C_.row(count_) = p.row(row);
   lower_[count_] = lower[row];
   upper_[count_] = upper[row];
   warm_[count_] = side;
@@ -65,7 +65,6 @@ void WorkingRows::append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower,
 
 void WorkingRows::select(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                          const Eigen::VectorXd& u, const Eigen::VectorXi* active, double margin) {
-  const Eigen::MatrixXd& C = p.C();
   const double moved = distance(p, u);
   std::fill(member_.begin(), member_.end(), 0);
   count_ = 0;
@@ -75,15 +74,15 @@ void WorkingRows::select(const ReducedProblem& p, const Eigen::VectorXd& lower, 
   gap_ = (values_ - lower).cwiseMin(upper - values_) - moved * norms_;
   for (int i = 0; i < rows_; ++i) {
     const int side = active != nullptr ? (*active)[i] : 0;
-    if (gap_[i] <= margin || (side != 0 && (lower[i] > -kInf || upper[i] < kInf))) append(C, lower, upper, i, side);
+    if (gap_[i] <= margin || (side != 0 && (lower[i] > -kInf || upper[i] < kInf))) append(p, lower, upper, i, side);
   }
 }
 
-int WorkingRows::selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+int WorkingRows::selectAll(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   int added = 0;
   for (int i = 0; i < rows_; ++i)
     if (!member_[static_cast<std::size_t>(i)] && (lower[i] > -kInf || upper[i] < kInf)) {
-      append(C, lower, upper, i, 0);
+      append(p, lower, upper, i, 0);
       ++added;
     }
   return added;
@@ -91,7 +90,6 @@ int WorkingRows::selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lowe
 
 int WorkingRows::addViolated(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                              const Eigen::VectorXd& u, double tolerance) {
-  const Eigen::MatrixXd& C = p.C();
   const double moved = distance(p, u);
   // A row may be violated beyond tolerance only where its reference value's violation exceeds
   // tolerance less how far u may have moved it; only those rows are evaluated at u.
@@ -100,9 +98,9 @@ int WorkingRows::addViolated(const ReducedProblem& p, const Eigen::VectorXd& low
   if (!(gap_.array() > 0.0).any()) return 0;  // the usual case, settled in one vectorised pass
   for (int i = 0; i < rows_; ++i) {
     if (!(gap_[i] > 0.0) || member_[static_cast<std::size_t>(i)]) continue;
-    const double value = moved > 0.0 ? C.row(i).dot(u) : values_[i], allowed = tolerance * norms_[i];
+    const double value = moved > 0.0 ? p.row(i).dot(u) : values_[i], allowed = tolerance * norms_[i];
     if (lower[i] - value > allowed || value - upper[i] > allowed) {
-      append(C, lower, upper, i, 0);
+      append(p, lower, upper, i, 0);
       ++added;
     }
   }

@@ -21,7 +21,7 @@ class WorkingRows {
   /// Room for every row of C (rows x d).
   void allocate(int rows, int d);
   /// C has changed (a new tick): its row norms, and no reference values yet.
-  void newMatrix(const Eigen::MatrixXd& C);
+  void newMatrix(const ReducedProblem& p);
   /// Selects the rows (of p.C()) with a finite bound that are active in `active` (QPResult encoding over all
   /// rows; may be null) or whose value at u is within `margin` of a bound or beyond it.
   void select(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
@@ -31,7 +31,7 @@ class WorkingRows {
   int addViolated(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                   const Eigen::VectorXd& u, double tolerance);
   /// Also selects every other row with a finite bound; returns their count.
-  int selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+  int selectAll(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
 
   int count() const { return count_; }
   Eigen::Block<const Eigen::MatrixXd> C() const { return C_.topRows(count_); }
@@ -44,7 +44,7 @@ class WorkingRows {
   void toAll(const Eigen::VectorXi& selected, Eigen::VectorXi& all) const;
 
  private:
-  void append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row, int side);
+  void append(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row, int side);
   // How far u is from the reference point (after refreshing the values when it is too far).
   double distance(const ReducedProblem& p, const Eigen::VectorXd& u);
   std::vector<int> index_;    // selected rows, in selection order
