@@ -3,6 +3,7 @@
 #include <dbm/dynamics/configuration.hpp>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -209,6 +210,7 @@ void TaskRows::allocate(const std::vector<Level>& levels, const Model& model, co
   sizes_ = {model.nv, nj, contacts.wrenchSize()};
   J6_.setZero(6, model.nv);
   error_.setZero(model.nv);
+  int widest = 0;
   levels_.clear();
   inequalityRows_ = 0;
   for (const Level& level : levels) {
@@ -246,10 +248,14 @@ void TaskRows::allocate(const std::vector<Level>& levels, const Model& model, co
           },
           task);
     }
-    for (const RowBlock& b : rows.blocks) (b.equality ? rows.equality_rows : rows.inequality_rows) += b.rows;
+    for (const RowBlock& b : rows.blocks) {
+      (b.equality ? rows.equality_rows : rows.inequality_rows) += b.rows;
+      widest = std::max(widest, b.rows);
+    }
     inequalityRows_ += rows.inequality_rows > 0 ? rows.inequality_rows + rows.equality_rows : 0;
     levels_.push_back(std::move(rows));
   }
+  values_.setZero(widest);
 }
 
 void TaskRows::checkShapes(const std::vector<Level>& levels) const {
@@ -377,9 +383,14 @@ void applyBlock(const RowBlock& r, const Sizes& sizes, const Eigen::Ref<const Ei
 double TaskRows::residual(int level, const Eigen::Ref<const Eigen::VectorXd>& x) const {
   double sum = 0.0;
   for (const RowBlock& r : levels_[static_cast<std::size_t>(level)].blocks) {
+    const auto z = x.segment(sizes_.start(r.segment) + r.column, r.cols);
+    auto values = values_.head(r.rows);
+    if (r.identity)
+      values = z;
+    else
+      values.noalias() = r.matrix * z;
     for (int i = 0; i < r.rows; ++i) {
-      const auto z = x.segment(sizes_.start(r.segment) + r.column, r.cols);
-      const double value = r.identity ? z[i] : r.matrix.row(i).dot(z);
+      const double value = values[i];
       if (r.equality) {
         sum += (value - r.b[i]) * (value - r.b[i]);
       } else {
