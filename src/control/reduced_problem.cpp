@@ -201,8 +201,21 @@ void ReducedProblem::formRow(int i) const {
 }
 
 void ReducedProblem::formAll() const {
-  for (int i = 0; i < static_cast<int>(C_.rows()); ++i)
-    if (!formed_[static_cast<std::size_t>(i)]) formRow(i);
+  // Block by block, as one narrow product each (the slack problems and the last round of a QP
+  // read every row).
+  for (const Factor& f : factors_) {
+    const auto first = formed_.begin() + f.row, last = first + f.rows;
+    if (std::find(first, last, 0) == last) continue;
+    auto target = C_.middleRows(f.row, f.rows);
+    const auto phiBlock = phi_.middleRows(f.start, f.cols);
+    if (f.matrix == nullptr)
+      target = phiBlock;
+    else if (f.cols >= 1 && f.cols <= kNarrow)
+      narrowProduct(*f.matrix, phiBlock, target);
+    else
+      target.noalias() = *f.matrix * phiBlock;
+    std::fill(first, last, 1);
+  }
 }
 
 void ReducedProblem::multiplyC(const Eigen::VectorXd& u, Eigen::VectorXd& out) const {
