@@ -26,7 +26,7 @@ constexpr double kProximalTolerance = 1e-10;
 void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings) {
   settings_ = settings;
   d_ = p.dimension();
-  nineq_ = static_cast<int>(p.C().rows());
+  nineq_ = p.inequalityRows();
   main_ = d_ > 0 ? std::make_unique<QpAdapter>(d_, d_, nineq_, settings.qp) : nullptr;
   Q_.setZero(d_, d_);
   c_.setZero(d_);
@@ -63,7 +63,7 @@ void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings)
   empty_.resize(0);
 }
 
-void Cascade::solve(const ReducedProblem& p, Clock::time_point deadline) {
+void Cascade::solve(const ReducedProblem& p, Clock::time_point deadline, const Eigen::VectorXd* start) {
   stats_ = {};
   fixed_ = 0;
   pending_.clear();
@@ -74,8 +74,12 @@ void Cascade::solve(const ReducedProblem& p, Clock::time_point deadline) {
   const int levels = static_cast<int>(p.levels().size());
   solvedLevels_ = levels;
   if (d_ == 0) return;  // level 0 alone decides x
-  working_.newMatrix(p.C());
-  u_.setZero();  // the first level's proximal centre (any point would do): x0
+  working_.newMatrix(p);
+  // The first level's proximal centre (any point would do): the start given, else x0.
+  if (start != nullptr)
+    u_ = *start;
+  else
+    u_.setZero();
   const bool timed = deadline != Clock::time_point::max();
   int solved = 0;  // levels the answer so far holds
   for (int k = 0; k < levels; ++k) {
@@ -108,7 +112,7 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing,
                         double hMin) {
   if (!continuing) {
-    working_.select(p.C(), lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin);
+    working_.select(p, lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin);
   }
   for (int round = 0;; ++round) {
     QPProblemView problem(H, g, Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(),
@@ -134,9 +138,9 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
     // Optimal on the selected rows: done when no other row is violated.
     int added = 0;  // after kMaxRounds, the QP gets every row at once
     if (round < kMaxRounds)
-      added = working_.addViolated(p.C(), lower, upper, main_->x(), settings_.qp.feasibility_tolerance);
+      added = working_.addViolated(p, lower, upper, main_->x(), settings_.qp.feasibility_tolerance);
     else if (round == kMaxRounds)
-      added = working_.selectAll(p.C(), lower, upper);
+      added = working_.selectAll(p, lower, upper);
     if (added == 0) break;
     ++stats_.rounds;
     working_.warm() = main_->activeSet();  // the appended rows start inactive

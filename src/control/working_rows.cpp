@@ -30,20 +30,20 @@ namespace {
 constexpr double kRefreshDistance = 0.02;
 }  // namespace
 
-void WorkingRows::newMatrix(const Eigen::MatrixXd& C) {
-  norms_ = C.rowwise().norm();
+void WorkingRows::newMatrix(const ReducedProblem& p) {
+  norms_ = p.rowNorms();
   maxNorm_ = rows_ > 0 ? norms_.maxCoeff() : 0.0;
   haveValues_ = false;
 }
 
-double WorkingRows::distance(const Eigen::MatrixXd& C, const Eigen::VectorXd& u) {
+double WorkingRows::distance(const ReducedProblem& p, const Eigen::VectorXd& u) {
   double moved = kInf;
   if (haveValues_) {
     step_ = u - reference_;
     moved = step_.norm();
   }
   if (!(moved * maxNorm_ <= kRefreshDistance)) {
-    values_.noalias() = C * u;
+    p.multiplyC(u, values_);
     reference_ = u;
     haveValues_ = true;
     moved = 0.0;
@@ -51,21 +51,21 @@ double WorkingRows::distance(const Eigen::MatrixXd& C, const Eigen::VectorXd& u)
   return moved;
 }
 
-void WorkingRows::append(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row,
+void WorkingRows::append(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row,
                          int side) {
   const std::size_t r = static_cast<std::size_t>(row);
   member_[r] = 1;
   index_[static_cast<std::size_t>(count_)] = row;
-  C_.row(count_) = C.row(row);
+  C_.row(count_) = p.row(row);
   lower_[count_] = lower[row];
   upper_[count_] = upper[row];
   warm_[count_] = side;
   ++count_;
 }
 
-void WorkingRows::select(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+void WorkingRows::select(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                          const Eigen::VectorXd& u, const Eigen::VectorXi* active, double margin) {
-  const double moved = distance(C, u);
+  const double moved = distance(p, u);
   std::fill(member_.begin(), member_.end(), 0);
   count_ = 0;
   warm_.setZero();
@@ -74,23 +74,23 @@ void WorkingRows::select(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower,
   gap_ = (values_ - lower).cwiseMin(upper - values_) - moved * norms_;
   for (int i = 0; i < rows_; ++i) {
     const int side = active != nullptr ? (*active)[i] : 0;
-    if (gap_[i] <= margin || (side != 0 && (lower[i] > -kInf || upper[i] < kInf))) append(C, lower, upper, i, side);
+    if (gap_[i] <= margin || (side != 0 && (lower[i] > -kInf || upper[i] < kInf))) append(p, lower, upper, i, side);
   }
 }
 
-int WorkingRows::selectAll(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+int WorkingRows::selectAll(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   int added = 0;
   for (int i = 0; i < rows_; ++i)
     if (!member_[static_cast<std::size_t>(i)] && (lower[i] > -kInf || upper[i] < kInf)) {
-      append(C, lower, upper, i, 0);
+      append(p, lower, upper, i, 0);
       ++added;
     }
   return added;
 }
 
-int WorkingRows::addViolated(const Eigen::MatrixXd& C, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+int WorkingRows::addViolated(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                              const Eigen::VectorXd& u, double tolerance) {
-  const double moved = distance(C, u);
+  const double moved = distance(p, u);
   // A row may be violated beyond tolerance only where its reference value's violation exceeds
   // tolerance less how far u may have moved it; only those rows are evaluated at u.
   gap_ = (lower - values_).cwiseMax(values_ - upper) - (tolerance + moved) * norms_;
@@ -98,9 +98,9 @@ int WorkingRows::addViolated(const Eigen::MatrixXd& C, const Eigen::VectorXd& lo
   if (!(gap_.array() > 0.0).any()) return 0;  // the usual case, settled in one vectorised pass
   for (int i = 0; i < rows_; ++i) {
     if (!(gap_[i] > 0.0) || member_[static_cast<std::size_t>(i)]) continue;
-    const double value = moved > 0.0 ? C.row(i).dot(u) : values_[i], allowed = tolerance * norms_[i];
+    const double value = moved > 0.0 ? p.row(i).dot(u) : values_[i], allowed = tolerance * norms_[i];
     if (lower[i] - value > allowed || value - upper[i] > allowed) {
-      append(C, lower, upper, i, 0);
+      append(p, lower, upper, i, 0);
       ++added;
     }
   }
