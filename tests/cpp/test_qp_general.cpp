@@ -59,30 +59,25 @@ Planted planted(std::mt19937& rng, const PlantedShape& s) {
   std::shuffle(rows.begin(), rows.end(), rng);
   std::shuffle(vars.begin(), vars.end(), rng);
   auto away = [&] { return unit(rng) < 0.25 ? kInf : gap(rng); };
-  for (int k = 0; k < m; ++k) {
-    const int i = rows[k];
-    if (k < s.activeRows) {
-      const bool atLower = unit(rng) < 0.5;
-      p.lower(i) = atLower ? cx(i) : cx(i) - away();
-      p.upper(i) = atLower ? cx(i) + away() : cx(i);
-      z(i) = atLower ? -mag(rng) : mag(rng);
-    } else {
-      p.lower(i) = cx(i) - away();
-      p.upper(i) = cx(i) + away();
+  // The first `active` entries of `order` on a bound at their value (with a multiplier of the
+  // right sign), the others strictly inside (or unbounded on a side).
+  auto plant = [&](const std::vector<int>& order, int active, const Eigen::VectorXd& at, Eigen::VectorXd& lo,
+                   Eigen::VectorXd& hi, Eigen::VectorXd& multiplier) {
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const int i = order[k];
+      if (static_cast<int>(k) < active) {
+        const bool atLower = unit(rng) < 0.5;
+        lo(i) = atLower ? at(i) : at(i) - away();
+        hi(i) = atLower ? at(i) + away() : at(i);
+        multiplier(i) = atLower ? -mag(rng) : mag(rng);
+      } else {
+        lo(i) = at(i) - away();
+        hi(i) = at(i) + away();
+      }
     }
-  }
-  for (int k = 0; k < n; ++k) {
-    const int j = vars[k];
-    if (k < s.activeBounds) {
-      const bool atLower = unit(rng) < 0.5;
-      p.lb(j) = atLower ? x(j) : x(j) - away();
-      p.ub(j) = atLower ? x(j) + away() : x(j);
-      zBox(j) = atLower ? -mag(rng) : mag(rng);
-    } else {
-      p.lb(j) = x(j) - away();
-      p.ub(j) = x(j) + away();
-    }
-  }
+  };
+  plant(rows, s.activeRows, cx, p.lower, p.upper, z);
+  plant(vars, s.activeBounds, x, p.lb, p.ub, zBox);
   // H x + g + A'y + C'z + z_box = 0 at x*.
   p.g = -(p.H * x + p.A.transpose() * y + p.C.transpose() * z + zBox);
   out.x = x;

@@ -218,23 +218,29 @@ def test_posture_bad_input(model):
         dynbal.PostureOptions(tolerence=1e-6)
 
 
+def verified_ramp_plan(model, pinocchio, **posture_options):
+    """The ramp's eight phases planned with these PostureOptions fields, every posture verified by
+    Pinocchio (verify_against_pinocchio)."""
+    scene = dynbal.scenes.ramp(model=model)
+    options = scene.options
+    posture = options.posture
+    for key, value in posture_options.items():
+        setattr(posture, key, value)
+    options.posture = posture
+    plan = dynbal.plan_phases(model, scene.world, scene.start, scene.phases, options)
+    assert plan.complete, plan.reason
+    for phase, step in zip(scene.phases, plan.steps):
+        verify_against_pinocchio(model, pinocchio, list(phase.contacts), step.posture)
+    return plan
+
+
 def test_torque_weight_leaves_torque_to_spare(model, pinocchio):
     """The ramp's three-contact stances (one foot on the 45-degree ramp, both hands on the bars) with
-    and without the torque cost: every posture verified by Pinocchio; without it the plan uses a
-    shoulder's whole effort (measured 1.00 of it), with torque_weight = 1 at most 64 % of any joint's."""
+    and without the torque cost: without it the plan uses a shoulder's whole effort (measured 1.00
+    of it), with torque_weight = 1 at most 64 % of any joint's."""
     def peak_ratio(torque_weight):
-        scene = dynbal.scenes.ramp(model=model)
-        options = scene.options
-        posture = options.posture
-        posture.torque_weight = torque_weight
-        options.posture = posture
-        plan = dynbal.plan_phases(model, scene.world, scene.start, scene.phases, options)
-        assert plan.complete, plan.reason
-        ratios = []
-        for phase, step in zip(scene.phases, plan.steps):
-            verify_against_pinocchio(model, pinocchio, list(phase.contacts), step.posture)
-            ratios.append(np.max(np.abs(step.posture.torques[6:]) / model.effort_limit[6:]))
-        return ratios
+        plan = verified_ramp_plan(model, pinocchio, torque_weight=torque_weight)
+        return [np.max(np.abs(s.posture.torques[6:]) / model.effort_limit[6:]) for s in plan.steps]
     plain, spared = peak_ratio(0.0), peak_ratio(1.0)
     assert max(plain[4:7]) >= 0.99  # the hands' stances: a joint at its limit
     assert max(spared) <= 0.9
@@ -248,19 +254,11 @@ def test_torque_weight_leaves_torque_to_spare(model, pinocchio):
 def test_joint_limit_margin_keeps_joints_inside(model, pinocchio):
     """The ramp plan's postures sit on joint limits (a straight knee, the ankle at its stop on the
     45-degree ramp); with joint_limit_margin = 0.03 every joint of every posture is 0.03 inside
-    (to Ipopt's bound tolerance), each posture verified by Pinocchio."""
+    (to Ipopt's bound tolerance)."""
     lo, hi = model.lower_position_limit[7:], model.upper_position_limit[7:]
 
     def inside(margin):
-        scene = dynbal.scenes.ramp(model=model)
-        options = scene.options
-        posture = options.posture
-        posture.joint_limit_margin = margin
-        options.posture = posture
-        plan = dynbal.plan_phases(model, scene.world, scene.start, scene.phases, options)
-        assert plan.complete, plan.reason
-        for phase, step in zip(scene.phases, plan.steps):
-            verify_against_pinocchio(model, pinocchio, list(phase.contacts), step.posture)
+        plan = verified_ramp_plan(model, pinocchio, joint_limit_margin=margin)
         return min(np.minimum(s.q[7:] - lo, hi - s.q[7:]).min() for s in plan.steps)
     assert inside(0.0) < 1e-6
     assert inside(0.03) >= 0.03 - 1e-7  # (0.05 leaves no posture for the sixth phase: 1.7 mm short)
