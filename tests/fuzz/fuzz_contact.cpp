@@ -54,15 +54,11 @@ void checkBalanceMatrix(const dbm::Contact& contact, const dbm::BalanceMatrix& d
   const int expectedEqualities = contact.kind() == dbm::ContactKind::Point  ? 3
                                  : contact.kind() == dbm::ContactKind::Line ? 1
                                                                             : 0;
-  // A surface whose generators span fewer than 5 dimensions to the hull's rank tolerance (1e-9
-  // of their extent: e.g. a 4 um sliver triangle with mu = 5e3, found by CI's fuzz run) is hulled
-  // as the line or point it numerically is, with equality rows; the containment checks below
-  // still hold its generators to 1e-6.
-  if (contact.kind() == dbm::ContactKind::Surface) {
-    DBM_FUZZ_CHECK(dbm.E.rows() <= 3);
-  } else {
-    DBM_FUZZ_CHECK(dbm.E.rows() == expectedEqualities);
-  }
+  // A contact whose generators span fewer dimensions than its kind to the hull's rank tolerance
+  // (1e-9 of their extent) is hulled as the line or point it numerically is, with more equality
+  // rows: found by CI's fuzz runs, a 4 um sliver triangle with mu = 5e3 and a 2.6 um line with
+  // mu = 1e-4. The containment checks below still hold every generator to 1e-6.
+  DBM_FUZZ_CHECK(dbm.E.rows() >= expectedEqualities && dbm.E.rows() <= 3);
   for (int r = 0; r < dbm.Z.rows(); ++r) DBM_FUZZ_CHECK(std::abs(dbm.Z.row(r).norm() - 1.0) <= 1e-9);
   if (dbm.E.rows() > 0) {
     const Eigen::MatrixXd gram = dbm.E * dbm.E.transpose();
