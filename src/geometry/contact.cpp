@@ -63,12 +63,27 @@ void requireModerate(const MatrixX2d& points, const char* name) {
                      ", " + detail::show(k) + ")");
 }
 
+// Contacts wider than this (metres between two vertices) are refused: the hull finds the
+// generators' span to 1e-9 of their extent, and across more than about 1e5 m the moments drown
+// the friction directions of even mu = 1e-4 (libFuzzer found a 1.8e8 m line hulled as a point,
+// its tangential forces made equalities).
+constexpr double kMaxSpan = 1e4;
+
+void requireModerateSpan(const MatrixX2d& points, const char* name) {
+  if (points.rows() < 2) return;
+  const Eigen::Vector2d span = points.colwise().maxCoeff() - points.colwise().minCoeff();
+  if (span.norm() > kMaxSpan)
+    detail::fail(std::string(name) + " must span at most " + detail::show(kMaxSpan) + " m, got " +
+                 detail::show(span.norm()) + " m (their bounding box's diagonal)");
+}
+
 }  // namespace
 
 Contact::Contact(ContactKind kind, MatrixX2d vertices, const FrictionCone& cone, const Eigen::Vector3d& reference)
     : kind_(kind), vertices_(std::move(vertices)), cone_(cone), reference_(reference) {
   detail::requireFinite(reference_, "contact reference point");
   requireModerate(vertices_, "contact vertices");
+  requireModerateSpan(vertices_, "contact vertices");
 }
 
 Contact Contact::point(const FrictionCone& cone, const Eigen::Vector2d& location, const Eigen::Vector3d& reference) {

@@ -29,6 +29,27 @@ TEST_CASE("fuzz: contacts with astronomically far vertices are refused", "[conta
   for (int j = 0; j < G.cols(); ++j) CHECK(dbm.contains(G.col(j), 1e-6));
 }
 
+// fuzz_contact (this session's CI run): a 1.8e8 m line with mu = 0.039 was hulled as a point,
+// its tangential forces turned into equalities that cut its generators by 0.038: the hull's
+// span is found to 1e-9 of the generators' extent. Contacts wider than 1e4 m are refused.
+TEST_CASE("fuzz: contacts wider than 1e4 m are refused", "[contact][bad-input][fuzz]") {
+  const FrictionCone cone = FrictionCone::typeA(0.039194827272587107, 11);
+  const Eigen::Vector2d a(-179769313.48623157, -5.0000000372529028e-301), b(-9.9999993995515269e-301, 0.0);
+  CHECK_THROWS_WITH(Contact::line(a, b, cone),
+                    Catch::Contains("contact vertices must span at most 10000 m") && Catch::Contains("1.79769e+08"));
+  MatrixX2d wide(3, 2);
+  wide << 0, 0, 8000, 0, 0, 8000;  // 11.3 km across
+  CHECK_THROWS_WITH(Contact::surface(wide, cone), Catch::Contains("span at most"));
+  // Just inside the bound, the DBM of a long line still holds its generators and has the
+  // line's single equality row (a low mu, the worst case for the rank tolerance).
+  const Contact longLine =
+      Contact::line(Eigen::Vector2d(-5e3, 0.0), Eigen::Vector2d(5e3 - 1.0, 0.0), FrictionCone::typeA(1e-3, 8));
+  const BalanceMatrix dbm = balanceMatrix(longLine);
+  CHECK(dbm.E.rows() == 1);
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> G = wrenchGenerators(longLine);
+  for (int j = 0; j < G.cols(); ++j) CHECK(dbm.contains(G.col(j), 1e-6));
+}
+
 // fuzz_contact: with the CGAL backend, a line contact with a low mu and a reference point away
 // from it got a facet that cuts its generators (std::runtime_error): exact predicates on points
 // rounded by the projection onto their affine span. The rows now come from Qhull's merged run.
