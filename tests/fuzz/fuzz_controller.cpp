@@ -9,6 +9,7 @@
 #include <dbm/geometry.hpp>
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -184,10 +185,18 @@ void checkOutput(control::WholeBodyController& ctrl, const control::ControlOutpu
     if (moderate(level.b) && moderate(level.lower) && moderate(level.upper) && moderate(out.x))
       DBM_FUZZ_CHECK(std::isfinite(residual));
   }
-  // Level 0, from the problem's own matrices: the answer satisfies it to rounding.
+  // Level 0, from the problem's own matrices: the answer satisfies it to rounding, or, when
+  // redundant contacts make it inconsistent (J rank-deficient with J qdd = -Jdot v unreachable:
+  // found by this session's CI fuzz run, rank 56 of 57 rows), reaches its least-squares optimum,
+  // here from Eigen's complete orthogonal decomposition (not the controller's QR path).
   const control::HierarchyLevel& zero = problem.front();
   const double scale = 1.0 + zero.b.cwiseAbs().maxCoeff() + zero.A.cwiseAbs().maxCoeff() * out.x.cwiseAbs().maxCoeff();
-  DBM_FUZZ_CHECK((zero.A * out.x - zero.b).cwiseAbs().maxCoeff() <= 1e-6 * scale);
+  const double physics = (zero.A * out.x - zero.b).norm();
+  if (physics > 1e-6 * scale) {
+    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(zero.A);
+    const double best = (zero.A * cod.solve(zero.b) - zero.b).norm();
+    DBM_FUZZ_CHECK(physics <= best + 1e-6 * scale);
+  }
   // Torque limits (level 1) and contact stability (level 2), when reported satisfied: a residual
   // below satisfied_tolerance (1e-8) leaves each row at most 1e-4 outside its bounds.
   for (int k = 0; k < 2; ++k) {
