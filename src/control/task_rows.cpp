@@ -395,7 +395,8 @@ void TaskRows::fill(const std::vector<Level>& levels, const TickState& s) {
                      },
                  },
                  task);
-      requireModerateRows(levels_[k].blocks, first, b, task);
+      // ContactStability's bounds (0 and +inf) are set once in allocate(): nothing of the tick's.
+      if (!std::holds_alternative<ContactStability>(task)) requireModerateRows(levels_[k].blocks, first, b, task);
     }
   }
 }
