@@ -509,7 +509,19 @@ class JointLimits(metaclass=_Pybind11Type):
     def name(self) -> str: ...
     horizon: float
 
-Task = Union[TorqueLimits, ContactStability, ComTask, FrameTask, OrientationTask, PostureTask, JointLimits]
+class ContactWrenchTask(metaclass=_Pybind11Type):
+    """One contact's wrench (F_ext layout: world force, and moment about its reference point for
+    lines and surfaces) equal to `wrench` (None: zero); unloads a contact before it is removed."""
+    def __init__(self, contact: str, *, wrench: Optional[ArrayLike] = None, name: Optional[str] = None) -> None: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def contact(self) -> str: ...
+    wrench: NDArray
+
+Task = Union[
+    TorqueLimits, ContactStability, ComTask, FrameTask, OrientationTask, PostureTask, JointLimits, ContactWrenchTask
+]
 
 class LevelReport(metaclass=_Pybind11Type):
     """One task level of a tick's answer."""

@@ -54,7 +54,7 @@ TaskHandle copiedTask(const py::handle& object, const std::string& where) {
   if (!copyTask(object, out, static_cast<ctl::Task*>(nullptr)))
     throw py::type_error(where +
                          " must be a task (TorqueLimits, ContactStability, ComTask, FrameTask, "
-                         "OrientationTask, PostureTask or JointLimits) or a list of tasks, got " +
+                         "OrientationTask, PostureTask, JointLimits or ContactWrenchTask) or a list of tasks, got " +
                          std::string(py::str(py::type::of(object).attr("__name__"))));
   return out;
 }
@@ -403,6 +403,30 @@ void bindTasks(py::module_& m) {
            py::arg("horizon") = ctl::JointLimits().horizon, py::kw_only(), py::arg("name") = py::none())
       .def_readwrite("horizon", &ctl::JointLimits::horizon, "seconds, > 0");
   defineName(limits, "JointLimits");
+
+  TaskClass<ctl::ContactWrenchTask> wrench(
+      m, "ContactWrenchTask",
+      "The wrench of one contact in F_ext's layout (ctrl.layout: world-frame force, and for a line or\n"
+      "surface contact the moment about its reference point) equal to `wrench`: 3 entries (point\n"
+      "contact), 6 (line, surface) or None (zero). Below the motion tasks it is met with the internal\n"
+      "forces the stance leaves free; ramped from the contact's last wrench to zero it unloads a contact\n"
+      "before remove_contact, so the other contacts' wrenches do not jump. The contact must be in the\n"
+      "controller when a tick is computed. Default name: 'wrench_' + contact.");
+  wrench
+      .def(py::init([](const std::string& contact, const OptVector& value, std::optional<std::string> name) {
+             ctl::ContactWrenchTask t;
+             t.contact = contact;
+             if (value) t.wrench = *value;
+             t.name = name ? *name : "wrench_" + contact;
+             return t;
+           }),
+           py::arg("contact"), py::kw_only(), py::arg("wrench") = py::none(), py::arg("name") = py::none())
+      .def_readonly("contact", &ctl::ContactWrenchTask::contact)
+      .def_property(
+          "wrench", [](const ctl::ContactWrenchTask& t) { return t.wrench; },
+          [](ctl::ContactWrenchTask& t, const OptVector& w) { t.wrench = w ? *w : Eigen::VectorXd(0); },
+          "desired wrench (3,) or (6,); empty: zero");
+  defineName(wrench, "ContactWrenchTask");
 }
 
 void bindResults(py::module_& m) {

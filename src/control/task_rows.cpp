@@ -123,8 +123,33 @@ void checkTask(const Task& task, const Model& model) {
                    if (!std::isfinite(t.horizon) || !(t.horizon > 0.0))
                      fail(taskLabel(name) + ": horizon must be finite and > 0, got " + show(t.horizon));
                  },
+                 [&](const ContactWrenchTask& t) {
+                   // Its name is set by setTasks; before that, the default it will get (built only to fail).
+                   const auto label = [&] { return name.empty() ? "wrench_" + t.contact : name; };
+                   if (t.contact.empty()) fail(taskLabel(label()) + ": contact must name a contact, got ''");
+                   if (t.wrench.size() != 0 && t.wrench.size() != 3 && t.wrench.size() != 6)
+                     fail(taskLabel(label()) + ": wrench must have 3 (point contact) or 6 entries (or none), got " +
+                          show(t.wrench.size()));
+                   if (!t.wrench.allFinite()) requireFiniteIn(t.wrench, "wrench", label());
+                 },
              },
              task);
+}
+
+// The index of the contact a ContactWrenchTask names, with its wrench size checked.
+int wrenchContact(const ContactWrenchTask& t, const ContactSet& contacts) {
+  const std::vector<ContactLayout>& layout = contacts.layout();
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    if (layout[i].name != t.contact) continue;
+    if (t.wrench.size() != 0 && t.wrench.size() != layout[i].size)
+      fail(taskLabel(t.name) + ": wrench has " + show(t.wrench.size()) + " entries but contact '" + t.contact +
+           "' has a wrench of " + show(layout[i].size));
+    return static_cast<int>(i);
+  }
+  std::string known;
+  for (const ContactLayout& c : layout) known += (known.empty() ? "" : ", ") + c.name;
+  fail(taskLabel(t.name) + ": contact '" + t.contact +
+       "' is not in the controller (contacts: " + (known.empty() ? std::string("none") : known) + ")");
 }
 
 RowBlock block(Segment segment, int column, int rows, int cols, bool equality, bool identity) {
@@ -167,6 +192,9 @@ void TaskRows::checkTasks(const std::vector<Level>& levels, const Model& model) 
 
 void TaskRows::normalize(std::vector<Level>& levels, const Model& model) {
   checkTasks(levels, model);
+  for (Level& level : levels)
+    for (Task& task : level.tasks)
+      if (auto* t = std::get_if<ContactWrenchTask>(&task); t && t->name.empty()) t->name = "wrench_" + t->contact;
   std::set<std::string> names;
   for (const Level& level : levels)
     for (const Task& t : level.tasks)
@@ -212,6 +240,7 @@ void TaskRows::allocate(const std::vector<Level>& levels, const Model& model, co
   error_.setZero(model.nv);
   int widest = 0;
   levels_.clear();
+  wrenchContacts_.clear();
   inequalityRows_ = 0;
   for (const Level& level : levels) {
     LevelRows rows;
@@ -245,6 +274,11 @@ void TaskRows::allocate(const std::vector<Level>& levels, const Model& model, co
                 rows.blocks.push_back(block(Segment::Acceleration, model.nv - nj, nj, nj, false, true));
                 rows.blocks.push_back(block(Segment::Acceleration, model.nv - nj, nj, nj, false, true));
               },
+              [&](const ContactWrenchTask& t) {
+                const ContactLayout& c = contacts.layout()[static_cast<std::size_t>(wrenchContact(t, contacts))];
+                wrenchContacts_.push_back(t.contact);
+                rows.blocks.push_back(block(Segment::Wrench, c.offset, c.size, c.size, true, true));
+              },
           },
           task);
     }
@@ -259,9 +293,15 @@ void TaskRows::allocate(const std::vector<Level>& levels, const Model& model, co
 }
 
 void TaskRows::checkShapes(const std::vector<Level>& levels) const {
+  std::size_t wrench = 0;
   for (std::size_t k = 0; k < levels.size(); ++k) {
     std::size_t b = 0;
     for (const Task& task : levels[k].tasks) {
+      if (const auto* t = std::get_if<ContactWrenchTask>(&task)) {
+        if (t->contact != wrenchContacts_[wrench++])
+          fail(taskLabel(t->name) + ": its contact changed to '" + t->contact +
+               "' after setTasks; call setTasks again to change a task's contact");
+      }
       if (const auto* t = std::get_if<FrameTask>(&task)) {
         if (levels_[k].blocks[b].rows != maskRows(t->mask))
           fail(taskLabel(taskName(task)) + ": its mask changed to '" + toString(t->mask) +
@@ -391,6 +431,17 @@ void TaskRows::fill(const std::vector<Level>& levels, const TickState& s) {
                          position.upper[j] = 2.0 * (s.model.upper_position_limit[iq] - q - h * v) / (h * h);
                          velocity.lower[j] = (-s.model.velocity_limit[iv] - v) / h;
                          velocity.upper[j] = (s.model.velocity_limit[iv] - v) / h;
+                       }
+                     },
+                     [&](const ContactWrenchTask& t) {
+                       RowBlock& r = levels_[k].blocks[b++];
+                       if (t.wrench.size() == 0) {
+                         r.b.setZero();
+                       } else if (t.wrench.size() == r.rows) {
+                         r.b = t.wrench;
+                       } else {
+                         fail(taskLabel(t.name) + ": wrench has " + show(t.wrench.size()) + " entries but contact '" +
+                              t.contact + "' has a wrench of " + show(r.rows));
                        }
                      },
                  },

@@ -86,9 +86,10 @@ class TaskRows {
   Sizes sizes_;
   std::vector<LevelRows> levels_;
   int inequalityRows_ = 0;
-  Eigen::MatrixXd J6_;              // 6 x nv scratch
-  Eigen::VectorXd error_;           // nv scratch
-  mutable Eigen::VectorXd values_;  // residual()'s scratch: one block's rows at x
+  std::vector<std::string> wrenchContacts_;  // each ContactWrenchTask's contact at allocate(), in order
+  Eigen::MatrixXd J6_;                       // 6 x nv scratch
+  Eigen::VectorXd error_;                    // nv scratch
+  mutable Eigen::VectorXd values_;           // residual()'s scratch: one block's rows at x
 };
 
 }  // namespace dbm::control::detail

@@ -80,6 +80,9 @@ def random_tasks(model, rng, contacts):
     # Joint limits bound the accelerations: without them, the exact optimum of a CoM target the
     # feet cannot give is reached by flapping the light toes at 1e5 rad/s^2.
     levels.insert(2, dynbal.JointLimits(horizon=rng.uniform(0.02, 0.2)))
+    # Last, one contact's wrench at a random value (often out of reach: met in least squares).
+    held = contacts[int(rng.integers(len(contacts)))]
+    levels.append(dynbal.ContactWrenchTask(held, wrench=rng.normal(scale=50.0, size=6 if held in FEET else 3)))
     return levels
 
 
@@ -282,10 +285,11 @@ def test_a_lower_level_never_changes_a_higher_one(model):
         ctrl.task("posture").target = random_state(model, rng, q0)[0]
         ctrl.task("posture").kp = rng.uniform(0, 100)
         after = ctrl.compute(q, v).levels
-        for b, a in zip(before[:-1], after[:-1]):
+        posture = [level.name for level in after].index("posture")  # the wrench task's level follows it
+        for b, a in zip(before[:posture], after[:posture]):
             assert a.residual == pytest.approx(b, rel=RESIDUAL_RTOL, abs=RESIDUAL_RTOL), a.name
         # and the posture level did change: its target is another one
-        assert after[-1].residual != pytest.approx(before[-1], rel=1e-6)
+        assert after[posture].residual != pytest.approx(before[posture], rel=1e-6)
 
 
 # ---- physics by Pinocchio --------------------------------------------------------------------

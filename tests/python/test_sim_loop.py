@@ -52,6 +52,12 @@ def test_no_slide_no_tipping_no_torque_above_limits(stepped):
     landing = np.zeros(len(t), dtype=bool)
     for i in added:
         landing |= (t >= t[i]) & (t < t[i] + scenario.LANDING)
+    # the last UNLOAD_TIME of a contact, whose wrench the controller takes to zero before removing it
+    removed = np.flatnonzero((act[:-1] & ~act[1:]).any(axis=1)) + 1
+    unloading = np.zeros(len(t), dtype=bool)
+    for i in removed:
+        unloading |= (t >= t[i] - simloop.UNLOAD_TIME) & (t < t[i])
+    assert len(removed) == 1 and unloading.sum() >= 0.9 * simloop.UNLOAD_TIME / 0.002
     for sole in ("left_sole", "right_sole"):
         k = names.index(sole)
         on = act[:, k]
@@ -62,10 +68,15 @@ def test_no_slide_no_tipping_no_torque_above_limits(stepped):
             d = pos - pos[0]
             slide = np.linalg.norm(d - np.outer(d @ n, n), axis=1).max()
             assert slide < SLIDE, (sole, s, slide)
-        measured = on & ~landing & (t > 0.01)
+        measured = on & ~landing & ~unloading & (t > 0.01)
         edge = a[f"edge/{sole}"][measured]
         assert np.all(np.isfinite(edge)), f"{sole} unloaded while in contact"
         assert edge.min() >= EDGE, (sole, edge.min())
+        # while it is unloaded, its CoP stays inside as long as it carries a load
+        fn = np.einsum("ij,ij->i", a[f"wrench_sim/{sole}"][:, :3], a[f"site_normal/{sole}"])
+        loaded = on & unloading & (fn >= scenario.LOADED)
+        if loaded.any():
+            assert a[f"edge/{sole}"][loaded].min() >= EDGE, (sole, "unloading", a[f"edge/{sole}"][loaded].min())
     limits = np.asarray(loop.model.effort_limit)[6:]
     assert np.all(np.abs(a["tau"]) <= limits * (1 + 1e-9))
     # MuJoCo's contact wrenches stay in the contacts' DBMs outside the landing impacts (newtons)

@@ -117,3 +117,49 @@ def test_joint_ranges_are_the_urdfs_in_radians(sim):
         assert sim.mj.jnt_qposadr[jid] == adr
         k = model.joint_q_index(name)
         np.testing.assert_allclose(sim.mj.jnt_range[jid], [lower[k], upper[k]], atol=1e-12, err_msg=name)
+
+
+def _block_on_slope(angle, mu, seconds):
+    """A 10 kg box on a plane tilted by `angle` about y, with the scenarios' contact settings (mjcf's
+    SOLREF, SOLIMP, IMPRATIO, NOSLIP, elliptic cone, condim 3): its displacement along the slope."""
+    xml = f"""
+    <mujoco>
+      <compiler angle="radian"/>
+      <option timestep="{mjcf.TIMESTEP}" integrator="implicitfast" cone="elliptic" impratio="{mjcf.IMPRATIO}"
+              noslip_iterations="{mjcf.NOSLIP}"/>
+      <worldbody>
+        <geom type="plane" size="5 5 0.1" euler="0 {angle} 0" friction="{mu} 0 0" condim="3"
+              solref="{mjcf.SOLREF[0]} {mjcf.SOLREF[1]}" solimp="{' '.join(map(str, mjcf.SOLIMP))}" priority="1"/>
+        <body euler="0 {angle} 0" pos="{0.05 * np.sin(angle)} 0 {0.05 * np.cos(angle)}">
+          <freejoint/>
+          <geom type="box" size="0.1 0.1 0.05" mass="10" friction="{mu} 0 0" condim="3"
+                solref="{mjcf.SOLREF[0]} {mjcf.SOLREF[1]}" solimp="{' '.join(map(str, mjcf.SOLIMP))}"/>
+        </body>
+      </worldbody>
+    </mujoco>"""
+    m = mujoco.MjModel.from_xml_string(xml)
+    d = mujoco.MjData(m)
+    for _ in range(200):  # settle on the plane
+        mujoco.mj_step(m, d)
+    down = np.array([np.cos(angle), 0.0, -np.sin(angle)])  # the plane's x axis, downhill for angle > 0
+    start = d.qpos[:3].copy()
+    for _ in range(int(round(seconds / m.opt.timestep))):
+        mujoco.mj_step(m, d)
+    return float((d.qpos[:3] - start) @ down)
+
+
+def test_noslip_keeps_coulomb_friction(monkeypatch):
+    """The scenarios' noslip post-processing removes the soft contacts' creep but not real sliding. A box
+    on a 35 degree slope with mu = 0.8 (tan 35 = 0.70 < mu) holds: it creeps 46 um in 2 s without noslip,
+    under 1 um with it. On a 45 degree slope (tan 45 = 1 > mu) it slides, at least as far as Coulomb's
+    acceleration g (sin 45 - mu cos 45) = 1.39 m/s^2 takes it (0.173 m in 0.5 s; measured 0.31 m: MuJoCo's
+    soft contact grips like mu = 0.64 while sliding, so it judges a slide more harshly, not less)."""
+    assert mjcf.NOSLIP > 0
+    held = _block_on_slope(np.radians(35), 0.8, 2.0)
+    assert abs(held) < 1e-5
+    slid = _block_on_slope(np.radians(45), 0.8, 0.5)
+    coulomb = 0.5 * 9.81 * (np.sin(np.radians(45)) - 0.8 * np.cos(np.radians(45))) * 0.5**2
+    assert coulomb <= slid <= 2.5 * coulomb
+    monkeypatch.setattr(mjcf, "NOSLIP", 0)
+    assert abs(_block_on_slope(np.radians(35), 0.8, 2.0)) > 10 * abs(held)  # the creep noslip removes
+    assert _block_on_slope(np.radians(45), 0.8, 0.5) == pytest.approx(slid, rel=1e-3)

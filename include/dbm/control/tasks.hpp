@@ -105,8 +105,22 @@ struct JointLimits {
   double horizon = 0.05;  ///< seconds, > 0
 };
 
-using Task =
-    std::variant<TorqueLimits, ContactStability, ComTask, FrameTask, OrientationTask, PostureTask, JointLimits>;
+/// The wrench of one contact, in F_ext's layout (world-frame force, and for a line or surface
+/// contact the moment about its reference point; see WholeBodyController::layout):
+/// F_contact = wrench. An equality on F_ext alone, so at a level below the motion tasks it is
+/// met with the internal forces that the stance leaves free. Its use: unload a contact before it
+/// is removed (ramp `wrench` from the contact's last wrench to zero), so that the others' wrenches
+/// do not jump when it goes. The contact must be in the controller when a tick is computed
+/// (compute() throws std::invalid_argument naming it otherwise).
+struct ContactWrenchTask {
+  std::string contact;  ///< the contact's name (its frame's, as given to addContact)
+  std::string name;     ///< empty: "wrench_" + contact
+  /// 3 entries (point contact) or 6 (line, surface contact); empty: zero (unloaded).
+  Eigen::VectorXd wrench;
+};
+
+using Task = std::variant<TorqueLimits, ContactStability, ComTask, FrameTask, OrientationTask, PostureTask, JointLimits,
+                          ContactWrenchTask>;
 
 /// A task's name (its frame for frame and orientation tasks without a name).
 const std::string& taskName(const Task& task);

@@ -37,6 +37,12 @@ JOINT_LIMIT_HORIZON = 0.2
 #: Where a limb's frame task holds it during a step's dwell (after touch, before its contact is added):
 #: "touch" where it touched, "end" its path's end (`overshoot` under the surface), "path" along its path.
 DWELL_HOLD = "touch"
+#: A limb's contact is unloaded over this time (s) before it is removed: a ContactWrenchTask under the posture
+#: level takes its wrench from the controller's last one to zero on a minimum-jerk ramp, so the other contacts take
+#: the load over that time. Removing a loaded contact at once makes the tie-break's wrench distribution jump (a
+#: 33 N hand on the slope moved 160 N from one sole to the other within a tick and put that sole's CoP on its
+#: edge in MuJoCo). 0: removed at once.
+UNLOAD_TIME = 0.3
 #: A step's swing comes to rest APPROACH (m) above its surface, then goes on along the normal at LAND_SPEED
 #: (m/s) until it touches (the landing impact of a minimum-jerk placement at 0.2-0.3 m/s shook the soles).
 APPROACH, LAND_SPEED = 0.01, 0.05
@@ -125,14 +131,14 @@ class ClosedLoop:
         control_period=0.002,
         faces=8,
         settings=None,
-        noslip=0,
+        noslip=None,
         sole_margin=SOLE_MARGIN,
         joint_limits=None,
     ):
         self.model = model
         self.joint_limits = JOINT_LIMIT_HORIZON if joint_limits is None else joint_limits
         self.sole_margin = sole_margin
-        self.sim = SimModel(model, world, noslip=noslip)
+        self.sim = SimModel(model, world) if noslip is None else SimModel(model, world, noslip=noslip)
         self.mj = self.sim.mj
         self.data = mujoco.MjData(self.mj)
         self.sim.to_mujoco(q0, np.zeros(model.nv), self.data)
@@ -154,6 +160,8 @@ class ClosedLoop:
         )
         self.posture = core.PostureTask(target=q0, kp=standing.POSTURE_GAINS[0], kd=standing.POSTURE_GAINS[1])
         self.swing = {}  # site -> FrameTask
+        self.unloading = {}  # site -> (ContactWrenchTask, trajectory t -> wrench)
+        self.last_output = None  # the controller's answer of the last tick
         self.contacts = {}  # site -> (Contact, surface rotation)
         self.sites = {s.name: s for s in model.contact_sites}
         self.t = 0.0
@@ -182,6 +190,22 @@ class ClosedLoop:
     def remove_contact(self, site):
         self.ctrl.remove_contact(site)
         self.contacts.pop(site, None)
+        self.unloading.pop(site, None)
+        self._levels_dirty = True
+
+    def last_wrench(self, site):
+        """The controller's wrench of the contact `site` at the last tick (F_ext layout); zero before any tick."""
+        for name, offset, size in self.ctrl.layout:
+            if name == site:
+                if self.last_output is None:
+                    return np.zeros(size)
+                return np.array(self.last_output.wrenches[offset : offset + size])
+        raise ValueError(f"{site!r} is not a contact of the controller")
+
+    def start_unload(self, site, trajectory):
+        """A ContactWrenchTask (the last level) holding the contact `site`'s wrench at trajectory(t)."""
+        task = core.ContactWrenchTask(site, wrench=trajectory(self.t), name=f"unload_{site}")
+        self.unloading[site] = (task, trajectory)
         self._levels_dirty = True
 
     def start_swing(self, site, trajectory, gains=SWING_GAINS, mask="full"):
@@ -205,10 +229,13 @@ class ClosedLoop:
         if self.swing:
             levels.append([task for task, _ in self.swing.values()])
         levels += [self.trunk, self.posture]
+        if self.unloading:
+            levels.append([task for task, _ in self.unloading.values()])
         self.ctrl.set_tasks(levels)
         # set_tasks copies the tasks: the targets are moved on the controller's own copies
         self.com, self.trunk, self.posture = (self.ctrl.task(t.name) for t in (self.com, self.trunk, self.posture))
         self.swing = {site: (self.ctrl.task(task.name), path) for site, (task, path) in self.swing.items()}
+        self.unloading = {site: (self.ctrl.task(task.name), path) for site, (task, path) in self.unloading.items()}
         self._levels_dirty = False
 
     # -- state
@@ -255,6 +282,8 @@ class ClosedLoop:
             if task.mask == "linear":
                 vel, acc = vel[:3], acc[:3]
             task.velocity, task.acceleration = vel, acc
+        for task, trajectory in self.unloading.values():
+            task.wrench = trajectory(self.t)
         q, v = self.state()
         start = time.perf_counter()
         out = self.ctrl.compute(q, v)
@@ -264,6 +293,7 @@ class ClosedLoop:
             raise FloatingPointError(f"the controller returned non-finite torques at t = {self.t:.3f} s")
         self.sim.apply_torques(self.data, tau)
         self.recorder.record(self.t, out, elapsed)
+        self.last_output = out
         d = self.data
         for _ in range(self.substeps):
             mujoco.mj_step(self.mj, d)
@@ -490,6 +520,16 @@ class Motions:
         self.loop.run(duration)
         return self._phase(name, start)
 
+    def unload(self, site, duration):
+        """Takes the contact `site`'s wrench from the controller's last one to zero (minimum jerk) over
+        `duration` seconds, the contact kept (ClosedLoop.start_unload); the caller then removes it."""
+        loop = self.loop
+        if duration <= 0:
+            return
+        path = MinJerk(loop.last_wrench(site), np.zeros(len(loop.last_wrench(site))), loop.t, duration)
+        loop.start_unload(site, lambda t: path(t)[0])
+        loop.run(duration)
+
     def move_com(self, target, duration, name="move the CoM", posture=None):
         """CoM (and, if given, the posture target) from where they are to `target` on a minimum-jerk path."""
         loop = self.loop
@@ -534,17 +574,20 @@ class Motions:
         settle=0.3,
         mask="full",
         dwell=0.0,
+        unload=None,
     ):
         """Lift `site` (its contact removed first), carry it by a FrameTask along a minimum-jerk swing
         (lift along its surface normal by `height`, move over `target` (4x4, the frame's placement on the
         new surface), place), and add its contact when MuJoCo reports touch (`min_touch` of its
-        collision geoms, default all). Returns the phase; ok False when it never touched."""
+        collision geoms, default all). A contact is unloaded over `unload` seconds (default UNLOAD_TIME) before
+        it is removed. Returns the phase; ok False when it never touched."""
         loop = self.loop
         name = name or f"{site} step"
         start = loop.t
-        T0 = loop.site_placement(site)
         if site in loop.contacts:
+            self.unload(site, UNLOAD_TIME if unload is None else unload)
             loop.remove_contact(site)
+        T0 = loop.site_placement(site)
         n0, n1 = T0[:3, 2], target[:3, 2]
         p0, p1 = T0[:3, 3], target[:3, 3]
         a, b = p0 + height * n0, p1 + height * n1

@@ -52,8 +52,11 @@ Contact settings and why
   MuJoCo's advice of at least 2 steps), stiffer than the default 20 ms: the soles sink by 0.06 mm
   under the body's weight on flat ground. ``solimp`` (0.95, 0.99, 0.001): impedance close to 1 within
   1 mm of penetration.
-- ``noslip_iterations`` 0 by default (``SimModel(..., noslip=n)`` turns MuJoCo's noslip post-processing
-  on; not used in the runs reported).
+- ``noslip_iterations`` 10 (``NOSLIP``; ``SimModel(..., noslip=n)`` sets another): MuJoCo's noslip
+  post-processing, which removes the drift its soft contacts give a loaded contact (the creep above) and
+  keeps the elliptic Coulomb cone, so a contact that needs more friction than it has still slides
+  (``tests/python/test_sim_model.py`` checks both on a block on a slope). Measured on the 30-step slope:
+  the largest sole slide 5.68 mm without (a 12 s stance creeping 0.4 mm/s), 2.04 mm with it.
 """
 
 import math
@@ -72,6 +75,8 @@ SURFACE_THICKNESS = 0.05
 SOLREF = (0.005, 1.0)
 SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
 IMPRATIO = 10.0
+#: MuJoCo's noslip iterations (see the module docstring).
+NOSLIP = 10
 #: Contact dimension of every colliding geom.
 CONDIM = 3
 #: Friction of the robot's geoms (unused: the surfaces' priority gives their own friction to contacts).
@@ -413,7 +418,7 @@ class SimModel:
     geom names), surface_geoms (geom name -> surface name), qpos_index / dof_index (per dynbal joint
     name, MuJoCo's address), actuator (dynbal torque index -> actuator id)."""
 
-    def __init__(self, model, world=None, *, urdf=None, noslip=0, timestep=TIMESTEP):
+    def __init__(self, model, world=None, *, urdf=None, noslip=NOSLIP, timestep=TIMESTEP):
         self.model = model
         spec = mujoco.MjSpec()
         spec.modelname = model.name
