@@ -37,6 +37,12 @@ LOADED = 50.0
 #: The CoM target of a step is moved this far (m) beyond the smallest shift that lets the stance without the
 #: stepping limb hold it.
 COM_MARGIN = 0.03
+#: A CoM shift lasts at least the run's move_time, and long enough that the CoP it asks for stays within this
+#: distance (m) of the CoM's ground projection: a minimum-jerk shift by d in time T peaks at an acceleration of
+#: 5.77 d / T^2, which moves the CoP by z / g times that (the linear inverted pendulum, z the CoM's height above
+#: the lowest sole), so T = sqrt(5.77 d z / (g COP_EXCURSION)). Half of COM_MARGIN: the shift then never asks for a
+#: CoP outside the support that the CoM target keeps COM_MARGIN inside of.
+COP_EXCURSION = COM_MARGIN / 2
 #: A hand rests this long (s) on its surface after touching before its contact is added.
 HAND_DWELL = 0.1
 #: Durations (s) of a foot's and a hand's swing (lift, move, place; then the slow landing, see
@@ -215,7 +221,8 @@ class Scenario:
                 if safe is None:
                     self.error = f"step {i}: no CoM lets the stance without {limb} hold the robot"
                     break
-                mo.move_com(safe, move_time, name=f"step {i}: shift for {limb}", posture=step.q)
+                duration = self._shift_duration(safe, move_time)
+                mo.move_com(safe, duration, name=f"step {i}: shift for {limb}", posture=step.q)
                 if not step.surface:  # a planned lift
                     T = loop.site_placement(limb)
                     T[:3, 3] += 0.05 * T[:3, 2]
@@ -263,6 +270,15 @@ class Scenario:
             self.error = f"{type(exc).__name__}: {exc}"
         self.wall = time.perf_counter() - start
         return not self.error
+
+    def _shift_duration(self, com, shortest):
+        """How long the CoM takes to move from its current target to `com` (COP_EXCURSION)."""
+        start = np.array(self.loop.com.target)
+        d = float(np.linalg.norm((com - start)[:2]))
+        soles = [self.loop.site_placement(s)[2, 3] for s in self.loop.contacts if s.endswith("sole")]
+        z = start[2] - (min(soles) if soles else 0.0)
+        g = float(np.linalg.norm(self.model.gravity))
+        return max(shortest, float(np.sqrt(5.77 * d * max(z, 0.0) / (g * COP_EXCURSION))))
 
     def _fallen(self):
         q, _ = self.loop.state()
