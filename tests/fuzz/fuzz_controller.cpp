@@ -128,6 +128,15 @@ std::vector<control::Level> decodeTasks(FuzzedDataProvider& in, const dbm::Model
   }
   levels.emplace_back(trunk);
   levels.emplace_back(posture);
+  if (in.ConsumeIntegralInRange<int>(0, 3) == 0) {  // a contact's wrench, last; maybe a contact not there
+    static const char* const contacts[] = {"left_sole", "right_sole", "left_hand_contact", "right_hand_contact",
+                                           "pelvis"};
+    control::ContactWrenchTask wrench;
+    wrench.contact = contacts[in.ConsumeIntegralInRange<int>(0, 4)];
+    wrench.wrench = Eigen::VectorXd::Zero(in.ConsumeBool() ? 6 : 3);
+    for (Eigen::Index k = 0; k < wrench.wrench.size(); ++k) wrench.wrench[k] = mostlyInRange(in, -300.0, 300.0);
+    levels.emplace_back(wrench);
+  }
   return levels;
 }
 
@@ -233,7 +242,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
           checkOutput(ctrl, ctrl.compute(q, v), q, v, false);
         }
       } catch (const std::invalid_argument&) {
-        // documented: q or v of the wrong size or not finite, a bad time budget
+        // documented: q or v of the wrong size or not finite, a bad time budget, a wrench task's
+        // contact that is not there or of another wrench size
       }
       if (in.ConsumeIntegralInRange<int>(0, 3) == 0)
         ctrl.task<control::ComTask>("com").kp = mostlyInRange(in, -1.0, 50.0);

@@ -3,7 +3,8 @@ WholeBodyController in the loop, following the contact planner's steps (dynbal.s
 
 For each planned step of a limb: the CoM and the posture move (minimum jerk) to the step's
 posture, the CoM shifted by ``MotionChecker.com_offset`` so that the stance *without* the limb
-holds it (with the controller's shrunk soles), plus COM_MARGIN; the limb's contact is removed, a
+holds it (with the controller's shrunk soles), plus COM_MARGIN, over a time long enough for the CoP it asks
+for (COP_EXCURSION); the limb's contact is unloaded (dynbal.sim.loop.UNLOAD_TIME) and removed, a
 FrameTask carries it along a minimum-jerk swing (lift along the surface normal, move, place 1 cm
 above the surface, then along the normal at 5 cm/s: dynbal.sim.loop.APPROACH, LAND_SPEED) and its
 contact is added when MuJoCo reports touch (a hand's after HAND_DWELL). A planned lift (the ramp's
@@ -25,7 +26,7 @@ import numpy as np
 
 from .. import _dynbal as core
 from .. import scenes
-from .loop import ClosedLoop, Motions, library_identity, shrink_polygon
+from .loop import UNLOAD_TIME, ClosedLoop, Motions, library_identity, shrink_polygon
 
 SCENARIOS = ("slope", "ramp")
 #: Ticks right after a limb touches down or a contact is added (the landing impact: a sole bounces for some
@@ -366,6 +367,9 @@ class Scenario:
             "realtime_factor": sim_time / self.wall if self.wall > 0 else None,
             "timestep_s": float(loop.mj.opt.timestep),
             "control_period_s": float(loop.mj.opt.timestep * loop.substeps),
+            "noslip_iterations": int(loop.mj.opt.noslip_iterations),
+            "unload_time_s": UNLOAD_TIME,
+            "cop_excursion_m": COP_EXCURSION,
             "phases": self.motions.phases,
             "plan_steps": steps,
             "plan_time_s": self.plan_time,
