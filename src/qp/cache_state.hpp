@@ -27,6 +27,9 @@ struct CacheState {
   /// WarmSetShortcut's elimination of its held rows and reduced Hessian (for the held set it
   /// records): H, A, C.
   bool shortcut_factor = false;
+  /// The last solve was certified by WarmSetShortcut and its final state (held set, border,
+  /// active set) is that answer's: H, A, b, C, bounds (only g may change for its hot resolve).
+  bool shortcut_answer = false;
   /// WarmSetShortcut's definiteness reference, a proven eigenvalue bound of a nearby H that
   /// each use re-checks against the current H: no part invalidates it, new tolerances do.
   bool definite_reference = false;
@@ -44,6 +47,7 @@ struct CacheState {
     if (hasAny(changed, QPChange::A | QPChange::C)) null_space_rows = false;
     if (hasAny(changed, QPChange::H | QPChange::A | QPChange::C))
       repeated_matrices = active_set = shortcut_factor = false;
+    if (hasAny(changed, ~QPChange::G)) shortcut_answer = false;
   }
 
   /// New tolerances: every copy and everything derived is re-made with them (the warm start

@@ -142,6 +142,7 @@ void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) 
   cache.initial_point = false;
   cache.last_x = false;      // an explicit active set comes without a matching point
   cache.active_set = false;  // and replaces the core's own
+  cache.shortcut_answer = false;
 }
 
 void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const QPProblem& problem) {
@@ -172,6 +173,7 @@ void QPSolver::setInitialPoint(const Eigen::Ref<const Eigen::VectorXd>& x, const
   cache.warm_set = true;
   cache.initial_point = true;
   cache.active_set = false;
+  cache.shortcut_answer = false;
 }
 
 const QPResult& QPSolver::solve(const QPProblem& problem, QPChange changed, QPStart start) {
@@ -297,6 +299,28 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
   // it waits 1, 3, 7, ... warm solves before the next, so that problems on which it keeps failing
   // (degenerate ones) rarely pay for it.
   constexpr int kAllowedChanges = detail::WarmSetShortcut::kMaxChanges;
+  // The shortcut's answer, its final set's state, is the last solve's and only g has changed
+  // since: the new KKT point of that set from the kept factorisations, and dual steps from there.
+  const bool shortcutHot = warm && cache.shortcut_answer && !cache.initial_point;
+  cache.shortcut_answer = false;  // until a shortcut certifies this solve
+  const auto acceptShortcut = [&]() {
+    cache.active_set = false;  // the core's factorisation is of an earlier problem, if any
+    cache.shortcut_answer = true;
+    QPResult& r = result_;
+    r.status = QPStatus::Optimal;
+    r.x = w.shortcut.x();
+    r.iterations = w.shortcut.steps();
+    r.active_set = w.shortcut.activeSet();
+    w.last_set_changes = static_cast<int>((r.active_set.array() != w.main.warm.array()).count());
+    w.shortcut.multipliers(r.y, r.z, r.z_box);
+    if (w.z_extent > m) r.z.segment(m, w.z_extent - m).setZero();  // left by a solve with more rows
+    w.z_extent = m;
+    finishResult(&w.shortcut.rowValues(), &w.shortcut.hx(), t0);
+  };
+  if (shortcutHot && w.shortcut.resolveLinearTerm(p, settings_.max_iterations)) {
+    acceptShortcut();
+    return;
+  }
   if (warm && !hot) {
     if (w.shortcut_wait > 0) {
       --w.shortcut_wait;
@@ -304,17 +328,7 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
       if (w.shortcut.tryWarmSet(p, w.main.warm, settings_.dependency_tolerance, settings_.definiteness_tolerance,
                                 settings_.max_iterations)) {
         w.shortcut_failures = 0;
-        cache.active_set = false;  // the core's factorisation is of an earlier problem, if any
-        QPResult& r = result_;
-        r.status = QPStatus::Optimal;
-        r.x = w.shortcut.x();
-        r.iterations = w.shortcut.steps();
-        r.active_set = w.shortcut.activeSet();
-        w.last_set_changes = static_cast<int>((r.active_set.array() != w.main.warm.array()).count());
-        w.shortcut.multipliers(r.y, r.z, r.z_box);
-        if (w.z_extent > m) r.z.segment(m, w.z_extent - m).setZero();  // left by a solve with more rows
-        w.z_extent = m;
-        finishResult(&w.shortcut.rowValues(), &w.shortcut.hx(), t0);
+        acceptShortcut();
         return;
       }
       w.shortcut_failures = std::min(w.shortcut_failures + 1, detail::Workspace::kMaxShortcutBackoff);

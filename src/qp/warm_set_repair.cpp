@@ -340,6 +340,10 @@ bool WarmSetShortcut::repair(const DenseProblem& p, int maxSteps) {
   x0_ = x_;
   u_.head(held_) = u0_.head(held_);
   removed_.head(held_).setZero();
+  return continueRepair(p, limit);
+}
+
+bool WarmSetShortcut::continueRepair(const DenseProblem& p, int limit) {
   int steps = 0;
   if (!dropNegativeMultipliers(p, limit, steps)) return false;
   int index = -1, side = 0;

@@ -80,6 +80,34 @@ bool WarmSetShortcut::tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& w
   return certified;
 }
 
+bool WarmSetShortcut::resolveLinearTerm(const DenseProblem& p, int maxSteps) {
+  // Only g changed: W, its factorisations, the border's columns G = K0^-1 V and its Schur
+  // complement stay. The new minimiser on W, v0 = K0^-1 [-g; c], changes the border's
+  // right-hand sides; the KKT point of the final set follows from them (updateIterate).
+  if (!minimiseOnRows(p)) return false;
+  x0_ = x_;
+  for (int j = 0; j < changes_; ++j)
+    base_(j) = type_(j) == static_cast<int>(Change::Add) ? rhsOf(p, cIndex_(j), cSide_(j)) - N_.col(j).dot(x0_)
+                                                         : -u0_(cIndex_(j));
+  updateIterate();
+  // The last full scan's candidates are kept (the repair re-checks them first); those in the set
+  // since are dropped.
+  int kept = 0;
+  for (int k = 0; k < candidateCount_; ++k) {
+    const int i = candidates_(k);
+    if (active_(i) == kInactive) {
+      candidates_(kept) = i;
+      candidateRows_.col(kept) = candidateRows_.col(k);
+      ++kept;
+    }
+  }
+  candidateCount_ = kept;
+  for (int k = ne_; k < held_; ++k) rowOfW_(index_(k - ne_)) = k;
+  const bool certified = continueRepair(p, std::min(maxSteps, kMaxSteps));
+  for (int k = ne_; k < held_; ++k) rowOfW_(index_(k - ne_)) = -1;
+  return certified;
+}
+
 bool WarmSetShortcut::sameHeldSet() const {
   const int count = held_ - ne_;
   return factoredNe_ == ne_ && factoredHeld_ == held_ && factoredIndex_.head(count) == index_.head(count) &&

@@ -55,6 +55,12 @@ class WarmSetShortcut {
   bool tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& warm, double dependencyTolerance,
                   double definitenessTolerance, int maxSteps);
 
+  /// After a certified try (tryWarmSet or this), with only g changed since (same H, A, b, C and
+  /// bounds): the KKT point of the final set for the new g from the kept factorisations (one
+  /// solve with W's factors and the border), then the repair's dual steps from there. True when
+  /// certified optimal, as for tryWarmSet.
+  bool resolveLinearTerm(const DenseProblem& p, int maxSteps);
+
   const Eigen::VectorXd& x() const { return x_; }
   /// C x at x() for the rows in use.
   const Eigen::VectorXd& rowValues() const { return cx_; }
@@ -83,6 +89,7 @@ class WarmSetShortcut {
   void solveK0(const DenseProblem& p, const Eigen::VectorXd& a, const Eigen::VectorXd* c, Eigen::VectorXd& x,
                Eigen::VectorXd& u);
   bool repair(const DenseProblem& p, int maxSteps);
+  bool continueRepair(const DenseProblem& p, int limit);  // the repair's steps from the current iterate
   bool appendChange(const DenseProblem& p, Change type, int index, int side);  // false: border singular
   bool deleteChange(int j);                                                    // false: border singular
   bool factorBorder();                     // LU of the Schur complement; false: singular
