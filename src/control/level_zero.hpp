@@ -6,13 +6,14 @@
 // y = [qdd; F]; what remains is M y = m with
 //   M = [H_u  -Jbar_u'; Jbar  0],  m = [-h0_u; -Jbardot v]
 // (H_u, h0_u, Jbar_u: the floating base's 6 rows or columns; a fixed base has no such rows).
-// A column-pivoted Householder QR  M' P = Q R  reveals M's rank r: the last ny - r columns of Q
-// are an orthonormal basis N of M's null space, and y0 = Q [s; 0] with s the least-squares
-// solution of R(1:r, :)' s = P' m solves M y = m (in least squares when redundant contacts make
-// it inconsistent to rounding). Then Phi = T N and x0 = T y0 + t for the affine map x = T y + t.
-#include <Eigen/Cholesky>
+// A column-pivoted Householder QR  M P = Q R  reveals M's rank r, R = [R11 R12] on its first r
+// rows (the others are below the rank threshold). With z = P' y, M y = Q R z, so the ny - r
+// columns of N = P [-R11^-1 R12; I] span M's null space, and y0 = P [R11^-1 (Q'm)_1..r; 0]
+// solves M y = m (in least squares when redundant contacts make it inconsistent to rounding:
+// the residual is then Q'm's last rows, which no z changes). N is not orthonormal and need not
+// be: ReducedProblem rescales whatever basis it gets to the metric |tau|^2 + |F|^2.
+// Then Phi = T N and x0 = T y0 + t for the affine map x = T y + t.
 #include <Eigen/Core>
-#include <Eigen/QR>
 
 #include "task_rows.hpp"
 
@@ -33,16 +34,20 @@ class LevelZero {
  private:
   Sizes sizes_;
   int unactuated_ = 0;  // 6 for a floating base, 0 otherwise
-  Eigen::MatrixXd Mt_;  // M', ny x (unactuated + nf)
+  // Column-pivoted Householder QR of M in place (Eigen's ColPivHouseholderQR, its pivoting,
+  // norm downdating and rank rule, with each reflector applied column by column: Eigen's
+  // row-vector updates of the wide M cost three times as much): R in M_'s upper triangle,
+  // the reflectors' essential parts below it, tau_, and the column order perm_.
+  void factorize(double rankTolerance);
+  Eigen::MatrixXd M_;  // (unactuated + nf) x ny
   Eigen::VectorXd m_;
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
-  Eigen::VectorXd c_, y0_, work_;
-  Eigen::MatrixXd s_;  // ny x 1: Eigen applies reflectors to a vector block through a temporary
+  Eigen::VectorXd tau_, normsUpdated_, normsDirect_;
+  Eigen::VectorXi perm_;
+  int rank_ = 0;
+  Eigen::VectorXd z_, y0_;
+  Eigen::MatrixXd X_;  // R11^-1 R12 (rank x ny - rank)
   Eigen::MatrixXd N_, phi_;
   Eigen::VectorXd x0_;
-  // Least squares when M is rank deficient: the normal equations of the r pivoted columns.
-  Eigen::MatrixXd trapezoid_, normal_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
 }  // namespace dbm::control::detail

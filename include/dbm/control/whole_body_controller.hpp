@@ -14,9 +14,10 @@
 // Formulation (equivalent to Algorithm 1, see below):
 // 1. Level 0. The actuated rows of eq. 22 give tau = H_a qdd + h0_a - Jbar_a' F, so x is an
 //    affine function of y = [qdd; F], and level 0 is M y = m with M = [H_u  -Jbar_u'; Jbar  0]
-//    (H_u: the 6 floating-base rows). A column-pivoted QR of M' gives its rank, a particular
-//    solution y0 (the least-squares one when redundant contacts make M y = m inconsistent to
-//    rounding) and an orthonormal basis N of its null space, once per tick: x = x0 + Phi u for
+//    (H_u: the 6 floating-base rows). A column-pivoted QR of M, M P = Q [R11 R12], gives its
+//    rank, a particular solution y0 (a least-squares one when redundant contacts make M y = m
+//    inconsistent to rounding) and a basis N = P [-R11^-1 R12; I] of its null space (rescaled on
+//    the metric |tau|^2 + |F|^2 before the levels see it), once per tick: x = x0 + Phi u for
 //    every u, and u has nv - 6 + (nf - rank Jbar) entries (the torques' degrees of freedom and
 //    the internal forces of redundant contacts). A rank-deficient Jbar is thus not an error: its
 //    dependent rows drop out of M's basis, and the wrench directions it cannot see are decided
