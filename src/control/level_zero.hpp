@@ -34,18 +34,19 @@ class LevelZero {
  private:
   Sizes sizes_;
   int unactuated_ = 0;  // 6 for a floating base, 0 otherwise
-  // Column-pivoted Householder QR of M in place (Eigen's ColPivHouseholderQR, its pivoting,
-  // norm downdating and rank rule, with each reflector applied column by column: Eigen's
-  // row-vector updates of the wide M cost three times as much): R in M_'s upper triangle,
-  // the reflectors' essential parts below it, tau_, and the column order perm_.
+  // Column-pivoted Householder QR of M (Eigen's ColPivHouseholderQR: its pivoting, norm
+  // downdating and rank rule) on M' in Mt_, so that each reflector's update of the trailing
+  // block is one product and one rank-1 update over contiguous columns (the wide M's row-vector
+  // updates cost four times as much): R' in Mt_'s lower triangle, the reflectors' essential
+  // parts in its upper one, tau_, and the column order perm_.
   void factorize(double rankTolerance);
-  Eigen::MatrixXd M_;  // (unactuated + nf) x ny
+  Eigen::MatrixXd Mt_;  // ny x (unactuated + nf)
   Eigen::VectorXd m_;
-  Eigen::VectorXd tau_, normsUpdated_, normsDirect_;
+  Eigen::VectorXd tau_, normsUpdated_, normsDirect_, v_, w_;
   Eigen::VectorXi perm_;
   int rank_ = 0;
   Eigen::VectorXd z_, y0_;
-  Eigen::MatrixXd X_;  // R11^-1 R12 (rank x ny - rank)
+  Eigen::MatrixXd Xt_;  // -(R11^-1 R12)' (ny - rank x rank)
   Eigen::MatrixXd N_, phi_;
   Eigen::VectorXd x0_;
 };
