@@ -66,9 +66,12 @@ void WorkingRows::append(const ReducedProblem& p, const Eigen::VectorXd& lower, 
 void WorkingRows::select(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                          const Eigen::VectorXd& u, const Eigen::VectorXi* active, double margin) {
   const double moved = distance(p, u);
-  std::fill(member_.begin(), member_.end(), 0);
+  // Only the selected rows' entries are set (warm() past count_ is zero: the solver's active set
+  // over the selected rows has none beyond them), so only those are cleared.
+  for (int k = 0; k < count_; ++k) member_[static_cast<std::size_t>(index_[static_cast<std::size_t>(k)])] = 0;
+  warm_.head(count_).setZero();
+  warm_.tail(d_).setZero();
   count_ = 0;
-  warm_.setZero();
   // Distance of each row from its nearer bound at u, at least: the reference values' distance
   // less how far u may have moved them (infinite for a row without bounds).
   gap_ = (values_ - lower).cwiseMin(upper - values_) - moved * norms_;

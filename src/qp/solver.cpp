@@ -65,6 +65,15 @@ void requireModerateMatrix(const Eigen::Ref<const Eigen::MatrixXd>& M, const cha
              show(kHugeEntry) + " in magnitude: scale the problem");
 }
 
+// Entries in which two active sets (of one size) differ, by a loop the compiler vectorises.
+int countDifferent(const Eigen::VectorXi& a, const Eigen::VectorXi& b) {
+  int count = 0;
+  const int* x = a.data();
+  const int* y = b.data();
+  for (Eigen::Index i = 0; i < a.size(); ++i) count += x[i] != y[i];
+  return count;
+}
+
 // Debug builds: the parts the caller said are unchanged are the workspace's copies.
 [[noreturn]] void failTinyRow(const char* name, int row, const Eigen::Ref<const Eigen::MatrixXd>& M) {
   fail(std::string(name) + "'s row " + show(row) + " is not zero but its largest entry, " +
@@ -132,7 +141,9 @@ void QPSolver::reserveLeastViolation() { work_->ensureElastic(); }
 void QPSolver::setActiveSet(const Eigen::Ref<const Eigen::VectorXi>& activeSet) {
   if (activeSet.size() != nIneq_ + n_)
     fail("active set must have n_ineq + n = " + show(nIneq_ + n_) + " entries, got " + show(activeSet.size()));
-  if (((activeSet.array() < -1) || (activeSet.array() > 1)).any())  // one vectorised test first
+  unsigned outside = 0;  // one vectorised test first: -1, 0 and 1 are the unsigned 0, 1, 2 after + 1
+  for (Eigen::Index i = 0; i < activeSet.size(); ++i) outside |= static_cast<unsigned>(activeSet(i)) + 1u > 2u;
+  if (outside != 0)
     for (Eigen::Index i = 0; i < activeSet.size(); ++i)
       if (activeSet(i) < -1 || activeSet(i) > 1)
         fail("active set entries must be -1, 0 or 1, got " + show(activeSet(i)) + " at " + show(i));
@@ -311,7 +322,7 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
     r.x = w.shortcut.x();
     r.iterations = w.shortcut.steps();
     r.active_set = w.shortcut.activeSet();
-    w.last_set_changes = static_cast<int>((r.active_set.array() != w.main.warm.array()).count());
+    w.last_set_changes = countDifferent(r.active_set, w.main.warm);
     w.shortcut.multipliers(r.y, r.z, r.z_box);
     if (w.z_extent > m) r.z.segment(m, w.z_extent - m).setZero();  // left by a solve with more rows
     w.z_extent = m;
@@ -411,7 +422,7 @@ void QPSolver::solveStored(QPStart start, std::chrono::steady_clock::time_point 
   r.active_set = answer->activeStatus();
   // How far the set moved from the warm one: the shortcut's next chance (a cold solve gives no
   // evidence either way).
-  w.last_set_changes = warm ? static_cast<int>((r.active_set.array() != w.main.warm.array()).count()) : 0;
+  w.last_set_changes = warm ? countDifferent(r.active_set, w.main.warm) : 0;
   answer->multipliers(r.y, r.z, r.z_box);
   w.z_extent = nIneq_;  // (it zeroes all of z first: conservative)
   // An optimal solve's last scan already evaluated C x at the answer.

@@ -447,6 +447,8 @@ bool WarmSetShortcut::certify(const DenseProblem& p) {
     if (!(r <= p.tolerance * (p.eq_norm(k) + std::abs(p.b(k))))) return false;
   }
   for (int i = 0; i < mCap_ + n_; ++i) {
+    if (i == p.m) i = mCap_;  // past the rows in use (none of the others is active): the bounds
+    if (i >= mCap_ + n_) break;
     const int side = active_(i);
     if (side == kInactive) continue;
     const double v = i < mCap_ ? cx_(i) : x_(i - mCap_);

@@ -123,7 +123,12 @@ bool WarmSetShortcut::gatherRows(const DenseProblem& p, const Eigen::VectorXi& w
   if (ne_ > n_) return false;
   // A row the problem no longer has cannot be held (one vectorised test; the loop below then
   // visits the rows in use and the bounds only).
-  if (m_ < mCap_ && (warm.segment(m_, mCap_ - m_).array() != kInactive).any()) return false;
+  if (m_ < mCap_) {
+    int any = 0;  // an OR over the entries (kInactive is 0), which the compiler vectorises
+    const int* w = warm.data();
+    for (int i = m_; i < mCap_; ++i) any |= w[i];
+    if (any != 0) return false;
+  }
   if (ne_ > 0) rhs_.head(ne_) = p.b.head(ne_);
   for (int i = 0; i < mCap_ + n_; ++i) {
     if (i == m_) i = mCap_;  // past the rows in use: the bounds
