@@ -40,7 +40,7 @@ void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings)
   u_.setZero(d_);
   Gtr_.setZero(d_);
   previous_.setZero(d_);
-  const Slot fresh{Eigen::VectorXi::Zero(nineq_ + d_), false};
+  const Slot fresh{Eigen::VectorXi::Zero(nineq_ + d_), false, std::vector<int>(static_cast<std::size_t>(nineq_), 0), 0};
   levelSlots_.assign(levels, fresh);
   checkSlots_.assign(levels, fresh);
   tieBreakSlot_ = fresh;
@@ -147,7 +147,7 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
     continuing = false;
   }
   u_ = main_->x();
-  working_.toAll(main_->activeSet(), slot.active);
+  working_.toAll(main_->activeSet(), slot.active, slot.rows, slot.count);
   slot.valid = true;
   return true;
 }

@@ -79,6 +79,8 @@ class Cascade {
   struct Slot {  // the active set a QP of one role had at its last optimum
     Eigen::VectorXi active;
     bool valid = false;
+    std::vector<int> rows;  // the rows of C nonzero in active (toAll's; the others are zero)
+    int count = 0;
   };
   struct SlackWorkspace {
     std::unique_ptr<QpAdapter> qp;

@@ -227,8 +227,16 @@ void ReducedProblem::multiplyC(const Eigen::VectorXd& u, Eigen::VectorXd& out) c
   for (const Factor& f : factors_) {
     if (f.matrix == nullptr)
       out.segment(f.row, f.rows) = step_.segment(f.start, f.rows);
-    else
-      out.segment(f.row, f.rows).noalias() = *f.matrix * step_.segment(f.start, f.cols);
+    else {  // column by column (a product would zero its destination first)
+      auto target = out.segment(f.row, f.rows);
+      const Eigen::MatrixXd& M = *f.matrix;
+      if (f.cols == 0) {
+        target.setZero();
+        continue;
+      }
+      target = step_[f.start] * M.col(0);
+      for (int k = 1; k < f.cols; ++k) target += step_[f.start + k] * M.col(k);
+    }
   }
 }
 

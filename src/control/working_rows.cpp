@@ -110,9 +110,15 @@ int WorkingRows::addViolated(const ReducedProblem& p, const Eigen::VectorXd& low
   return added;
 }
 
-void WorkingRows::toAll(const Eigen::VectorXi& selected, Eigen::VectorXi& all) const {
-  all.head(rows_).setZero();
-  for (int k = 0; k < count_; ++k) all[index_[static_cast<std::size_t>(k)]] = selected[k];
+void WorkingRows::toAll(const Eigen::VectorXi& selected, Eigen::VectorXi& all, std::vector<int>& rows,
+                        int& count) const {
+  for (int k = 0; k < count; ++k) all[rows[static_cast<std::size_t>(k)]] = 0;  // the last set's rows only
+  count = 0;
+  for (int k = 0; k < count_; ++k) {
+    const int row = index_[static_cast<std::size_t>(k)];
+    all[row] = selected[k];
+    if (selected[k] != 0) rows[static_cast<std::size_t>(count++)] = row;
+  }
   all.tail(d_) = selected.tail(d_);
 }
 

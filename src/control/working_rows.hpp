@@ -40,8 +40,9 @@ class WorkingRows {
   /// The active set to start the next solve from, over the selected rows (QPResult encoding, room
   /// for every row plus d bounds).
   Eigen::VectorXi& warm() { return warm_; }
-  /// An active set over the selected rows, spread over all rows.
-  void toAll(const Eigen::VectorXi& selected, Eigen::VectorXi& all) const;
+  /// An active set over the selected rows, spread over all rows. `all`'s rows are zero but for
+  /// the `count` listed in `rows` (room for every row), which this updates.
+  void toAll(const Eigen::VectorXi& selected, Eigen::VectorXi& all, std::vector<int>& rows, int& count) const;
 
  private:
   void append(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int row, int side);
