@@ -112,7 +112,7 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing,
                         double hMin) {
   if (!continuing) {
-    working_.select(p, lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin);
+    working_.select(p, lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin, &slot.rows, slot.count);
   }
   for (int round = 0;; ++round) {
     QPProblemView problem(H, g, Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(),

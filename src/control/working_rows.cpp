@@ -64,7 +64,8 @@ void WorkingRows::append(const ReducedProblem& p, const Eigen::VectorXd& lower, 
 }
 
 void WorkingRows::select(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                         const Eigen::VectorXd& u, const Eigen::VectorXi* active, double margin) {
+                         const Eigen::VectorXd& u, const Eigen::VectorXi* active, double margin,
+                         const std::vector<int>* activeRows, int activeCount) {
   const double moved = distance(p, u);
   // Only the selected rows' entries are set (warm() past count_ is zero: the solver's active set
   // over the selected rows has none beyond them), so only those are cleared.
@@ -75,6 +76,17 @@ void WorkingRows::select(const ReducedProblem& p, const Eigen::VectorXd& lower, 
   // Distance of each row from its nearer bound at u, at least: the reference values' distance
   // less how far u may have moved them (infinite for a row without bounds).
   gap_ = (values_ - lower).cwiseMin(upper - values_) - moved * norms_;
+  if (active != nullptr && activeRows != nullptr) {
+    // The listed rows are all of active's nonzero ones: those with a bound join whatever their
+    // gap, so that one comparison per row decides.
+    for (int k = 0; k < activeCount; ++k) {
+      const int i = (*activeRows)[static_cast<std::size_t>(k)];
+      if (lower[i] > -kInf || upper[i] < kInf) gap_[i] = -kInf;
+    }
+    for (int i = 0; i < rows_; ++i)
+      if (gap_[i] <= margin) append(p, lower, upper, i, (*active)[i]);
+    return;
+  }
   for (int i = 0; i < rows_; ++i) {
     const int side = active != nullptr ? (*active)[i] : 0;
     if (gap_[i] <= margin || (side != 0 && (lower[i] > -kInf || upper[i] < kInf))) append(p, lower, upper, i, side);
@@ -98,7 +110,7 @@ int WorkingRows::addViolated(const ReducedProblem& p, const Eigen::VectorXd& low
   // tolerance less how far u may have moved it; only those rows are evaluated at u.
   gap_ = (lower - values_).cwiseMax(values_ - upper) - (tolerance + moved) * norms_;
   int added = 0;
-  if (!(gap_.array() > 0.0).any()) return 0;  // the usual case, settled in one vectorised pass
+  if (rows_ == 0 || !(gap_.maxCoeff() > 0.0)) return 0;  // the usual case, settled in one vectorised pass
   for (int i = 0; i < rows_; ++i) {
     if (!(gap_[i] > 0.0) || member_[static_cast<std::size_t>(i)]) continue;
     const double value = moved > 0.0 ? p.row(i).dot(u) : values_[i], allowed = tolerance * norms_[i];

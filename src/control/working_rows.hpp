@@ -24,8 +24,10 @@ class WorkingRows {
   void newMatrix(const ReducedProblem& p);
   /// Selects the rows (of p.C()) with a finite bound that are active in `active` (QPResult encoding over all
   /// rows; may be null) or whose value at u is within `margin` of a bound or beyond it.
+  /// activeRows (optional): the first activeCount entries list every row nonzero in active.
   void select(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-              const Eigen::VectorXd& u, const Eigen::VectorXi* active, double margin);
+              const Eigen::VectorXd& u, const Eigen::VectorXi* active, double margin,
+              const std::vector<int>* activeRows = nullptr, int activeCount = 0);
   /// Appends the rows not selected whose value at u violates a bound by more than tolerance times
   /// the row's norm; returns their count.
   int addViolated(const ReducedProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
