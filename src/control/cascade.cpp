@@ -349,6 +349,13 @@ int Cascade::newDirections(const ReducedProblem& p, int k) {
   const int size = std::min(d_ - fixed_, std::min(d_, rows));
   auto norms = rowScratch_.head(rows);
   norms = P.colwise().squaredNorm().transpose();
+  // Each column's squared norm is downdated by the component it loses (|P_c|^2 - (q'P_c)^2)
+  // and computed again once it has fallen below kRecompute of its last computed value, where
+  // the difference would lose digits (LAPACK's xGEQP3 does the same): a norm near the rank
+  // threshold is then always a computed one.
+  constexpr double kRecompute = 1e-4;
+  auto exact = work_.head(rows);
+  exact = norms;
   int count = 0;
   while (count < size) {
     Eigen::Index pivot = 0;
@@ -364,8 +371,13 @@ int Cascade::newDirections(const ReducedProblem& p, int k) {
     P.col(pivot).setZero();
     for (int c = 0; c < rows; ++c) {
       if (norms[c] == 0.0) continue;
-      P.col(c) -= q.dot(P.col(c)) * q;
-      norms[c] = P.col(c).squaredNorm();
+      const double along = q.dot(P.col(c));
+      P.col(c) -= along * q;
+      norms[c] -= along * along;
+      if (!(norms[c] > kRecompute * exact[c])) {
+        norms[c] = P.col(c).squaredNorm();
+        exact[c] = norms[c];
+      }
     }
     ++count;
   }
