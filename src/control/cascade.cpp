@@ -159,7 +159,10 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
   const ReducedLevel& level = p.levels()[static_cast<std::size_t>(k)];
   Slot& slot = levelSlots_[static_cast<std::size_t>(k)];
   // |G u - r|^2 + eps |u - u_c|^2: G'G + eps I and -G'r - eps u_c, eps scaled to G.
-  H_.noalias() = level.G.transpose() * level.G;
+  // G'G by a symmetric rank update of its lower triangle, mirrored (the QP solver reads both).
+  H_.triangularView<Eigen::Lower>().setZero();
+  H_.selfadjointView<Eigen::Lower>().rankUpdate(level.G.transpose());
+  H_.triangularView<Eigen::StrictlyUpper>() = H_.transpose();
   const double eps = settings_.level_regularization * H_.trace() / d_;
   H_.diagonal().array() += eps;
   Gtr_.noalias() = level.G.transpose() * level.r;

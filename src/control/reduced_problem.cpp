@@ -110,7 +110,7 @@ void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double fo
     const auto phiTau = zero.phi().middleRows(sizes.nv, sizes.na);
     const auto phiF = zero.phi().bottomRows(sizes.nf);
     // Its lower triangle only (all the factorisation reads): two symmetric rank updates.
-    Hr_.setZero();
+    Hr_.triangularView<Eigen::Lower>().setZero();
     Hr_.selfadjointView<Eigen::Lower>().rankUpdate(phiTau.transpose());
     Hr_.selfadjointView<Eigen::Lower>().rankUpdate(phiF.transpose());
     llt_.compute(Hr_);
@@ -120,7 +120,7 @@ void ReducedProblem::fill(const TaskRows& rows, const LevelZero& zero, double fo
   // The tie-break R = |x0_tau + Phi_tau u|^2 + w |x0_F + Phi_F u|^2 = u' Hr u + 2 gr' u + const,
   // Hr = I - (1 - w) Phi_F' Phi_F on the scaled basis (eigenvalues in [w, 1]).
   const auto phiF = phi_.bottomRows(sizes.nf);
-  Hr_.setZero();
+  Hr_.triangularView<Eigen::Lower>().setZero();
   Hr_.selfadjointView<Eigen::Lower>().rankUpdate(phiF.transpose(), -(1.0 - forceWeight));
   Hr_.triangularView<Eigen::StrictlyUpper>() = Hr_.transpose();  // the QP solver reads both triangles
   Hr_.diagonal().array() += 1.0;
