@@ -191,6 +191,32 @@ TEST_CASE("the shortcut reuses its factorisations while only g, b and the bounds
   CHECK(shortcuts >= 20);
 }
 
+TEST_CASE("after a shortcut answer, solves that change only g resume from its final set", "[qp]") {
+  // The controller's proximal steps: new matrices (the shortcut answers), then g alone changes a
+  // few times, by amounts small enough to keep the active set and large enough to change it
+  // (the resumed repair's steps, or the fallback). Every answer is a fresh cold solve's.
+  std::mt19937 rng(43);
+  QPData p = definiteProblem(rng, 27, 6, 40);
+  dbm::QPSolver warm(27, 6, 40);
+  REQUIRE(run(warm, p).status == QPStatus::Optimal);
+  int solves = 0;
+  for (int tick = 0; tick < 20; ++tick) {
+    nudge(rng, p, 1e-4);
+    const dbm::QPResult first = run(warm, p, QPStart::Warm);
+    dbm::QPSolver fresh(27, 6, 40);
+    requireSameAnswer(first, run(fresh, p), p);
+    for (const double size : {1e-6, 1e-3, 1e-1, 1.0}) {
+      std::normal_distribution<double> normal(0.0, size);
+      for (int j = 0; j < 27; ++j) p.g(j) += normal(rng);
+      const dbm::QPResult w = run(warm, p, QPStart::Warm, QPChange::G);
+      dbm::QPSolver cold(27, 6, 40);
+      requireSameAnswer(w, run(cold, p), p);
+      ++solves;
+    }
+  }
+  CHECK(solves == 80);
+}
+
 TEST_CASE("a warm start answered by the shortcut allocates no heap memory", "[qp][alloc]") {
   std::mt19937 rng(8);
   QPData p = definiteProblem(rng, 40, 10, 120);
