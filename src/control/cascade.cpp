@@ -40,7 +40,7 @@ void Cascade::allocate(const ReducedProblem& p, const CascadeSettings& settings)
   u_.setZero(d_);
   Gtr_.setZero(d_);
   previous_.setZero(d_);
-  const Slot fresh{Eigen::VectorXi::Zero(nineq_ + d_), false};
+  const Slot fresh{Eigen::VectorXi::Zero(nineq_ + d_), false, std::vector<int>(static_cast<std::size_t>(nineq_), 0), 0};
   levelSlots_.assign(levels, fresh);
   checkSlots_.assign(levels, fresh);
   tieBreakSlot_ = fresh;
@@ -112,7 +112,7 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Slot& slot, bool continuing,
                         double hMin) {
   if (!continuing) {
-    working_.select(p, lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin);
+    working_.select(p, lower, upper, u_, slot.valid ? &slot.active : nullptr, kWorkingMargin, &slot.rows, slot.count);
   }
   for (int round = 0;; ++round) {
     QPProblemView problem(H, g, Q_.topRows(fixed_), c_.head(fixed_), working_.C(), working_.lower(), working_.upper(),
@@ -147,7 +147,7 @@ bool Cascade::solveMain(const ReducedProblem& p, const Eigen::MatrixXd& H, const
     continuing = false;
   }
   u_ = main_->x();
-  working_.toAll(main_->activeSet(), slot.active);
+  working_.toAll(main_->activeSet(), slot.active, slot.rows, slot.count);
   slot.valid = true;
   return true;
 }
@@ -159,7 +159,10 @@ void Cascade::solveEqualityLevel(const ReducedProblem& p, int k) {
   const ReducedLevel& level = p.levels()[static_cast<std::size_t>(k)];
   Slot& slot = levelSlots_[static_cast<std::size_t>(k)];
   // |G u - r|^2 + eps |u - u_c|^2: G'G + eps I and -G'r - eps u_c, eps scaled to G.
-  H_.noalias() = level.G.transpose() * level.G;
+  // G'G by a symmetric rank update of its lower triangle, mirrored (the QP solver reads both).
+  H_.triangularView<Eigen::Lower>().setZero();
+  H_.selfadjointView<Eigen::Lower>().rankUpdate(level.G.transpose());
+  H_.triangularView<Eigen::StrictlyUpper>() = H_.transpose();
   const double eps = settings_.level_regularization * H_.trace() / d_;
   H_.diagonal().array() += eps;
   Gtr_.noalias() = level.G.transpose() * level.r;
@@ -349,6 +352,13 @@ int Cascade::newDirections(const ReducedProblem& p, int k) {
   const int size = std::min(d_ - fixed_, std::min(d_, rows));
   auto norms = rowScratch_.head(rows);
   norms = P.colwise().squaredNorm().transpose();
+  // Each column's squared norm is downdated by the component it loses (|P_c|^2 - (q'P_c)^2)
+  // and computed again once it has fallen below kRecompute of its last computed value, where
+  // the difference would lose digits (LAPACK's xGEQP3 does the same): a norm near the rank
+  // threshold is then always a computed one.
+  constexpr double kRecompute = 1e-4;
+  auto exact = work_.head(rows);
+  exact = norms;
   int count = 0;
   while (count < size) {
     Eigen::Index pivot = 0;
@@ -364,8 +374,13 @@ int Cascade::newDirections(const ReducedProblem& p, int k) {
     P.col(pivot).setZero();
     for (int c = 0; c < rows; ++c) {
       if (norms[c] == 0.0) continue;
-      P.col(c) -= q.dot(P.col(c)) * q;
-      norms[c] = P.col(c).squaredNorm();
+      const double along = q.dot(P.col(c));
+      P.col(c) -= along * q;
+      norms[c] -= along * along;
+      if (!(norms[c] > kRecompute * exact[c])) {
+        norms[c] = P.col(c).squaredNorm();
+        exact[c] = norms[c];
+      }
     }
     ++count;
   }

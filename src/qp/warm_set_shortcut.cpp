@@ -80,6 +80,34 @@ bool WarmSetShortcut::tryWarmSet(const DenseProblem& p, const Eigen::VectorXi& w
   return certified;
 }
 
+bool WarmSetShortcut::resolveLinearTerm(const DenseProblem& p, int maxSteps) {
+  // Only g changed: W, its factorisations, the border's columns G = K0^-1 V and its Schur
+  // complement stay. The new minimiser on W, v0 = K0^-1 [-g; c], changes the border's
+  // right-hand sides; the KKT point of the final set follows from them (updateIterate).
+  if (!minimiseOnRows(p)) return false;
+  x0_ = x_;
+  for (int j = 0; j < changes_; ++j)
+    base_(j) = type_(j) == static_cast<int>(Change::Add) ? rhsOf(p, cIndex_(j), cSide_(j)) - N_.col(j).dot(x0_)
+                                                         : -u0_(cIndex_(j));
+  updateIterate();
+  // The last full scan's candidates are kept (the repair re-checks them first); those in the set
+  // since are dropped.
+  int kept = 0;
+  for (int k = 0; k < candidateCount_; ++k) {
+    const int i = candidates_(k);
+    if (active_(i) == kInactive) {
+      candidates_(kept) = i;
+      candidateRows_.col(kept) = candidateRows_.col(k);
+      ++kept;
+    }
+  }
+  candidateCount_ = kept;
+  for (int k = ne_; k < held_; ++k) rowOfW_(index_(k - ne_)) = k;
+  const bool certified = continueRepair(p, std::min(maxSteps, kMaxSteps));
+  for (int k = ne_; k < held_; ++k) rowOfW_(index_(k - ne_)) = -1;
+  return certified;
+}
+
 bool WarmSetShortcut::sameHeldSet() const {
   const int count = held_ - ne_;
   return factoredNe_ == ne_ && factoredHeld_ == held_ && factoredIndex_.head(count) == index_.head(count) &&
@@ -95,7 +123,12 @@ bool WarmSetShortcut::gatherRows(const DenseProblem& p, const Eigen::VectorXi& w
   if (ne_ > n_) return false;
   // A row the problem no longer has cannot be held (one vectorised test; the loop below then
   // visits the rows in use and the bounds only).
-  if (m_ < mCap_ && (warm.segment(m_, mCap_ - m_).array() != kInactive).any()) return false;
+  if (m_ < mCap_) {
+    int any = 0;  // an OR over the entries (kInactive is 0), which the compiler vectorises
+    const int* w = warm.data();
+    for (int i = m_; i < mCap_; ++i) any |= w[i];
+    if (any != 0) return false;
+  }
   if (ne_ > 0) rhs_.head(ne_) = p.b.head(ne_);
   for (int i = 0; i < mCap_ + n_; ++i) {
     if (i == m_) i = mCap_;  // past the rows in use: the bounds
