@@ -41,9 +41,11 @@ struct DenseProblem {
     ne_cap = equalityCapacity;
     m_cap = inequalityCapacity;
     ne = m = 0;
-    H.setZero(n, n);
+    // H, At and C are written (the parts in use) before they are read: allocated, not zeroed, so
+    // that construction does no O(n^2) work beyond the allocation (untouched pages cost nothing).
+    H.resize(n, n);
     g.setZero(n);
-    At.setZero(n, ne_cap);
+    At.resize(n, ne_cap);
     b.setZero(ne_cap);
     lower.setZero(m_cap);
     upper.setZero(m_cap);
@@ -51,7 +53,7 @@ struct DenseProblem {
     ub.setZero(n);
     eq_norm.setOnes(ne_cap);
     row_norm.setOnes(m_cap);
-    C.setZero(m_cap, n);
+    C.resize(m_cap, n);
     inverse_row_norm.setOnes(m_cap);
     lower_threshold.setZero(m_cap);
     upper_threshold.setZero(m_cap);

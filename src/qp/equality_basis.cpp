@@ -111,7 +111,9 @@ void eliminateByPanel(int width, const double* const p[kPanel], const double inv
 void EqualityBasis::allocate(int n, int neCap) {
   n_ = n;
   ne_ = rank_ = 0;
-  qr_.setZero(n, neCap);
+  // The matrices are written (the blocks in use) by compute() before anything reads them:
+  // allocated, not zeroed.
+  qr_.resize(n, neCap);
   tau_.setZero(neCap);
   norm0_.setZero(neCap);
   norm2_.setZero(neCap);
@@ -120,13 +122,13 @@ void EqualityBasis::allocate(int n, int neCap) {
   v_.setZero(n);
   t_.setZero(n);
   gathered_.setZero(n);
-  lu_.setZero(n, neCap);
+  lu_.resize(n, neCap);
   inversePivot_.setZero(std::max(neCap, 1));
-  reduced_.setZero(n, std::max(neCap, 1));
+  reduced_.resize(n, std::max(neCap, 1));
   varPerm_.setZero(n);
   position_.setZero(n);
-  Z_.setZero(n, n);
-  ZtZ_.setZero(n, n);
+  Z_.resize(n, n);
+  ZtZ_.resize(n, n);
   orthonormal_ = true;
 }
 

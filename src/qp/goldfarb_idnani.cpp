@@ -17,10 +17,13 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   mCap_ = mCap;
   dim_ = n;
   eliminated_ = false;
-  factorInput_.setZero(n, n);
-  J0_.setZero(n, n);
-  J_.setZero(n, n);
-  R_.setZero(n, n);
+  // The n x n matrices are written (their working blocks) before they are read: factorize()
+  // writes factorInput_, Lr_, Linv_ and J0_, solve() J_ and R_'s working block; allocated, not
+  // zeroed (construction stays at the cost of the allocation).
+  factorInput_.resize(n, n);
+  J0_.resize(n, n);
+  J_.resize(n, n);
+  R_.resize(n, n);
   x_.setZero(n);
   d_.setZero(n);
   z_.setZero(n);
@@ -32,16 +35,16 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   rowCopy_.setZero(n);
   hv_.setZero(n);
   hw_.setZero(n);
-  Linv_.setZero(n, n);
+  Linv_.resize(n, n);
   basis_.allocate(n, neCap);
   // The elimination's products (H Z, Z'H Z, C Z and their scratch) only with equalities: a
   // solver built for none never eliminates, and skips three n x n and one mCap x n matrices.
   const int ez = neCap > 0 ? n : 0;
-  HZ_.setZero(ez, ez);
-  scratch_.setZero(neCap > 0 ? std::max(n, mCap) : 0, ez);
-  Hr_.setZero(ez, ez);
-  Lr_.setZero(n, n);
-  CZ_.setZero(neCap > 0 ? mCap : 0, ez);
+  HZ_.resize(ez, ez);
+  scratch_.resize(neCap > 0 ? std::max(n, mCap) : 0, ez);
+  Hr_.resize(ez, ez);
+  Lr_.resize(n, n);
+  CZ_.resize(neCap > 0 ? mCap : 0, ez);
   xp_.setZero(n);
   hxp_.setZero(n);
   w_.setZero(n);

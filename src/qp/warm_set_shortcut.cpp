@@ -16,16 +16,19 @@ void WarmSetShortcut::allocate(int n, int mCap, CacheState& cache) {
   n_ = n;
   mCap_ = mCap;
   basis_.allocate(n, n);
-  Wt_.setZero(n, n);
+  // The n x n matrices are written before they are read (loadRows, choleskySucceeds, the
+  // reference's copy, factorReducedHessian): allocated, not zeroed, so that a solver that never
+  // warm-starts on changed matrices never touches them.
+  Wt_.resize(n, n);
   rhs_.setZero(n);
   index_.setZero(n);
   side_.setZero(n);
-  L_.setZero(n, n);
-  Href_.setZero(n, n);
+  L_.resize(n, n);
+  Href_.resize(n, n);
   shift_ = 0.0;
-  HZ_.setZero(n, n);
-  Hr_.setZero(n, n);
-  scratch_.setZero(n, n);
+  HZ_.resize(n, n);
+  Hr_.resize(n, n);
+  scratch_.resize(n, n);
   cx_.setZero(mCap);
   for (Eigen::VectorXd* v :
        {&x_, &s_, &u_, &rw_, &w_, &x0_, &u0_, &xq_, &uq_, &xe_, &ue_, &zero_, &unit_, &np_, &z_, &ru_, &res_, &hx_})

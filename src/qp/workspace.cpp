@@ -18,6 +18,7 @@ void Workspace::ensureElastic() {
   // Variables (x, s), one slack per row of C; rows [C  I] >= lower and [C -I] <= upper: about
   // ten (n + mCap)^2 matrices, which is why it is built only when first needed.
   elastic.allocate(n_ + mCap_, neCap_, 2 * mCap_);
+  elastic.problem.H.setZero();  // allocate() leaves it unwritten; it never changes after this
   elastic.problem.H.bottomRightCorner(mCap_, mCap_).setIdentity();
   has_elastic = true;
 }
