@@ -10,6 +10,19 @@
 
 namespace dbm::detail {
 
+namespace {
+// True when every off-diagonal entry of the square H is zero (stops at the first that is not:
+// one or two reads for a dense H).
+bool isDiagonal(const Eigen::MatrixXd& H) {
+  const Eigen::Index n = H.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (j > 0 && (H.col(j).head(j).array() != 0.0).any()) return false;
+    if (j + 1 < n && (H.col(j).tail(n - j - 1).array() != 0.0).any()) return false;
+  }
+  return true;
+}
+}  // namespace
+
 void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   cache_ = &cache;
   n_ = n;
@@ -56,6 +69,9 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   activeSign_.setZero(n);
   status_.setZero(mCap + n);
   warmCopy_.setZero(mCap + n);
+  support_.setZero(n);
+  dinv_.setZero(n);
+  hn_.setZero(n);
   mask_.setZero(mCap + n);
   score_.setZero(mCap + n);
 }
@@ -78,6 +94,8 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
   cache_->factor = true;
   cachedReg_ = reg;
   cachedRatio_ = 0;
+  diagonalFactor_ = false;
+  range_ = false;
   if (eliminate) {
     if (!sameMatrices) {
       // Z depends on A only; H Z and Z' H Z on H and A only: a new proximal weight reuses them.
@@ -105,6 +123,39 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
     Eigen::Ref<Eigen::MatrixXd> block(Lr_.topLeftCorner(nr, nr));
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> inPlace(block);  // factorises Lr_ in place, no heap
     cachedOk_ = nr == 0 || inPlace.info() == Eigen::Success;
+  } else if (isDiagonal(p.H)) {
+    // A diagonal H (the PRIMAL* problems of Maros-Meszaros: rank n - 1) needs no O(n^3)
+    // factorisation: L = diag(sqrt(H_ii + reg)) and J0 = L^-1, the values Eigen's LLT and
+    // formInverseFactor give for it.
+    dim_ = n_;
+    double maxDiag = 0, minPivot = kInf;
+    cachedOk_ = true;
+    for (int i = 0; i < n_; ++i) {
+      const double v = p.H(i, i) + reg;
+      if (!(v > 0)) {
+        cachedOk_ = false;
+        break;
+      }
+      const double l = std::sqrt(v);
+      maxDiag = std::max(maxDiag, v);
+      minPivot = std::min(minPivot, l * l);
+      hv_(i) = 1.0 / l;
+    }
+    if (!cachedOk_) {
+      smallestPivotRatio = 0;
+      return false;
+    }
+    cachedRatio_ = maxDiag > 0 ? minPivot / maxDiag : 0.0;
+    smallestPivotRatio = cachedRatio_;
+    diagonalFactor_ = true;
+    range_ = n_ >= kSparseDimension;
+    if (range_) {
+      for (int i = 0; i < n_; ++i) dinv_(i) = 1.0 / (p.H(i, i) + reg);
+    } else {
+      J0_.setZero();
+      J0_.diagonal() = hv_;
+    }
+    return true;
   } else {
     dim_ = n_;
     factorInput_ = p.H;
@@ -158,6 +209,10 @@ double GoldfarbIdnani::rhs(const DenseProblem& p, int id, int sign) const {
 }
 
 void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
+  if (range_) {
+    computeRange(p, id, sign);
+    return;
+  }
   const int dim = dim_;
   if (eliminated_) {
     // The normal in w-space, Z' n: a row of C Z, or computed now; for a bound, a row of Z.
@@ -202,6 +257,7 @@ void GoldfarbIdnani::rotateColumnsOfJ(int j, double c, double s) {
 }
 
 GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, double multiplier) {
+  if (range_) return addRange(id, sign, multiplier);
   const int dim = dim_;
   if (q_ >= dim) return AddResult::Dependent;
   const double outside = d_.segment(q_, dim - q_).norm();
@@ -214,7 +270,8 @@ GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, d
     auto essential = hv_.head(len - 1);
     double tau = 0, beta = 0;
     d_.segment(q_, len).makeHouseholder(essential, tau, beta);
-    if (tau != 0.0) J_.block(0, q_, dim, len).applyHouseholderOnTheRight(essential, tau, hw_.data());
+    if (tau != 0.0 && !reflectSparse(len, tau))
+      J_.block(0, q_, dim, len).applyHouseholderOnTheRight(essential, tau, hw_.data());
     if (beta < 0) {  // keep R's diagonal positive: turn J's column q around
       beta = -beta;
       J_.col(q_).head(dim) *= -1.0;
@@ -235,6 +292,62 @@ GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, d
   return AddResult::Added;
 }
 
+bool GoldfarbIdnani::reflectSparse(int len, double tau) {
+  // J's columns q..q+len-1 times I - tau v v', v = [1; essential] (hv_): only the columns where
+  // v is nonzero change, by -tau v_k w with w = J v.
+  const int dim = dim_;
+  if (dim < kSparseDimension) return false;
+  const int limit = len / 4;
+  int count = 0;
+  const double* e = hv_.data();
+  for (int k = 0; k < len - 1; ++k)
+    if (e[k] != 0.0) {
+      if (count == limit) return false;
+      support_(count++) = k;
+    }
+  double* __restrict w = hw_.data();
+  const double* first = J_.col(q_).data();
+  for (int i = 0; i < dim; ++i) w[i] = first[i];
+  for (int t = 0; t < count; ++t) {
+    const int k = support_(t);
+    const double ek = e[k];
+    const double* __restrict col = J_.col(q_ + 1 + k).data();
+    for (int i = 0; i < dim; ++i) w[i] += ek * col[i];
+  }
+  double* __restrict head = J_.col(q_).data();
+  for (int i = 0; i < dim; ++i) head[i] -= tau * w[i];
+  for (int t = 0; t < count; ++t) {
+    const int k = support_(t);
+    const double f = tau * e[k];
+    double* __restrict col = J_.col(q_ + 1 + k).data();
+    for (int i = 0; i < dim; ++i) col[i] -= f * w[i];
+  }
+  return true;
+}
+
+bool GoldfarbIdnani::trailingProductSparse(int free) {
+  // z = J2 d2 over the nonzero entries of d2 = d(q..).
+  const int dim = dim_;
+  if (dim < kSparseDimension) return false;
+  const int limit = free / 4;
+  int count = 0;
+  const double* d = d_.data() + q_;
+  for (int k = 0; k < free; ++k)
+    if (d[k] != 0.0) {
+      if (count == limit) return false;
+      support_(count++) = k;
+    }
+  double* __restrict z = z_.data();
+  for (int i = 0; i < dim; ++i) z[i] = 0.0;
+  for (int t = 0; t < count; ++t) {
+    const int k = support_(t);
+    const double dk = d[k];
+    const double* __restrict col = J_.col(q_ + k).data();
+    for (int i = 0; i < dim; ++i) z[i] += dk * col[i];
+  }
+  return true;
+}
+
 void GoldfarbIdnani::dropFromFactorization(int position) {
   const int id = activeId_(position);
   status_(id - neCap_) = kInactive;
@@ -244,6 +357,7 @@ void GoldfarbIdnani::dropFromFactorization(int position) {
     activeId_(k) = activeId_(k + 1);
     activeSign_(k) = activeSign_(k + 1);
     u_(k) = u_(k + 1);
+    if (range_ && isRow(activeId_(k))) J_.col(k) = J_.col(k + 1);  // U's column moves along
   }
   // R is now upper Hessenberg from column `position` on; Givens rotations of rows j, j+1 (and
   // the matching columns of J) restore its triangular shape.
@@ -260,7 +374,7 @@ void GoldfarbIdnani::dropFromFactorization(int position) {
       R_(j, k) = c * ra + s * rb;
       R_(j + 1, k) = -s * ra + c * rb;
     }
-    rotateColumnsOfJ(j, c, s);
+    if (!range_) rotateColumnsOfJ(j, c, s);
     // d = J' n for the constraint being added turns with J's columns: keep it current.
     const double dj = d_(j), dj1 = d_(j + 1);
     d_(j) = c * dj + s * dj1;
@@ -268,9 +382,16 @@ void GoldfarbIdnani::dropFromFactorization(int position) {
   }
   --q_;
   R_.col(q_).setZero();
+  // Range-space mode: the last entry of the rotated l leaves R's span for the entering
+  // constraint's curvature.
+  if (range_) curv_ += d_(q_) * d_(q_);
 }
 
 void GoldfarbIdnani::recomputeIterate(const DenseProblem& p, const Eigen::VectorXd& g) {
+  if (range_) {
+    recomputeIterateRange(p, g);
+    return;
+  }
   // With b_A the right-hand sides of the active set: v = J1 R^-T b_A - J2 J2' g and
   // u = R^-1 (R^-T b_A + J1' g) (the KKT point of the active set taken as equalities). When
   // eliminating, v is w, b_A is taken relative to xp and g is the reduced gradient
@@ -363,13 +484,13 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   if (eliminated_) {
     if (!placeEqualities(p)) return CoreStatus::Infeasible;
     startEliminated(p, warm != nullptr);
-  } else {
+  } else if (!range_) {
     J_ = J0_;
   }
   cache_->repeated_matrices = true;
   // Adding the warm set needs only the normals (not the iterate): one iterate afterwards.
   bool added = false;
-  if (warm != nullptr) {
+  auto addRows = [&] {
     for (int i = 0; i < p.m; ++i) {
       const int w = (*warm)(i);
       if (w == kInactive) continue;
@@ -378,6 +499,8 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
       computeD(p, neCap_ + i, sign);
       added |= addToFactorization(neCap_ + i, sign, 0.0) == AddResult::Added;
     }
+  };
+  auto addBounds = [&] {
     for (int j = 0; j < p.n; ++j) {
       const int w = (*warm)(mCap_ + j);
       if (w == kInactive) continue;
@@ -385,6 +508,17 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
       if (!std::isfinite(sign > 0 ? p.lb(j) : p.ub(j))) continue;
       computeD(p, neCap_ + mCap_ + j, sign);
       added |= addToFactorization(neCap_ + mCap_ + j, sign, 0.0) == AddResult::Added;
+    }
+  };
+  if (warm != nullptr) {
+    // On a diagonal J0 the bounds go first: each then reflects two columns of J (reflectSparse)
+    // where after a dense row it would reflect all of J's free columns.
+    if (diagonalFactor_ && dim_ >= kSparseDimension) {
+      addBounds();
+      addRows();
+    } else {
+      addRows();
+      addBounds();
     }
   }
   recomputeIterate(p, g);
@@ -515,9 +649,14 @@ bool GoldfarbIdnani::fullScan(const DenseProblem& p, int& id, int& sign, double&
     shortlist_[k] = index;
   };
   // A vectorised maximum first: most scans find few violated rows, so only those are visited.
-  if (m > 0 && score_.head(m).maxCoeff() > 0)
+  // On a diagonal J0 (large n) violated bounds go before violated rows (the dual method
+  // converges whichever violated constraint it adds): a bound added before any row reflects two
+  // columns of J (reflectSparse), after a dense row all of J's free columns.
+  const bool boundViolated = score_.segment(mCap_, p.n).maxCoeff() > 0;
+  const bool boundsFirst = boundViolated && diagonalFactor_ && dim_ >= kSparseDimension;
+  if (m > 0 && !boundsFirst && score_.head(m).maxCoeff() > 0)
     for (int i = 0; i < m; ++i) consider(i);
-  if (score_.segment(mCap_, p.n).maxCoeff() > 0)
+  if (boundViolated)
     for (int j = 0; j < p.n; ++j) consider(mCap_ + j);
   if (shortCount_ == 0) return false;
   const int index = shortlist_[0];
@@ -532,7 +671,13 @@ bool GoldfarbIdnani::fullScan(const DenseProblem& p, int& id, int& sign, double&
 
 CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
   scanAtX_ = false;
-  const CoreStatus s = mainLoopImpl(p, limits, iterations);
+  CoreStatus s = mainLoopImpl(p, limits, iterations);
+  if (s == CoreStatus::Infeasible && range_) {
+    // The verdict is the null-space method's: from the same active set, on J0 = D^-1/2.
+    leaveRangeSpace(p);
+    warmCopy_ = status_;
+    return solve(p, *g_, &warmCopy_, limits, iterations);
+  }
   // Only a full scan that found nothing ends an optimal solve, and nothing moved after it.
   scanAtX_ = s == CoreStatus::Optimal;
   syncX();
@@ -559,6 +704,7 @@ void GoldfarbIdnani::equalityMultipliers(const DenseProblem& p) {
 }
 
 CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
+  if (range_) return mainLoopRange(p, limits, iterations);
   int id = -1, sign = 0;
   const int dim = dim_;
   // The working iterate: x itself, or w when the equalities are eliminated (x = xp + Z w).
@@ -575,7 +721,7 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
       const int free = dim - q_;
       if (!zCurrent) {
         if (free > 0) {
-          z.noalias() = J_.block(0, q_, dim, free) * d_.segment(q_, free);
+          if (!trailingProductSparse(free)) z.noalias() = J_.block(0, q_, dim, free) * d_.segment(q_, free);
         } else {
           z.setZero();
         }
