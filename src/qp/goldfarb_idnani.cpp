@@ -69,7 +69,6 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   activeSign_.setZero(n);
   status_.setZero(mCap + n);
   warmCopy_.setZero(mCap + n);
-  support_.setZero(n);
   dinv_.setZero(n);
   hn_.setZero(n);
   mask_.setZero(mCap + n);
@@ -94,7 +93,6 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
   cache_->factor = true;
   cachedReg_ = reg;
   cachedRatio_ = 0;
-  diagonalFactor_ = false;
   range_ = false;
   if (eliminate) {
     if (!sameMatrices) {
@@ -147,8 +145,7 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
     }
     cachedRatio_ = maxDiag > 0 ? minPivot / maxDiag : 0.0;
     smallestPivotRatio = cachedRatio_;
-    diagonalFactor_ = true;
-    range_ = n_ >= kSparseDimension;
+    range_ = n_ >= kRangeDimension;
     if (range_) {
       for (int i = 0; i < n_; ++i) dinv_(i) = 1.0 / (p.H(i, i) + reg);
     } else {
@@ -270,8 +267,7 @@ GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, d
     auto essential = hv_.head(len - 1);
     double tau = 0, beta = 0;
     d_.segment(q_, len).makeHouseholder(essential, tau, beta);
-    if (tau != 0.0 && !reflectSparse(len, tau))
-      J_.block(0, q_, dim, len).applyHouseholderOnTheRight(essential, tau, hw_.data());
+    if (tau != 0.0) J_.block(0, q_, dim, len).applyHouseholderOnTheRight(essential, tau, hw_.data());
     if (beta < 0) {  // keep R's diagonal positive: turn J's column q around
       beta = -beta;
       J_.col(q_).head(dim) *= -1.0;
@@ -290,62 +286,6 @@ GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, d
   mask_(id - neCap_) = -kInf;
   ++q_;
   return AddResult::Added;
-}
-
-bool GoldfarbIdnani::reflectSparse(int len, double tau) {
-  // J's columns q..q+len-1 times I - tau v v', v = [1; essential] (hv_): only the columns where
-  // v is nonzero change, by -tau v_k w with w = J v.
-  const int dim = dim_;
-  if (dim < kSparseDimension) return false;
-  const int limit = len / 4;
-  int count = 0;
-  const double* e = hv_.data();
-  for (int k = 0; k < len - 1; ++k)
-    if (e[k] != 0.0) {
-      if (count == limit) return false;
-      support_(count++) = k;
-    }
-  double* __restrict w = hw_.data();
-  const double* first = J_.col(q_).data();
-  for (int i = 0; i < dim; ++i) w[i] = first[i];
-  for (int t = 0; t < count; ++t) {
-    const int k = support_(t);
-    const double ek = e[k];
-    const double* __restrict col = J_.col(q_ + 1 + k).data();
-    for (int i = 0; i < dim; ++i) w[i] += ek * col[i];
-  }
-  double* __restrict head = J_.col(q_).data();
-  for (int i = 0; i < dim; ++i) head[i] -= tau * w[i];
-  for (int t = 0; t < count; ++t) {
-    const int k = support_(t);
-    const double f = tau * e[k];
-    double* __restrict col = J_.col(q_ + 1 + k).data();
-    for (int i = 0; i < dim; ++i) col[i] -= f * w[i];
-  }
-  return true;
-}
-
-bool GoldfarbIdnani::trailingProductSparse(int free) {
-  // z = J2 d2 over the nonzero entries of d2 = d(q..).
-  const int dim = dim_;
-  if (dim < kSparseDimension) return false;
-  const int limit = free / 4;
-  int count = 0;
-  const double* d = d_.data() + q_;
-  for (int k = 0; k < free; ++k)
-    if (d[k] != 0.0) {
-      if (count == limit) return false;
-      support_(count++) = k;
-    }
-  double* __restrict z = z_.data();
-  for (int i = 0; i < dim; ++i) z[i] = 0.0;
-  for (int t = 0; t < count; ++t) {
-    const int k = support_(t);
-    const double dk = d[k];
-    const double* __restrict col = J_.col(q_ + k).data();
-    for (int i = 0; i < dim; ++i) z[i] += dk * col[i];
-  }
-  return true;
 }
 
 void GoldfarbIdnani::dropFromFactorization(int position) {
@@ -490,7 +430,7 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   cache_->repeated_matrices = true;
   // Adding the warm set needs only the normals (not the iterate): one iterate afterwards.
   bool added = false;
-  auto addRows = [&] {
+  if (warm != nullptr) {
     for (int i = 0; i < p.m; ++i) {
       const int w = (*warm)(i);
       if (w == kInactive) continue;
@@ -499,8 +439,6 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
       computeD(p, neCap_ + i, sign);
       added |= addToFactorization(neCap_ + i, sign, 0.0) == AddResult::Added;
     }
-  };
-  auto addBounds = [&] {
     for (int j = 0; j < p.n; ++j) {
       const int w = (*warm)(mCap_ + j);
       if (w == kInactive) continue;
@@ -508,17 +446,6 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
       if (!std::isfinite(sign > 0 ? p.lb(j) : p.ub(j))) continue;
       computeD(p, neCap_ + mCap_ + j, sign);
       added |= addToFactorization(neCap_ + mCap_ + j, sign, 0.0) == AddResult::Added;
-    }
-  };
-  if (warm != nullptr) {
-    // On a diagonal J0 the bounds go first: each then reflects two columns of J (reflectSparse)
-    // where after a dense row it would reflect all of J's free columns.
-    if (diagonalFactor_ && dim_ >= kSparseDimension) {
-      addBounds();
-      addRows();
-    } else {
-      addRows();
-      addBounds();
     }
   }
   recomputeIterate(p, g);
@@ -649,14 +576,9 @@ bool GoldfarbIdnani::fullScan(const DenseProblem& p, int& id, int& sign, double&
     shortlist_[k] = index;
   };
   // A vectorised maximum first: most scans find few violated rows, so only those are visited.
-  // On a diagonal J0 (large n) violated bounds go before violated rows (the dual method
-  // converges whichever violated constraint it adds): a bound added before any row reflects two
-  // columns of J (reflectSparse), after a dense row all of J's free columns.
-  const bool boundViolated = score_.segment(mCap_, p.n).maxCoeff() > 0;
-  const bool boundsFirst = boundViolated && diagonalFactor_ && dim_ >= kSparseDimension;
-  if (m > 0 && !boundsFirst && score_.head(m).maxCoeff() > 0)
+  if (m > 0 && score_.head(m).maxCoeff() > 0)
     for (int i = 0; i < m; ++i) consider(i);
-  if (boundViolated)
+  if (score_.segment(mCap_, p.n).maxCoeff() > 0)
     for (int j = 0; j < p.n; ++j) consider(mCap_ + j);
   if (shortCount_ == 0) return false;
   const int index = shortlist_[0];
@@ -721,7 +643,7 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
       const int free = dim - q_;
       if (!zCurrent) {
         if (free > 0) {
-          if (!trailingProductSparse(free)) z.noalias() = J_.block(0, q_, dim, free) * d_.segment(q_, free);
+          z.noalias() = J_.block(0, q_, dim, free) * d_.segment(q_, free);
         } else {
           z.setZero();
         }

@@ -102,14 +102,6 @@ class GoldfarbIdnani {
   AddResult addToFactorization(int id, int sign, double multiplier);
   void dropFromFactorization(int position);
   void rotateColumnsOfJ(int j, double c, double s);
-  // Sparse shortcuts of the large-n path (dim_ >= kSparseDimension): the reflection of J's
-  // columns q.. restricted to the nonzero entries of its essential part, and z = J2 d2 over the
-  // nonzero entries of d2, when at most a quarter of them are nonzero (a diagonal H, or rows
-  // with few nonzeros, keep J and d sparse: bounds added to J0 = diag reflect two columns). They
-  // skip only products with exact zeros. Return false (nothing done) when not taken.
-  static constexpr int kSparseDimension = 128;
-  bool reflectSparse(int len, double tau);
-  bool trailingProductSparse(int free);
 
   // Elimination of the equalities: x = xp + Z w with Z from basis_; the method works on w
   // (dim_ = n - rank(A)), with J' (Z'(H + reg I) Z) J = I. A constraint's normal in w-space is
@@ -163,11 +155,9 @@ class GoldfarbIdnani {
   Eigen::VectorXd x_, d_, z_, r_, u_, work_, work2_, cx_, rowCopy_, hv_, hw_;
   Eigen::VectorXi activeId_, activeSign_, status_;
   Eigen::VectorXi warmCopy_;  // status_ copied as a warm start for solve()
-  Eigen::VectorXi support_;   // nonzero positions (the sparse shortcuts)
-  bool diagonalFactor_ = false;  // J0 is diagonal (H diagonal, no elimination)
 
   // ---- range-space mode (range_space.cpp) ----
-  // For a diagonal H + reg I = D of dimension >= kSparseDimension without equalities, the dual
+  // For a diagonal H + reg I = D of dimension >= kRangeDimension without equalities, the dual
   // method works on the Cholesky factor R of M = N' D^-1 N (N the active normals, M = R'R, R in
   // R_'s top-left q x q corner) instead of J: with r = M^-1 N' D^-1 n the multipliers' change and
   // z = D^-1 (n - N r) the primal step, an addition costs O(n q_rows + q^2) (q_rows the active
@@ -179,6 +169,7 @@ class GoldfarbIdnani {
   // (that difference of two terms carries their rounding, so the null-space test's much smaller
   // threshold does not apply); a solve that ends Infeasible here is redone in the null-space
   // mode (leaveRangeSpace), so the verdict is always the null-space method's.
+  static constexpr int kRangeDimension = 128;
   static constexpr double kRangeDependency = 1e-12;
   bool range_ = false;
   double curv_ = 0, nhn_ = 0;  // n'z = n'D^-1 n - |l|^2 and n'D^-1 n of the constraint entering

@@ -33,6 +33,10 @@ struct PlantedShape {
   double shift;      // H = F F' / max(rank, 1) + shift I
   int activeRows;    // rows of C active at x* (at a random side)
   int activeBounds;  // bounds active at x*
+  // H diagonal instead: rankH entries U(0.5, 2) at random places, the others 0 (plus shift),
+  // and C's entries nonzero with this probability (the PRIMAL* problems of Maros-Meszaros).
+  bool diagonal = false;
+  double density = 1.0;
 };
 
 // x* = N(0, I); A, C, F standard normal; active sides at x* with multipliers of magnitude
@@ -43,14 +47,26 @@ Planted planted(std::mt19937& rng, const PlantedShape& s) {
   const int n = s.n, ne = s.ne, m = s.m;
   Planted out{dbm::QPProblem(n, ne, m), Eigen::VectorXd()};
   dbm::QPProblem& p = out.problem;
-  const Eigen::MatrixXd F = dbm::test::randomNormal(rng, normal, n, std::max(s.rankH, 0));
-  p.H = F * F.transpose() / std::max(s.rankH, 1);
+  if (s.diagonal) {
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    p.H.setZero();
+    for (int k = 0; k < s.rankH; ++k) p.H(order[k], order[k]) = mag(rng);
+  } else {
+    const Eigen::MatrixXd F = dbm::test::randomNormal(rng, normal, n, std::max(s.rankH, 0));
+    p.H = F * F.transpose() / std::max(s.rankH, 1);
+  }
   p.H.diagonal().array() += s.shift;
   const Eigen::VectorXd x = dbm::test::randomNormal(rng, normal, n, 1);
   p.A = dbm::test::randomNormal(rng, normal, ne, n);
   p.b = p.A * x;
   const Eigen::VectorXd y = dbm::test::randomNormal(rng, normal, ne, 1);
   p.C = dbm::test::randomNormal(rng, normal, m, n);
+  if (s.density < 1.0)
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j)
+        if (!(unit(rng) < s.density) && j != i % n) p.C(i, j) = 0.0;  // (one entry kept per row)
   const Eigen::VectorXd cx = p.C * x;
   Eigen::VectorXd z = Eigen::VectorXd::Zero(m), zBox = Eigen::VectorXd::Zero(n);
   std::vector<int> rows(m), vars(n);
@@ -205,4 +221,148 @@ TEST_CASE("a run stalled at the rounding floor ends optimal when its residual is
   solveAndCheck(planted(rng, {120, 10, 150, 0, 0.0, 60, 50}), settings);
   solveAndCheck(planted(rng, {8, 1, 500, 0, 0.0, 7, 0}), settings);
   solveAndCheck(planted(rng, {225, 10, 300, 18, 0.0, 120, 80}), settings);
+}
+
+TEST_CASE("diagonal H with many variables: the range-space mode", "[qp][general]") {
+  // The PRIMAL* shapes of Maros-Meszaros: a diagonal H of rank n - 1 (proximal iterations on
+  // D = H + rho I), sparse rows active (PRIMAL1-3) or nearly every bound active (PRIMALC*); a
+  // definite diagonal H (the dual method alone); and, on the null-space mode, a diagonal H below
+  // the range-space dimension and one with equalities.
+  std::mt19937 rng(1606);
+  PlantedShape shapes[] = {
+      {300, 0, 60, 299, 0.0, 45, 0},    // PRIMAL-like
+      {240, 0, 8, 239, 0.0, 3, 220},    // PRIMALC-like
+      {200, 0, 40, 200, 0.5, 20, 30},   // definite
+      {100, 0, 30, 99, 0.0, 20, 10},    // n below the range-space dimension
+      {200, 5, 40, 199, 0.0, 30, 20},   // equalities: eliminated, null-space mode
+  };
+  const double densities[] = {0.2, 1.0, 0.5, 0.3, 0.5};
+  for (int k = 0; k < 5; ++k) {
+    PlantedShape& s = shapes[k];
+    s.diagonal = true;
+    s.density = densities[k];
+    DYNAMIC_SECTION("n " << s.n << ", n_eq " << s.ne << ", rank " << s.rankH) {
+      for (int trial = 0; trial < 2; ++trial) solveAndCheck(planted(rng, s));
+    }
+  }
+}
+
+TEST_CASE("range-space mode: warm and hot starts agree with cold solves", "[qp][general]") {
+  std::mt19937 rng(1607);
+  std::normal_distribution<double> normal;
+  for (const double shift : {0.0, 0.5}) {  // proximal, definite
+    DYNAMIC_SECTION("shift " << shift) {
+      PlantedShape s{260, 0, 50, shift > 0 ? 260 : 259, shift, 35, 10};
+      s.diagonal = true;
+      s.density = 0.3;
+      Planted t = planted(rng, s);
+      dbm::QPProblem& p = t.problem;
+      dbm::QPSolver solver(p.variables(), 0, p.inequalities());
+      REQUIRE(solver.solve(p, dbm::QPChange::All).status == dbm::QPStatus::Optimal);
+      // New g (hot: the active set's factor is kept), then new bounds too, then a new H (warm).
+      for (int round = 0; round < 3; ++round) {
+        dbm::QPChange changed = dbm::QPChange::G;
+        for (int i = 0; i < p.variables(); ++i) p.g(i) += 1e-2 * normal(rng);
+        if (round >= 1) {
+          p.upper.array() += 0.01;
+          changed = changed | dbm::QPChange::Bounds;
+        }
+        if (round == 2) {
+          p.H.diagonal().array() *= 1.1;
+          changed = changed | dbm::QPChange::H;
+        }
+        const dbm::QPResult& warm = solver.solve(p, changed, dbm::QPStart::Warm);
+        REQUIRE(warm.status == dbm::QPStatus::Optimal);
+        dbm::QPSolver fresh(p.variables(), 0, p.inequalities());
+        const dbm::QPResult& cold = fresh.solve(p, dbm::QPChange::All);
+        REQUIRE(cold.status == dbm::QPStatus::Optimal);
+        const double f = objective(p, cold.x);
+        CHECK(std::abs(warm.objective - f) <= 1e-8 * (1.0 + std::abs(f)));
+        if (shift > 0) CHECK((warm.x - cold.x).lpNorm<Eigen::Infinity>() <= 1e-7 * (1.0 + cold.x.lpNorm<Eigen::Infinity>()));
+        checkKkt(p, warm);
+      }
+    }
+  }
+}
+
+TEST_CASE("range-space mode: an infeasible problem gets its least-violation point", "[qp][general]") {
+  // x0 + x1 >= 2 and x0 + x1 <= 0 (plus 20 rows that hold) with H = I on 150 variables: the
+  // least violation splits the gap, x0 + x1 = 1, and |x - c|^2 / 2 then picks x0 = x1 = 0.5 + (c0 -
+  // c1) / 2 ... with c = 0: (0.5, 0.5, 0, ...). Without least violation the verdict is Infeasible
+  // (the range-space mode hands it to the null-space mode, whose verdict it is).
+  const int n = 150, m = 22;
+  dbm::QPProblem p(n, 0, m);
+  p.H.setIdentity();
+  p.C.setZero();
+  p.C(0, 0) = p.C(0, 1) = p.C(1, 0) = p.C(1, 1) = 1.0;
+  p.lower(0) = 2.0;
+  p.upper(1) = 0.0;
+  for (int i = 2; i < m; ++i) {
+    p.C(i, i) = 1.0;
+    p.lower(i) = -1.0;
+    p.upper(i) = 1.0;
+  }
+  p.lb.setConstant(-5);
+  p.ub.setConstant(5);
+  dbm::QPSolver solver(n, 0, m);
+  const dbm::QPResult& r = solver.solve(p, dbm::QPChange::All);
+  REQUIRE(r.status == dbm::QPStatus::LeastViolation);
+  Eigen::VectorXd expected = Eigen::VectorXd::Zero(n);
+  expected(0) = expected(1) = 0.5;
+  CHECK((r.x - expected).lpNorm<Eigen::Infinity>() <= 1e-8);
+  dbm::QPSettings off;
+  off.least_violation = false;
+  dbm::QPSolver strict(n, 0, m, off);
+  CHECK(strict.solve(p, dbm::QPChange::All).status == dbm::QPStatus::Infeasible);
+  // A feasible problem after it on the same solver (the null-space mode it fell back to).
+  p.lower(0) = 0.5;
+  p.upper(1) = kInf;
+  const dbm::QPResult& after = strict.solve(p, dbm::QPChange::Bounds);
+  REQUIRE(after.status == dbm::QPStatus::Optimal);
+  CHECK(std::abs(after.x(0) - 0.25) <= 1e-9);
+  CHECK(std::abs(after.x(1) - 0.25) <= 1e-9);
+}
+
+TEST_CASE("a solver built on recycled memory answers as one built on fresh memory", "[qp][general]") {
+  // Construction allocates its work matrices without writing them: nothing they held before may
+  // reach an answer. Matrices of NaNs of the solver's sizes, freed just before its construction,
+  // are what the allocator hands back to it; its answers must be bit for bit those of a solver
+  // built beforehand (cold, warm on changed matrices, proximal, eliminated, range-space mode).
+  std::mt19937 rng(1608);
+  PlantedShape diagonal{200, 0, 30, 199, 0.0, 20, 10};
+  diagonal.diagonal = true;
+  diagonal.density = 0.4;
+  const PlantedShape shapes[] = {
+      {60, 10, 80, 60, 0.1, 20, 10},    // definite, eliminated
+      {150, 10, 120, 18, 0.0, 80, 50},  // semi-definite: proximal
+      diagonal,                         // range-space mode
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const PlantedShape& s : shapes) {
+    DYNAMIC_SECTION("n " << s.n << ", n_eq " << s.ne) {
+      Planted t = planted(rng, s);
+      dbm::QPProblem& p = t.problem;
+      dbm::QPSolver fresh(p.variables(), p.equalities(), p.inequalities());
+      {
+        std::vector<Eigen::MatrixXd> junk;
+        for (int k = 0; k < 40; ++k) junk.emplace_back(Eigen::MatrixXd::Constant(s.n, s.n, nan));
+        for (int k = 0; k < 4; ++k) junk.emplace_back(Eigen::MatrixXd::Constant(s.m, s.n, nan));
+      }
+      dbm::QPSolver recycled(p.variables(), p.equalities(), p.inequalities());
+      for (int round = 0; round < 3; ++round) {
+        const dbm::QPChange changed = round == 0 ? dbm::QPChange::All : dbm::QPChange::H | dbm::QPChange::G;
+        const dbm::QPStart start = round == 0 ? dbm::QPStart::Cold : dbm::QPStart::Warm;
+        const dbm::QPResult a = fresh.solve(p, changed, start);
+        const dbm::QPResult& b = recycled.solve(p, changed, start);
+        REQUIRE(a.status == dbm::QPStatus::Optimal);
+        CHECK(b.status == a.status);
+        CHECK(b.iterations == a.iterations);
+        CHECK(b.x == a.x);
+        CHECK(b.z == a.z);
+        CHECK(b.active_set == a.active_set);
+        p.H *= 1.01;  // a small change: the warm solves try the warm-set shortcut
+        p.g *= 0.99;
+      }
+    }
+  }
 }
