@@ -155,6 +155,20 @@ class GoldfarbIdnani {
   Eigen::VectorXd x_, d_, z_, r_, u_, work_, work2_, cx_, rowCopy_, hv_, hw_;
   Eigen::VectorXi activeId_, activeSign_, status_;
   Eigen::VectorXi warmCopy_;  // status_ copied as a warm start for solve()
+  Eigen::VectorXd mask_;      // 0 for an inactive row/bound, -inf for an active one (status_ layout)
+  Eigen::VectorXd score_;     // violation scores of the last scan (status_ layout)
+  Eigen::MatrixXd Linv_;
+
+  // Elimination state.
+  EqualityBasis basis_;
+  Eigen::MatrixXd HZ_, Hr_, Lr_;  // H Z, Z' H Z, and the factor of Z'(H + reg I)Z (or of H + reg I)
+  Eigen::MatrixXd CZ_;            // mCap x n storage, top-left m x dim_ in use
+  Eigen::MatrixXd scratch_;       // max(n, mCap) x n, for EqualityBasis::multiplyByZ
+  Eigen::VectorXd xp_, hxp_, w_, gw_, c0_, znormal_, yElim_;
+  bool c0Dirty_ = true;
+
+  bool scanAtX_ = false;  // cx_ holds C x at x_ (the last full scan found nothing violated)
+  int q_ = 0;             // active constraints (inequalities and bounds; equalities are eliminated)
 
   // ---- range-space mode (range_space.cpp) ----
   // For a diagonal H + reg I = D of dimension >= kRangeDimension without equalities, the dual
@@ -180,20 +194,6 @@ class GoldfarbIdnani {
   void rangeDirection();  // z = D^-1 n - U r for the current q and r
   CoreStatus mainLoopRange(const DenseProblem& p, const CoreLimits& limits, int& iterations);
   void leaveRangeSpace(const DenseProblem& p);  // J0 = D^-1/2: the null-space mode on the same D
-  Eigen::VectorXd mask_;      // 0 for an inactive row/bound, -inf for an active one (status_ layout)
-  Eigen::VectorXd score_;     // violation scores of the last scan (status_ layout)
-  Eigen::MatrixXd Linv_;
-
-  // Elimination state.
-  EqualityBasis basis_;
-  Eigen::MatrixXd HZ_, Hr_, Lr_;  // H Z, Z' H Z, and the factor of Z'(H + reg I)Z (or of H + reg I)
-  Eigen::MatrixXd CZ_;            // mCap x n storage, top-left m x dim_ in use
-  Eigen::MatrixXd scratch_;       // max(n, mCap) x n, for EqualityBasis::multiplyByZ
-  Eigen::VectorXd xp_, hxp_, w_, gw_, c0_, znormal_, yElim_;
-  bool c0Dirty_ = true;
-
-  bool scanAtX_ = false;  // cx_ holds C x at x_ (the last full scan found nothing violated)
-  int q_ = 0;             // active constraints (inequalities and bounds; equalities are eliminated)
 };
 
 }  // namespace dbm::detail

@@ -230,11 +230,11 @@ TEST_CASE("diagonal H with many variables: the range-space mode", "[qp][general]
   // the range-space dimension and one with equalities.
   std::mt19937 rng(1606);
   PlantedShape shapes[] = {
-      {300, 0, 60, 299, 0.0, 45, 0},    // PRIMAL-like
-      {240, 0, 8, 239, 0.0, 3, 220},    // PRIMALC-like
-      {200, 0, 40, 200, 0.5, 20, 30},   // definite
-      {100, 0, 30, 99, 0.0, 20, 10},    // n below the range-space dimension
-      {200, 5, 40, 199, 0.0, 30, 20},   // equalities: eliminated, null-space mode
+      {300, 0, 60, 299, 0.0, 45, 0},   // PRIMAL-like
+      {240, 0, 8, 239, 0.0, 3, 220},   // PRIMALC-like
+      {200, 0, 40, 200, 0.5, 20, 30},  // definite
+      {100, 0, 30, 99, 0.0, 20, 10},   // n below the range-space dimension
+      {200, 5, 40, 199, 0.0, 30, 20},  // equalities: eliminated, null-space mode
   };
   const double densities[] = {0.2, 1.0, 0.5, 0.3, 0.5};
   for (int k = 0; k < 5; ++k) {
@@ -278,7 +278,8 @@ TEST_CASE("range-space mode: warm and hot starts agree with cold solves", "[qp][
         REQUIRE(cold.status == dbm::QPStatus::Optimal);
         const double f = objective(p, cold.x);
         CHECK(std::abs(warm.objective - f) <= 1e-8 * (1.0 + std::abs(f)));
-        if (shift > 0) CHECK((warm.x - cold.x).lpNorm<Eigen::Infinity>() <= 1e-7 * (1.0 + cold.x.lpNorm<Eigen::Infinity>()));
+        if (shift > 0)
+          CHECK((warm.x - cold.x).lpNorm<Eigen::Infinity>() <= 1e-7 * (1.0 + cold.x.lpNorm<Eigen::Infinity>()));
         checkKkt(p, warm);
       }
     }

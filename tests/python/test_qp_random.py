@@ -444,3 +444,41 @@ def test_equality_heavy_problems_agree_with_reference_solvers(hess):
             scale = 1.0 + np.abs(res.y).max() * np.abs(A).max()
             assert np.abs(kkt).max() <= 1e-6 * scale, (trial, np.abs(kkt).max())
     assert compared >= 150
+
+
+@pytest.mark.parametrize("definite", [False, True], ids=["rank-n-1", "definite"])
+def test_large_diagonal_problems_agree_with_daqp(definite):
+    """The PRIMAL* shape of Maros-Meszaros (diagonal H, here of rank n - 1 or definite, n = 300,
+    sparse rows): the range-space mode against daqp's objective, and its KKT conditions."""
+    rng = np.random.default_rng(1609 + definite)
+    for _ in range(3):
+        n, m = 300, 60
+        d = rng.uniform(0.5, 2.0, size=n)
+        if not definite:
+            d[rng.integers(n)] = 0.0
+        H = np.diag(d)
+        x0 = rng.normal(size=n)
+        C = rng.normal(size=(m, n)) * (rng.random((m, n)) < 0.2)
+        cx = C @ x0
+        lower, upper = cx - rng.uniform(0.0, 1.0, size=m), cx + rng.uniform(0.0, 1.0, size=m)
+        lb, ub = x0 - rng.uniform(0.1, 2.0, size=n), x0 + rng.uniform(0.1, 2.0, size=n)
+        g = rng.normal(size=n) * 3
+        p = Problem(H, g, np.zeros((0, n)), np.zeros(0), C, lower, upper, lb, ub, True, definite)
+        problem = dynbal.QPProblem(n, 0, m)
+        problem.H, problem.g, problem.C = H, g, C
+        problem.lower, problem.upper, problem.lb, problem.ub = lower, upper, lb, ub
+        res = dynbal.QPSolver(n, 0, m).solve(problem, "all")
+        assert res.status == "optimal"
+        st, f = solve_daqp(p)
+        assert st == "optimal"
+        assert close(f, res.objective), (f, res.objective)
+        x, z, zb = np.asarray(res.x), np.asarray(res.z), np.asarray(res.z_box)
+        assert res.violation <= 1e-8
+        terms = [H @ x, g, C.T @ z, zb]
+        scale = max(1.0, *(np.abs(t).max() for t in terms))
+        assert np.abs(sum(terms)).max() <= 1e-7 * scale
+        cx = C @ x
+        assert np.all(np.where(z < 0, -z * np.abs(cx - lower), 0) <= 1e-7 * scale)
+        assert np.all(np.where(z > 0, z * np.abs(cx - upper), 0) <= 1e-7 * scale)
+        assert np.all(np.where(zb < 0, -zb * np.abs(x - lb), 0) <= 1e-7 * scale)
+        assert np.all(np.where(zb > 0, zb * np.abs(x - ub), 0) <= 1e-7 * scale)
