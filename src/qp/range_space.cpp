@@ -24,9 +24,6 @@ void GoldfarbIdnani::computeRange(const DenseProblem& p, int id, int sign) {
     hn_(j) = s * dinv_(j);
     nhn_ = dinv_(j);
   }
-  double* __restrict l = d_.data();
-  const double* R = R_.data();
-  const Eigen::Index ld = R_.outerStride();
   double squares = 0;
   for (int k = 0; k < q; ++k) {
     const int other = activeId_(k);
@@ -37,12 +34,11 @@ void GoldfarbIdnani::computeRange(const DenseProblem& p, int id, int sign) {
     } else {
       b = activeSign_(k) * hn_(other - neCap_ - mCap_);
     }
-    // Forward substitution with R' (column k of R holds row k of R').
-    const double* __restrict col = R + k * ld;
-    double sum = b;
-    for (int i = 0; i < k; ++i) sum -= col[i] * l[i];
-    l[k] = sum / col[k];
-    squares += l[k] * l[k];
+    // Forward substitution with R' (column k of R holds row k of R'), by Eigen's vectorised dot
+    // products (a plain loop's reduction stays scalar).
+    const double lk = (b - R_.col(k).head(k).dot(d_.head(k))) / R_(k, k);
+    d_(k) = lk;
+    squares += lk * lk;
   }
   curv_ = nhn_ - squares;
 }
@@ -81,9 +77,6 @@ void GoldfarbIdnani::recomputeIterateRange(const DenseProblem& p, const Eigen::V
   // M u = rhs + N' D^-1 g and x = U u - D^-1 g.
   const int q = q_;
   hn_ = dinv_.cwiseProduct(g);  // D^-1 g (hn_ is free between additions)
-  const double* R = R_.data();
-  const Eigen::Index ld = R_.outerStride();
-  double* __restrict w = work_.data();
   for (int k = 0; k < q; ++k) {
     const int id = activeId_(k);
     double v = rhs(p, id, activeSign_(k));
@@ -92,15 +85,13 @@ void GoldfarbIdnani::recomputeIterateRange(const DenseProblem& p, const Eigen::V
     } else {
       v += activeSign_(k) * hn_(id - neCap_ - mCap_);
     }
-    const double* __restrict col = R + k * ld;
-    for (int i = 0; i < k; ++i) v -= col[i] * w[i];
-    w[k] = v / col[k];
+    work_(k) = (v - R_.col(k).head(k).dot(work_.head(k))) / R_(k, k);
   }
-  // u = R^-1 w.
-  for (int i = q - 1; i >= 0; --i) {
-    double v = w[i];
-    for (int k = i + 1; k < q; ++k) v -= R_(i, k) * u_(k);
-    u_(i) = v / R_(i, i);
+  // u = R^-1 w, by columns.
+  u_.head(q) = work_.head(q);
+  for (int c = q - 1; c >= 0; --c) {
+    u_(c) /= R_(c, c);
+    if (c > 0) u_.head(c) -= u_(c) * R_.col(c).head(c);
   }
   x_ = -hn_;
   for (int k = 0; k < q; ++k) {

@@ -51,6 +51,11 @@ enum class QPStart {
 /// that finds nothing violated ends the solve. The factorisations and C Z are kept while the
 /// change masks say H, A and C stayed the same. The equalities' multipliers are recovered
 /// at the end from the factorisation of A.
+/// A diagonal H is factorised in O(n); with 128 or more variables and no equalities the dual
+/// method then works in the range space instead (as DAQP does): on the Cholesky factor of
+/// N' D^-1 N for the active normals N (D = H plus the proximal weight), so that a step costs
+/// O(n q_rows + q^2) for q active constraints of which q_rows are rows of C, not O(n^2). An
+/// infeasible verdict there is confirmed by the null-space method from the same active set.
 /// A warm start on changed matrices first holds its active set's rows as equalities: one
 /// elimination of them gives a first candidate, and when that is not optimal Goldfarb-Idnani
 /// steps continue from it on the same factorisation (the later sets' KKT systems solved
