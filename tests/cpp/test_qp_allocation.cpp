@@ -131,3 +131,55 @@ TEST_CASE("the allocation counter sees the solver's and Eigen's allocations", "[
   CHECK(construction > 0);
   if (dbm::test::mallocCounted()) CHECK(eigenOnly > 0);
 }
+
+TEST_CASE("the range-space mode allocates no heap memory", "[qp][alloc]") {
+  // A diagonal H of n = 160 >= 128 variables without equalities: definite (the dual method
+  // alone), of rank n - 1 (proximal iterations), and with two contradictory rows (the
+  // null-space fallback and least violation); cold, hot (new g), warm on a new H, cold again.
+  std::mt19937 rng(23);
+  std::normal_distribution<double> normal;
+  const int n = 160, m = 30;
+  for (const int variant : {0, 1, 2}) {
+    DYNAMIC_SECTION("variant " << variant) {
+      QPData p = dbm::QPProblem(n, 0, m);
+      p.H.setZero();
+      for (int i = 0; i < n; ++i) p.H(i, i) = 1.0 + 0.01 * i;
+      if (variant == 1) p.H(7, 7) = 0.0;
+      p.C = dbm::test::randomNormal(rng, normal, m, n);
+      const Eigen::VectorXd x0 = dbm::test::randomNormal(rng, normal, n, 1);
+      const Eigen::VectorXd cx = p.C * x0;
+      p.lower = (cx.array() - 0.5).matrix();
+      p.upper = (cx.array() + 0.5).matrix();
+      if (variant == 2) {
+        p.C.row(1) = p.C.row(0);
+        p.lower(1) = p.upper(0) + 1.0;  // row 1 above where row 0 may go
+        p.upper(1) = p.lower(1) + 1.0;
+      }
+      p.lb = (x0.array() - 1.0).matrix();
+      p.ub = (x0.array() + 1.0).matrix();
+      p.g = 5.0 * dbm::test::randomNormal(rng, normal, n, 1);
+      QPData q = p;
+      q.g.array() += 1e-2;
+      QPData r = q;
+      r.H.diagonal().array() *= 1.01;
+      const dbm::QPStatus expected = variant == 2 ? dbm::QPStatus::LeastViolation : dbm::QPStatus::Optimal;
+      dbm::QPSolver solver(n, 0, m);
+      solver.reserveLeastViolation();
+      std::size_t allocations = 0;
+      dbm::QPStatus cold, hot, warm, coldAgain;
+      {
+        dbm::test::AllocationScope scope;
+        cold = solver.solve(p, dbm::QPChange::All).status;
+        hot = solver.solve(q, dbm::QPChange::G, dbm::QPStart::Warm).status;
+        warm = solver.solve(r, dbm::QPChange::H, dbm::QPStart::Warm).status;
+        coldAgain = solver.solve(r, dbm::QPChange::None).status;
+        allocations = scope.count();
+      }
+      REQUIRE(cold == expected);
+      REQUIRE(hot == expected);
+      REQUIRE(warm == expected);
+      REQUIRE(coldAgain == expected);
+      CHECK(allocations == 0);
+    }
+  }
+}
