@@ -10,6 +10,19 @@
 
 namespace dbm::detail {
 
+namespace {
+// True when every off-diagonal entry of the square H is zero (stops at the first that is not:
+// one or two reads for a dense H).
+bool isDiagonal(const Eigen::MatrixXd& H) {
+  const Eigen::Index n = H.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (j > 0 && (H.col(j).head(j).array() != 0.0).any()) return false;
+    if (j + 1 < n && (H.col(j).tail(n - j - 1).array() != 0.0).any()) return false;
+  }
+  return true;
+}
+}  // namespace
+
 void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   cache_ = &cache;
   n_ = n;
@@ -17,10 +30,13 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   mCap_ = mCap;
   dim_ = n;
   eliminated_ = false;
-  factorInput_.setZero(n, n);
-  J0_.setZero(n, n);
-  J_.setZero(n, n);
-  R_.setZero(n, n);
+  // The n x n matrices are written (their working blocks) before they are read: factorize()
+  // writes factorInput_, Lr_, Linv_ and J0_, solve() J_ and R_'s working block; allocated, not
+  // zeroed (construction stays at the cost of the allocation).
+  factorInput_.resize(n, n);
+  J0_.resize(n, n);
+  J_.resize(n, n);
+  R_.resize(n, n);
   x_.setZero(n);
   d_.setZero(n);
   z_.setZero(n);
@@ -32,16 +48,16 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   rowCopy_.setZero(n);
   hv_.setZero(n);
   hw_.setZero(n);
-  Linv_.setZero(n, n);
+  Linv_.resize(n, n);
   basis_.allocate(n, neCap);
   // The elimination's products (H Z, Z'H Z, C Z and their scratch) only with equalities: a
   // solver built for none never eliminates, and skips three n x n and one mCap x n matrices.
   const int ez = neCap > 0 ? n : 0;
-  HZ_.setZero(ez, ez);
-  scratch_.setZero(neCap > 0 ? std::max(n, mCap) : 0, ez);
-  Hr_.setZero(ez, ez);
-  Lr_.setZero(n, n);
-  CZ_.setZero(neCap > 0 ? mCap : 0, ez);
+  HZ_.resize(ez, ez);
+  scratch_.resize(neCap > 0 ? std::max(n, mCap) : 0, ez);
+  Hr_.resize(ez, ez);
+  Lr_.resize(n, n);
+  CZ_.resize(neCap > 0 ? mCap : 0, ez);
   xp_.setZero(n);
   hxp_.setZero(n);
   w_.setZero(n);
@@ -53,6 +69,8 @@ void GoldfarbIdnani::allocate(int n, int neCap, int mCap, CacheState& cache) {
   activeSign_.setZero(n);
   status_.setZero(mCap + n);
   warmCopy_.setZero(mCap + n);
+  dinv_.setZero(n);
+  hn_.setZero(n);
   mask_.setZero(mCap + n);
   score_.setZero(mCap + n);
 }
@@ -75,6 +93,7 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
   cache_->factor = true;
   cachedReg_ = reg;
   cachedRatio_ = 0;
+  range_ = false;
   if (eliminate) {
     if (!sameMatrices) {
       // Z depends on A only; H Z and Z' H Z on H and A only: a new proximal weight reuses them.
@@ -102,6 +121,38 @@ bool GoldfarbIdnani::factorize(const DenseProblem& p, double reg, double depende
     Eigen::Ref<Eigen::MatrixXd> block(Lr_.topLeftCorner(nr, nr));
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> inPlace(block);  // factorises Lr_ in place, no heap
     cachedOk_ = nr == 0 || inPlace.info() == Eigen::Success;
+  } else if (isDiagonal(p.H)) {
+    // A diagonal H (the PRIMAL* problems of Maros-Meszaros: rank n - 1) needs no O(n^3)
+    // factorisation: L = diag(sqrt(H_ii + reg)) and J0 = L^-1, the values Eigen's LLT and
+    // formInverseFactor give for it.
+    dim_ = n_;
+    double maxDiag = 0, minPivot = kInf;
+    cachedOk_ = true;
+    for (int i = 0; i < n_; ++i) {
+      const double v = p.H(i, i) + reg;
+      if (!(v > 0)) {
+        cachedOk_ = false;
+        break;
+      }
+      const double l = std::sqrt(v);
+      maxDiag = std::max(maxDiag, v);
+      minPivot = std::min(minPivot, l * l);
+      hv_(i) = 1.0 / l;
+    }
+    if (!cachedOk_) {
+      smallestPivotRatio = 0;
+      return false;
+    }
+    cachedRatio_ = maxDiag > 0 ? minPivot / maxDiag : 0.0;
+    smallestPivotRatio = cachedRatio_;
+    range_ = n_ >= kRangeDimension;
+    if (range_) {
+      for (int i = 0; i < n_; ++i) dinv_(i) = 1.0 / (p.H(i, i) + reg);
+    } else {
+      J0_.setZero();
+      J0_.diagonal() = hv_;
+    }
+    return true;
   } else {
     dim_ = n_;
     factorInput_ = p.H;
@@ -155,6 +206,10 @@ double GoldfarbIdnani::rhs(const DenseProblem& p, int id, int sign) const {
 }
 
 void GoldfarbIdnani::computeD(const DenseProblem& p, int id, int sign) {
+  if (range_) {
+    computeRange(p, id, sign);
+    return;
+  }
   const int dim = dim_;
   if (eliminated_) {
     // The normal in w-space, Z' n: a row of C Z, or computed now; for a bound, a row of Z.
@@ -199,6 +254,7 @@ void GoldfarbIdnani::rotateColumnsOfJ(int j, double c, double s) {
 }
 
 GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, double multiplier) {
+  if (range_) return addRange(id, sign, multiplier);
   const int dim = dim_;
   if (q_ >= dim) return AddResult::Dependent;
   const double outside = d_.segment(q_, dim - q_).norm();
@@ -241,6 +297,7 @@ void GoldfarbIdnani::dropFromFactorization(int position) {
     activeId_(k) = activeId_(k + 1);
     activeSign_(k) = activeSign_(k + 1);
     u_(k) = u_(k + 1);
+    if (range_ && isRow(activeId_(k))) J_.col(k) = J_.col(k + 1);  // U's column moves along
   }
   // R is now upper Hessenberg from column `position` on; Givens rotations of rows j, j+1 (and
   // the matching columns of J) restore its triangular shape.
@@ -257,7 +314,7 @@ void GoldfarbIdnani::dropFromFactorization(int position) {
       R_(j, k) = c * ra + s * rb;
       R_(j + 1, k) = -s * ra + c * rb;
     }
-    rotateColumnsOfJ(j, c, s);
+    if (!range_) rotateColumnsOfJ(j, c, s);
     // d = J' n for the constraint being added turns with J's columns: keep it current.
     const double dj = d_(j), dj1 = d_(j + 1);
     d_(j) = c * dj + s * dj1;
@@ -265,9 +322,16 @@ void GoldfarbIdnani::dropFromFactorization(int position) {
   }
   --q_;
   R_.col(q_).setZero();
+  // Range-space mode: the last entry of the rotated l leaves R's span for the entering
+  // constraint's curvature.
+  if (range_) curv_ += d_(q_) * d_(q_);
 }
 
 void GoldfarbIdnani::recomputeIterate(const DenseProblem& p, const Eigen::VectorXd& g) {
+  if (range_) {
+    recomputeIterateRange(p, g);
+    return;
+  }
   // With b_A the right-hand sides of the active set: v = J1 R^-T b_A - J2 J2' g and
   // u = R^-1 (R^-T b_A + J1' g) (the KKT point of the active set taken as equalities). When
   // eliminating, v is w, b_A is taken relative to xp and g is the reduced gradient
@@ -360,7 +424,7 @@ CoreStatus GoldfarbIdnani::solve(const DenseProblem& p, const Eigen::VectorXd& g
   if (eliminated_) {
     if (!placeEqualities(p)) return CoreStatus::Infeasible;
     startEliminated(p, warm != nullptr);
-  } else {
+  } else if (!range_) {
     J_ = J0_;
   }
   cache_->repeated_matrices = true;
@@ -529,7 +593,13 @@ bool GoldfarbIdnani::fullScan(const DenseProblem& p, int& id, int& sign, double&
 
 CoreStatus GoldfarbIdnani::mainLoop(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
   scanAtX_ = false;
-  const CoreStatus s = mainLoopImpl(p, limits, iterations);
+  CoreStatus s = mainLoopImpl(p, limits, iterations);
+  if (s == CoreStatus::Infeasible && range_) {
+    // The verdict is the null-space method's: from the same active set, on J0 = D^-1/2.
+    leaveRangeSpace(p);
+    warmCopy_ = status_;
+    return solve(p, *g_, &warmCopy_, limits, iterations);
+  }
   // Only a full scan that found nothing ends an optimal solve, and nothing moved after it.
   scanAtX_ = s == CoreStatus::Optimal;
   syncX();
@@ -556,6 +626,7 @@ void GoldfarbIdnani::equalityMultipliers(const DenseProblem& p) {
 }
 
 CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits& limits, int& iterations) {
+  if (range_) return mainLoopRange(p, limits, iterations);
   int id = -1, sign = 0;
   const int dim = dim_;
   // The working iterate: x itself, or w when the equalities are eliminated (x = xp + Z w).

@@ -169,6 +169,31 @@ class GoldfarbIdnani {
 
   bool scanAtX_ = false;  // cx_ holds C x at x_ (the last full scan found nothing violated)
   int q_ = 0;             // active constraints (inequalities and bounds; equalities are eliminated)
+
+  // ---- range-space mode (range_space.cpp) ----
+  // For a diagonal H + reg I = D of dimension >= kRangeDimension without equalities, the dual
+  // method works on the Cholesky factor R of M = N' D^-1 N (N the active normals, M = R'R, R in
+  // R_'s top-left q x q corner) instead of J: with r = M^-1 N' D^-1 n the multipliers' change and
+  // z = D^-1 (n - N r) the primal step, an addition costs O(n q_rows + q^2) (q_rows the active
+  // rows of C) and never O(n^2). The columns of U = D^-1 N for active rows of C are kept in J_'s
+  // storage (position k in column k); an active bound's is D^-1 e_j and is not stored. R is
+  // updated as in the null-space mode: a new column when a constraint enters, Givens rotations
+  // when one leaves (l = R^-T N' D^-1 n in d_'s head turns with them, as d does there).
+  // A constraint is dependent when its curvature n'z is at most kRangeDependency n'D^-1 n
+  // (that difference of two terms carries their rounding, so the null-space test's much smaller
+  // threshold does not apply); a solve that ends Infeasible here is redone in the null-space
+  // mode (leaveRangeSpace), so the verdict is always the null-space method's.
+  static constexpr int kRangeDimension = 128;
+  static constexpr double kRangeDependency = 1e-12;
+  bool range_ = false;
+  double curv_ = 0, nhn_ = 0;  // n'z = n'D^-1 n - |l|^2 and n'D^-1 n of the constraint entering
+  Eigen::VectorXd dinv_, hn_;  // diag(D^-1); D^-1 n of the constraint entering
+  void computeRange(const DenseProblem& p, int id, int sign);
+  AddResult addRange(int id, int sign, double multiplier);
+  void recomputeIterateRange(const DenseProblem& p, const Eigen::VectorXd& g);
+  void rangeDirection();  // z = D^-1 n - U r for the current q and r
+  CoreStatus mainLoopRange(const DenseProblem& p, const CoreLimits& limits, int& iterations);
+  void leaveRangeSpace(const DenseProblem& p);  // J0 = D^-1/2: the null-space mode on the same D
 };
 
 }  // namespace dbm::detail
