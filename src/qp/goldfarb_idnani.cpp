@@ -288,6 +288,34 @@ GoldfarbIdnani::AddResult GoldfarbIdnani::addToFactorization(int id, int sign, d
   return AddResult::Added;
 }
 
+void GoldfarbIdnani::backSubstituteActive(int active) {
+  if (active <= 0) return;
+  double* __restrict r = r_.data();
+  const double* R = R_.data();
+  const Eigen::Index ld = R_.outerStride();
+  for (int i = 0; i < active; ++i) r[i] = d_(i);
+  for (int c = active - 1; c >= 0; --c) {
+    const double* __restrict col = R + c * ld;
+    const double rc = r[c] / col[c];
+    r[c] = rc;
+    for (int i = 0; i < c; ++i) r[i] -= rc * col[i];
+  }
+}
+
+int GoldfarbIdnani::leavingConstraint(int active, double& partial) const {
+  partial = kInf;
+  int leaving = -1;
+  for (int k = 0; k < active; ++k) {
+    if (r_(k) <= kRatioThreshold) continue;
+    const double ratio = u_(k) / r_(k);
+    if (ratio < partial) {
+      partial = ratio;
+      leaving = k;
+    }
+  }
+  return leaving;
+}
+
 void GoldfarbIdnani::dropFromFactorization(int position) {
   const int id = activeId_(position);
   status_(id - neCap_) = kInactive;
@@ -655,34 +683,10 @@ CoreStatus GoldfarbIdnani::mainLoopImpl(const DenseProblem& p, const CoreLimits&
         z.noalias() += d_(q_) * J_.col(q_).head(dim);
         zCurrent = true;
       };
-      // r = R^-1 d1, by back substitution by columns: plain loops over contiguous columns
-      // (vectorised by the compiler; Eigen's blocked solver, or an Eigen expression per
-      // column, costs more than the arithmetic at these sizes).
       const int qi = q_;
-      if (qi > 0) {
-        double* __restrict r = r_.data();
-        const double* R = R_.data();
-        const Eigen::Index ld = R_.outerStride();
-        for (int i = 0; i < qi; ++i) r[i] = d_(i);
-        for (int c = qi - 1; c >= 0; --c) {
-          const double* __restrict col = R + c * ld;
-          const double rc = r[c] / col[c];
-          r[c] = rc;
-          for (int i = 0; i < c; ++i) r[i] -= rc * col[i];
-        }
-      }
-      // Dual (partial) step: the first active inequality whose multiplier would reach zero;
-      // ties keep the lowest position.
+      backSubstituteActive(qi);  // r = R^-1 d1
       double partial = kInf;
-      int leaving = -1;
-      for (int k = 0; k < q_; ++k) {
-        if (r_(k) <= kRatioThreshold) continue;
-        const double ratio = u_(k) / r_(k);
-        if (ratio < partial) {
-          partial = ratio;
-          leaving = k;
-        }
-      }
+      const int leaving = leavingConstraint(qi, partial);
       const double outside = free > 0 ? d_.segment(q_, free).norm() : 0.0;
       const bool primalStep = free > 0 && outside > dependencyTolerance_ * d_.head(dim).norm() && outside > 0.0;
       if (!primalStep) {

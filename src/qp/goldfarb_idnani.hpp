@@ -101,6 +101,13 @@ class GoldfarbIdnani {
   // Factorisation updates (on the working space of dimension dim_).
   AddResult addToFactorization(int id, int sign, double multiplier);
   void dropFromFactorization(int position);
+  /// r = R^-1 d for the first `active` entries of d_ (into r_), by back substitution by columns:
+  /// plain loops over contiguous columns, which the compiler vectorises (Eigen's blocked solver,
+  /// or an Eigen expression per column, costs more than the arithmetic at these sizes).
+  void backSubstituteActive(int active);
+  /// The dual (partial) step of both modes: the first of the `active` constraints whose
+  /// multiplier u_ reaches zero along -r_ (ties keep the lowest position); -1 and +inf if none.
+  int leavingConstraint(int active, double& partial) const;
   void rotateColumnsOfJ(int j, double c, double s);
 
   // Elimination of the equalities: x = xp + Z w with Z from basis_; the method works on w

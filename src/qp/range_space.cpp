@@ -121,29 +121,9 @@ CoreStatus GoldfarbIdnani::mainLoopRange(const DenseProblem& p, const CoreLimits
       if (++iterations > limits.max_iterations) return CoreStatus::MaxIterations;
       if (limits.has_deadline && std::chrono::steady_clock::now() > limits.deadline) return CoreStatus::TimeLimit;
       const int qi = q_;
-      // r = R^-1 l, by back substitution by columns (as in the null-space mode).
-      if (qi > 0) {
-        double* __restrict r = r_.data();
-        const double* R = R_.data();
-        const Eigen::Index ld = R_.outerStride();
-        for (int i = 0; i < qi; ++i) r[i] = d_(i);
-        for (int c = qi - 1; c >= 0; --c) {
-          const double* __restrict col = R + c * ld;
-          const double rc = r[c] / col[c];
-          r[c] = rc;
-          for (int i = 0; i < c; ++i) r[i] -= rc * col[i];
-        }
-      }
+      backSubstituteActive(qi);  // r = R^-1 l (as in the null-space mode)
       double partial = kInf;
-      int leaving = -1;
-      for (int k = 0; k < qi; ++k) {
-        if (r_(k) <= kRatioThreshold) continue;
-        const double ratio = u_(k) / r_(k);
-        if (ratio < partial) {
-          partial = ratio;
-          leaving = k;
-        }
-      }
+      const int leaving = leavingConstraint(qi, partial);
       const bool primalStep = qi < n_ && curv_ > kRangeDependency * nhn_;
       if (!primalStep) {
         if (leaving < 0) return CoreStatus::Infeasible;
