@@ -25,6 +25,16 @@ constexpr int kFirstStallTest = 8;
 // (see QPSettings::max_proximal_iterations for how it was chosen).
 constexpr double kStallTolerance = 1e-8;
 
+// Whether x is within the bounds, to `tolerance` relative to each bound's magnitude (at least 1)
+// and a margin of 10 for the solver's own rounding.
+bool boundsWithin(const DenseProblem& p, const Eigen::VectorXd& x, double tolerance) {
+  for (int j = 0; j < p.n; ++j) {
+    if (p.lb(j) > -kInf && x(j) < p.lb(j) - 10.0 * tolerance * std::max(1.0, std::abs(p.lb(j)))) return false;
+    if (p.ub(j) < kInf && x(j) > p.ub(j) + 10.0 * tolerance * std::max(1.0, std::abs(p.ub(j)))) return false;
+  }
+  return true;
+}
+
 QPStatus fromCore(CoreStatus s) {
   switch (s) {
     case CoreStatus::Optimal: return QPStatus::Optimal;
@@ -88,8 +98,15 @@ QPStatus Phase::run(const QPSettings& settings, const CoreLimits& limits, bool u
                                : (core.factorize(problem, 0.0, limits.dependency_tolerance, pivotRatio) &&
                                   pivotRatio >= settings.definiteness_tolerance);
   if (definite) {
-    if (hot && cached) return fromCore(core.resolveLinearTerm(problem, problem.g, limits, iterations));
-    return fromCore(core.solve(problem, problem.g, useWarm ? &warm : nullptr, limits, iterations));
+    const QPStatus status =
+        fromCore(hot && cached ? core.resolveLinearTerm(problem, problem.g, limits, iterations)
+                               : core.solve(problem, problem.g, useWarm ? &warm : nullptr, limits, iterations));
+    // An H definite by its pivots but ill-conditioned (a pivot ratio of 3.7e-11 against the
+    // 1e-12 threshold, found by the qp fuzz harness) can give the dual method an answer that
+    // misses a bound it holds active (x_1 = 2 with ub = 0). The bounds cost O(n) to check; an
+    // answer that misses one is solved again as semi-definite, by the proximal iterations below.
+    if (status != QPStatus::Optimal || boundsWithin(problem, core.x(), settings.feasibility_tolerance)) return status;
+    useWarm = false;
   }
 
   const double hMax = problem.H.cwiseAbs().maxCoeff();

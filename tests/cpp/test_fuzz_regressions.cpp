@@ -185,3 +185,37 @@ TEST_CASE("fuzz: QP matrices with entries beyond 1e150 are refused", "[qp][bad-i
   CHECK(r.x[1] == Approx(2.0));
   CHECK(r.x[2] == Approx(1.0));
 }
+
+// fuzz_qp (the local CI run of 2026-12-24, exploration): an ill-conditioned H, definite by its
+// Cholesky pivots (ratio 3.7e-11 against the 1e-12 threshold; two eigenvalues near 1e-16), every
+// variable fixed by its bounds and one all-zero equality row: the dual method answered "optimal"
+// with x_1 = 2 > ub = 0. Such an answer is now solved again as semi-definite (phase.cpp).
+TEST_CASE("fuzz: an answer that misses a bound of an ill-conditioned H is not optimal", "[qp][fuzz]") {
+  QPProblem p(5, 1, 0);
+  p.H << 4.8992848904267605, 4.9000925745019455, 5.3324978819900792, 5.8899411877308312, -1.8524477902921586,
+      4.9000925745019455, 4.9009009829007866, 5.3336940674948128, 5.8916369141240814, -1.8531212643937962,
+      5.3324978819900792, 5.3336940674948128, 5.9740892131690684, 6.7994684722992922, -2.2136753287253477,
+      5.8899411877308312, 5.8916369141240814, 6.7994684722992922, 7.9693638232609016, -2.6786908091935882,
+      -1.8524477902921586, -1.8531212643937962, -2.2136753287253477, -2.6786908091935882, 6.2620135295833323;
+  p.g << -3.457794189453125, 0, 0, 0, 0;
+  p.A.setZero();
+  p.b.setZero();
+  p.lb.setZero();
+  p.ub.setZero();
+  for (const bool leastViolation : {false, true}) {
+    QPSettings settings;
+    settings.least_violation = leastViolation;
+    QPSolver solver(5, 1, 0, settings);
+    const QPResult& r = solver.solve(p, QPChange::All);
+    REQUIRE(r.status == QPStatus::Optimal);
+    CHECK(r.x.cwiseAbs().maxCoeff() <= 1e-8);  // the only feasible point
+    CHECK(r.violation <= 1e-8);
+    // The same problem without the zero row, and with a well-conditioned H, as before.
+    QPProblem q = p;
+    q.A.setZero(0, 5);
+    q.b.resize(0);
+    CHECK(solver.solve(q, QPChange::All).x.cwiseAbs().maxCoeff() <= 1e-6);
+    q.H.setIdentity();
+    CHECK(solver.solve(q, QPChange::All).x.cwiseAbs().maxCoeff() <= 1e-12);
+  }
+}
