@@ -526,7 +526,8 @@ class Motions:
         loop = self.loop
         if duration <= 0:
             return
-        path = MinJerk(loop.last_wrench(site), np.zeros(len(loop.last_wrench(site))), loop.t, duration)
+        start = loop.last_wrench(site)
+        path = MinJerk(start, np.zeros_like(start), loop.t, duration)
         loop.start_unload(site, lambda t: path(t)[0])
         loop.run(duration)
 
